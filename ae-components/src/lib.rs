@@ -1,0 +1,16 @@
+//! The EASY5 Aerospace (AE) library components, written in ae's `component!` DSL.
+//! One file per component, named after what it is; the EASY5 code is in each doc.
+
+mod gust;
+mod lateral_derivatives;
+mod linear_lateral;
+mod linear_longitudinal;
+mod longitudinal_derivatives;
+mod units;
+
+pub use gust::Gust;
+pub use lateral_derivatives::LateralDerivatives;
+pub use linear_lateral::LinearLateral;
+pub use linear_longitudinal::LinearLongitudinal;
+pub use longitudinal_derivatives::LongitudinalDerivatives;
+pub use units::Units;

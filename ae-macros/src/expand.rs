@@ -1,0 +1,536 @@
+//! Code generation: the parameter struct, its metadata, and straight-line evaluation
+//! code for outputs, derivatives, zero crossings and the four Jacobian blocks.
+
+use proc_macro2::{Literal, TokenStream};
+use quote::{format_ident, quote};
+
+use crate::ast::{key, Component, Item, Section, Shape};
+use crate::graph::{Cmp, Func, Func2, Graph, Id, Leaf, Node};
+use crate::lower::{default_values, Lowered};
+
+/// Path of the runtime crate as the calling crate names it: `::ae_runtime` when it
+/// depends on `ae-runtime`, `::ae::runtime` when it depends on the facade `ae`.
+fn runtime() -> TokenStream {
+    use proc_macro_crate::{crate_name, FoundCrate};
+    let named = |name: &str| {
+        let ident = format_ident!("{}", name.replace('-', "_"));
+        quote!(::#ident)
+    };
+    match crate_name("ae-runtime") {
+        Ok(FoundCrate::Itself) => quote!(crate),
+        Ok(FoundCrate::Name(name)) => named(&name),
+        Err(_) => match crate_name("ae") {
+            Ok(FoundCrate::Name(name)) => {
+                let root = named(&name);
+                quote!(#root::runtime)
+            }
+            _ => quote!(::ae_runtime),
+        },
+    }
+}
+
+pub fn expand(component: &Component, mut lowered: Lowered) -> TokenStream {
+    let rt = runtime();
+    let name = &component.name;
+    let params: Vec<&Item> = component.items(Section::Parameters).collect();
+    let structure = parameter_struct(component);
+
+    // Jacobian blocks: differentiate every root with respect to every state and input.
+    let states: Vec<Leaf> = (0..lowered.nx).map(Leaf::State).collect();
+    let inputs: Vec<Leaf> = (0..lowered.nu).map(Leaf::Input).collect();
+    let dfdx = jacobian_block(&mut lowered.graph, &lowered.derivatives, &states);
+    let dfdu = jacobian_block(&mut lowered.graph, &lowered.derivatives, &inputs);
+    let dydx = jacobian_block(&mut lowered.graph, &lowered.outputs, &states);
+    let dydu = jacobian_block(&mut lowered.graph, &lowered.outputs, &inputs);
+
+    let g = &lowered.graph;
+    let outputs_body = assignments(g, &params, &[(quote!(y), &lowered.outputs)]);
+    let derivatives_body = assignments(g, &params, &[(quote!(dx), &lowered.derivatives)]);
+    let crossings_body = assignments(g, &params, &[(quote!(z), &lowered.crossings)]);
+    let values = |block: &[(u32, u32, Id)]| block.iter().map(|e| e.2).collect::<Vec<_>>();
+    let (vfx, vfu, vyx, vyu) = (values(&dfdx), values(&dfdu), values(&dydx), values(&dydu));
+    let jacobian_body = assignments(
+        g,
+        &params,
+        &[
+            (quote!(jac.dfdx), &vfx),
+            (quote!(jac.dfdu), &vfu),
+            (quote!(jac.dydx), &vyx),
+            (quote!(jac.dydu), &vyu),
+        ],
+    );
+    let update_lets = lets(g, &params, &lowered.updates);
+    let update_values = lowered.updates.iter().map(|&id| node_name(id));
+
+    let pattern = |block: &[(u32, u32, Id)]| {
+        let pairs = block.iter().map(|(i, j, _)| quote!((#i, #j)));
+        quote!(&[#(#pairs),*])
+    };
+    let (pfx, pfu, pyx, pyu) = (pattern(&dfdx), pattern(&dfdu), pattern(&dydx), pattern(&dydu));
+    let ports = |section| ports(component, section);
+    let (p_params, p_inputs, p_states, p_switches, p_outputs) = (
+        ports(Section::Parameters),
+        ports(Section::Inputs),
+        ports(Section::States),
+        ports(Section::Switches),
+        ports(Section::Outputs),
+    );
+    let flat_defaults = |section| -> Vec<Literal> {
+        component
+            .items(section)
+            .flat_map(|item| match &item.default {
+                Some(d) => default_values(item, d).unwrap_or_default(),
+                None => vec![0.0; item.shape.len()],
+            })
+            .map(Literal::f64_suffixed)
+            .collect()
+    };
+    let (input_defaults, state_initial, switch_initial) = (
+        flat_defaults(Section::Inputs),
+        flat_defaults(Section::States),
+        flat_defaults(Section::Switches),
+    );
+    let type_name = key(&name);
+    let code = component.code.as_ref().map(|c| c.value()).unwrap_or_default();
+    let set_arms = params.iter().map(|item| set_arm(item, &type_name));
+    let get_arms = params.iter().map(|item| get_arm(item));
+
+    quote! {
+        #structure
+
+        #[automatically_derived]
+        #[allow(unused_variables, clippy::all)]
+        impl #rt::Component for #name {
+            const META: #rt::ComponentMeta = #rt::ComponentMeta {
+                type_name: #type_name,
+                code: #code,
+                parameters: #p_params,
+                inputs: #p_inputs,
+                states: #p_states,
+                switches: #p_switches,
+                outputs: #p_outputs,
+                input_defaults: &[#(#input_defaults),*],
+                state_initial: &[#(#state_initial),*],
+                switch_initial: &[#(#switch_initial),*],
+                dfdx: #pfx,
+                dfdu: #pfu,
+                dydx: #pyx,
+                dydu: #pyu,
+            };
+
+            #[inline]
+            fn outputs(&self, t: f64, x: &[f64], s: &[f64], u: &[f64], y: &mut [f64]) {
+                #outputs_body
+            }
+
+            #[inline]
+            fn derivatives(&self, t: f64, x: &[f64], s: &[f64], u: &[f64], dx: &mut [f64]) {
+                #derivatives_body
+            }
+
+            #[inline]
+            fn jacobian(&self, t: f64, x: &[f64], s: &[f64], u: &[f64], jac: #rt::JacobianBlocks<'_>) {
+                #jacobian_body
+            }
+
+            fn zero_crossings(&self, t: f64, x: &[f64], s: &[f64], u: &[f64], z: &mut [f64]) {
+                #crossings_body
+            }
+
+            fn switch_update(&self, k: usize, t: f64, x: &[f64], s: &[f64], u: &[f64]) -> f64 {
+                #update_lets
+                let updates: &[f64] = &[#(#update_values),*];
+                updates.get(k).copied().unwrap_or(f64::NAN)
+            }
+
+            fn set_parameter(&mut self, name: &str, values: &[f64]) -> ::core::result::Result<(), #rt::ParameterError> {
+                match name.to_ascii_lowercase().as_str() {
+                    #(#set_arms)*
+                    _ => ::core::result::Result::Err(#rt::ParameterError::Unknown {
+                        component: #type_name,
+                        name: name.to_string(),
+                    }),
+                }
+            }
+
+            fn parameter(&self, name: &str) -> ::core::option::Option<::std::vec::Vec<f64>> {
+                match name.to_ascii_lowercase().as_str() {
+                    #(#get_arms)*
+                    _ => ::core::option::Option::None,
+                }
+            }
+        }
+    }
+}
+
+/// The struct of parameters with its `Default`; emitted even when the equations have
+/// errors, so that one mistake does not cascade into errors at every use of the type.
+pub fn parameter_struct(component: &Component) -> TokenStream {
+    let name = &component.name;
+    let vis = &component.vis;
+    let attrs = &component.attrs;
+    let tables = doc_tables(component);
+    let fields = component.items(Section::Parameters).map(|item| {
+        let field = &item.name;
+        let ty = rust_type(item.shape);
+        let doc = item_doc(item);
+        quote!(#[doc = #doc] pub #field: #ty,)
+    });
+    let defaults = component.items(Section::Parameters).map(|item| {
+        let field = &item.name;
+        let value = default_expr(item);
+        quote!(#field: #value,)
+    });
+    quote! {
+        #(#attrs)*
+        #[doc = ""]
+        #[doc = #tables]
+        #[derive(Debug, Clone, PartialEq)]
+        #vis struct #name {
+            #(#fields)*
+        }
+
+        #[automatically_derived]
+        #[allow(clippy::all)]
+        impl ::core::default::Default for #name {
+            fn default() -> Self {
+                #name { #(#defaults)* }
+            }
+        }
+    }
+}
+
+fn rust_type(shape: Shape) -> TokenStream {
+    let rt = runtime();
+    match shape {
+        Shape::Real { rows: 1, cols: 1 } => quote!(f64),
+        Shape::Real { rows, cols: 1 } => quote!([f64; #rows]),
+        Shape::Real { rows, cols } => quote!([[f64; #cols]; #rows]),
+        Shape::Table { .. } => quote!(#rt::Table1),
+    }
+}
+
+fn default_expr(item: &Item) -> TokenStream {
+    let rt = runtime();
+    let values = item
+        .default
+        .as_ref()
+        .and_then(|d| default_values(item, d).ok())
+        .unwrap_or_else(|| vec![0.0; item.shape.len().max(1)]);
+    let lit = |v: &f64| Literal::f64_suffixed(*v);
+    match item.shape {
+        Shape::Real { rows: 1, cols: 1 } => {
+            let v = lit(&values[0]);
+            quote!(#v)
+        }
+        Shape::Real { cols: 1, .. } => {
+            let vs = values.iter().map(lit);
+            quote!([#(#vs),*])
+        }
+        Shape::Real { cols, .. } => {
+            let rows = values.chunks(cols).map(|row| {
+                let vs = row.iter().map(lit);
+                quote!([#(#vs),*])
+            });
+            quote!([#(#rows),*])
+        }
+        Shape::Table { cols } => {
+            if item.default.is_none() {
+                return quote!(#rt::Table1::zeros(#cols));
+            }
+            let vs = values.iter().map(lit);
+            quote!(#rt::Table1::new(#cols, ::std::vec![#(#vs),*])
+                .unwrap_or_else(|_| #rt::Table1::zeros(#cols)))
+        }
+    }
+}
+
+fn item_doc(item: &Item) -> String {
+    let text = item.docs.join(" ");
+    format!(" {text} [{}]", item.unit)
+}
+
+fn ports(component: &Component, section: Section) -> TokenStream {
+    let rt = runtime();
+    let mut offset = 0usize;
+    let ports: Vec<TokenStream> = component
+        .items(section)
+        .map(|item| {
+            let name = key(&item.name);
+            let (rows, cols) = match item.shape {
+                Shape::Real { rows, cols } => (rows, cols),
+                Shape::Table { cols } => (0, cols),
+            };
+            let unit = &item.unit;
+            let doc = item.docs.join(" ");
+            let required = section == Section::Inputs && item.default.is_none();
+            let frozen = item.frozen;
+            let port = quote!(#rt::Port {
+                name: #name, rows: #rows, cols: #cols, offset: #offset, unit: #unit, doc: #doc,
+                required: #required, frozen: #frozen,
+            });
+            offset += item.shape.len();
+            port
+        })
+        .collect();
+    quote!(&[#(#ports),*])
+}
+
+/// Markdown tables of the declaration for rustdoc.
+fn doc_tables(component: &Component) -> String {
+    let mut text = String::new();
+    if let Some(code) = &component.code {
+        text.push_str(&format!("EASY5 code: **{}**\n\n", code.value()));
+    }
+    for (section, _, items) in &component.sections {
+        if items.is_empty() {
+            continue;
+        }
+        let mut title = section.keyword().to_string();
+        title[..1].make_ascii_uppercase();
+        text.push_str(&format!("# {title}\n\n| name | size | unit | default | description |\n|---|---|---|---|---|\n"));
+        for item in items {
+            let size = match item.shape {
+                Shape::Real { rows: 1, cols: 1 } => "1".to_string(),
+                Shape::Real { rows, cols: 1 } => rows.to_string(),
+                Shape::Real { rows, cols } => format!("{rows}x{cols}"),
+                Shape::Table { cols } => format!("Nx{cols}"),
+            };
+            let default = match &item.default {
+                Some(d) => match default_values(item, d) {
+                    Ok(v) if v.len() == 1 || v.iter().all(|x| *x == v[0]) => format!("{}", v[0]),
+                    Ok(_) => "see source".to_string(),
+                    Err(_) => String::new(),
+                },
+                None if *section == Section::Outputs => String::new(),
+                None if *section == Section::Inputs => "(must be connected)".to_string(),
+                None => "0".to_string(),
+            };
+            text.push_str(&format!(
+                "| `{}` | {size} | {} | {default} | {} |\n",
+                item.name,
+                item.unit,
+                item.docs.join(" ")
+            ));
+        }
+        text.push('\n');
+    }
+    text
+}
+
+fn set_arm(item: &Item, type_name: &str) -> TokenStream {
+    let rt = runtime();
+    let field = &item.name;
+    let key = key(&item.name);
+    match item.shape {
+        Shape::Table { cols } => quote! {
+            #key => {
+                self.#field = #rt::Table1::new(#cols, values.to_vec()).map_err(|source| {
+                    #rt::ParameterError::Table { component: #type_name, name: name.to_string(), source }
+                })?;
+                ::core::result::Result::Ok(())
+            }
+        },
+        Shape::Real { rows, cols } => {
+            let len = rows * cols;
+            let store = match (rows, cols) {
+                (1, 1) => quote!(self.#field = values[0];),
+                (_, 1) => quote!(self.#field.copy_from_slice(values);),
+                _ => quote! {
+                    for (row, chunk) in self.#field.iter_mut().zip(values.chunks(#cols)) {
+                        row.copy_from_slice(chunk);
+                    }
+                },
+            };
+            quote! {
+                #key => {
+                    #rt::component::check_values(#type_name, name, values, #len)?;
+                    #store
+                    ::core::result::Result::Ok(())
+                }
+            }
+        }
+    }
+}
+
+fn get_arm(item: &Item) -> TokenStream {
+    let field = &item.name;
+    let key = key(&item.name);
+    let value = match item.shape {
+        Shape::Table { .. } => quote!(self.#field.data().to_vec()),
+        Shape::Real { rows: 1, cols: 1 } => quote!(::std::vec![self.#field]),
+        Shape::Real { cols: 1, .. } => quote!(self.#field.to_vec()),
+        Shape::Real { .. } => quote!(self.#field.iter().flatten().copied().collect()),
+    };
+    quote!(#key => ::core::option::Option::Some(#value),)
+}
+
+/// Structurally non-zero entries (row, column, node) of d roots / d vars.
+fn jacobian_block(graph: &mut Graph, roots: &[Id], vars: &[Leaf]) -> Vec<(u32, u32, Id)> {
+    let mut entries = Vec::new();
+    for (i, &root) in roots.iter().enumerate() {
+        for (j, &var) in vars.iter().enumerate() {
+            let d = graph.derivative(root, var);
+            if graph.value_of(d) != Some(0.0) {
+                entries.push((i as u32, j as u32, d));
+            }
+        }
+    }
+    entries
+}
+
+fn node_name(id: Id) -> proc_macro2::Ident {
+    format_ident!("__ae_n{}", id)
+}
+
+/// One `let` per live node of the roots, in topological order.
+fn lets(graph: &Graph, params: &[&Item], roots: &[Id]) -> TokenStream {
+    let statements = graph.cone(roots).into_iter().map(|id| {
+        let name = node_name(id);
+        let value = node_code(graph, params, id);
+        if graph.nodes[id].is_bool() {
+            quote!(let #name: bool = #value;)
+        } else {
+            quote!(let #name: f64 = #value;)
+        }
+    });
+    quote!(#(#statements)*)
+}
+
+/// The lets for all roots of all targets, then `target[k] = node` for each.
+fn assignments(graph: &Graph, params: &[&Item], targets: &[(TokenStream, &Vec<Id>)]) -> TokenStream {
+    let all: Vec<Id> = targets.iter().flat_map(|(_, ids)| ids.iter().copied()).collect();
+    let lets = lets(graph, params, &all);
+    let stores = targets.iter().flat_map(|(target, ids)| {
+        ids.iter().enumerate().map(move |(k, &id)| {
+            let name = node_name(id);
+            quote!(#target[#k] = #name;)
+        })
+    });
+    quote!(#lets #(#stores)*)
+}
+
+fn node_code(graph: &Graph, params: &[&Item], id: Id) -> TokenStream {
+    let n = node_name;
+    match graph.nodes[id] {
+        Node::Const(bits) => {
+            let v = f64::from_bits(bits);
+            if v.is_finite() {
+                let lit = Literal::f64_suffixed(v);
+                quote!(#lit)
+            } else if v.is_nan() {
+                quote!(f64::NAN)
+            } else if v > 0.0 {
+                quote!(f64::INFINITY)
+            } else {
+                quote!(f64::NEG_INFINITY)
+            }
+        }
+        Node::Leaf(leaf) => match leaf {
+            Leaf::Time => quote!(t),
+            Leaf::State(i) => quote!(x[#i]),
+            Leaf::Input(i) => quote!(u[#i]),
+            Leaf::Switch(i) => quote!(s[#i]),
+            Leaf::Param { param, element } => {
+                let item = params[param];
+                let field = &item.name;
+                match item.shape {
+                    Shape::Real { rows: 1, cols: 1 } => quote!(self.#field),
+                    Shape::Real { cols: 1, .. } => quote!(self.#field[#element]),
+                    Shape::Real { cols, .. } => {
+                        let (r, c) = (element / cols, element % cols);
+                        quote!(self.#field[#r][#c])
+                    }
+                    Shape::Table { .. } => quote!(f64::NAN),
+                }
+            }
+        },
+        Node::Add(a, b) => {
+            let (a, b) = (n(a), n(b));
+            quote!(#a + #b)
+        }
+        Node::Sub(a, b) => {
+            let (a, b) = (n(a), n(b));
+            quote!(#a - #b)
+        }
+        Node::Mul(a, b) => {
+            let (a, b) = (n(a), n(b));
+            quote!(#a * #b)
+        }
+        Node::Div(a, b) => {
+            let (a, b) = (n(a), n(b));
+            quote!(#a / #b)
+        }
+        Node::Neg(a) => {
+            let a = n(a);
+            quote!(-#a)
+        }
+        Node::Call(f, a) => {
+            let a = n(a);
+            match f {
+                Func::Sin => quote!(#a.sin()),
+                Func::Cos => quote!(#a.cos()),
+                Func::Tan => quote!(#a.tan()),
+                Func::Asin => quote!(#a.asin()),
+                Func::Acos => quote!(#a.acos()),
+                Func::Atan => quote!(#a.atan()),
+                Func::Sqrt => quote!(#a.sqrt()),
+                Func::Exp => quote!(#a.exp()),
+                Func::Ln => quote!(#a.ln()),
+                Func::Abs => quote!(#a.abs()),
+                Func::Sign => quote!(if #a >= 0.0 { 1.0 } else { -1.0 }),
+            }
+        }
+        Node::Call2(f, a, b) => {
+            let (a, b) = (n(a), n(b));
+            match f {
+                Func2::Atan2 => quote!(#a.atan2(#b)),
+                Func2::Hypot => quote!(#a.hypot(#b)),
+                Func2::Powf => quote!(#a.powf(#b)),
+                Func2::Min => quote!(#a.min(#b)),
+                Func2::Max => quote!(#a.max(#b)),
+            }
+        }
+        Node::Powi(a, k) => {
+            let a = n(a);
+            quote!(#a.powi(#k))
+        }
+        Node::Cmp(op, a, b) => {
+            let (a, b) = (n(a), n(b));
+            match op {
+                Cmp::Lt => quote!(#a < #b),
+                Cmp::Le => quote!(#a <= #b),
+                Cmp::Gt => quote!(#a > #b),
+                Cmp::Ge => quote!(#a >= #b),
+                Cmp::Eq => quote!(#a == #b),
+                Cmp::Ne => quote!(#a != #b),
+            }
+        }
+        Node::And(a, b) => {
+            let (a, b) = (n(a), n(b));
+            quote!(#a && #b)
+        }
+        Node::Or(a, b) => {
+            let (a, b) = (n(a), n(b));
+            quote!(#a || #b)
+        }
+        Node::Not(a) => {
+            let a = n(a);
+            quote!(!#a)
+        }
+        Node::Select(c, a, b) => {
+            let (c, a, b) = (n(c), n(a), n(b));
+            quote!(if #c { #a } else { #b })
+        }
+        Node::Lookup { param, col, arg } => {
+            let field = &params[param].name;
+            let arg = n(arg);
+            quote!(self.#field.value(#col, #arg))
+        }
+        Node::Slope { param, col, arg } => {
+            let field = &params[param].name;
+            let arg = n(arg);
+            quote!(self.#field.slope(#col, #arg))
+        }
+    }
+}

@@ -1,0 +1,858 @@
+//! Check a declaration and lower its equations into the scalar expression graph.
+//! Vector and matrix expressions are expanded element-wise here, so the graph (and
+//! every Jacobian pattern) is per scalar. Every error is collected, none stops the pass.
+
+use std::collections::HashMap;
+
+use proc_macro2::Span;
+use syn::spanned::Spanned;
+use syn::{BinOp, Expr, Ident, Lit, UnOp};
+
+use crate::ast::{key, Component, Equation, Item, Section, Shape};
+use crate::graph::{Cmp, Func, Func2, Graph, Id, Leaf};
+
+/// A value during lowering: a rows x cols block of scalar nodes (row-major).
+#[derive(Clone)]
+pub struct Value {
+    pub rows: usize,
+    pub cols: usize,
+    pub ids: Vec<Id>,
+    pub boolean: bool,
+}
+
+impl Value {
+    fn scalar(id: Id) -> Value {
+        Value {
+            rows: 1,
+            cols: 1,
+            ids: vec![id],
+            boolean: false,
+        }
+    }
+
+    fn is_scalar(&self) -> bool {
+        self.rows == 1 && self.cols == 1
+    }
+
+    fn shape(&self) -> String {
+        shape_name(self.rows, self.cols)
+    }
+}
+
+fn shape_name(rows: usize, cols: usize) -> String {
+    match (rows, cols) {
+        (1, 1) => "a scalar".to_string(),
+        (n, 1) => format!("a {n}-vector"),
+        (r, c) => format!("a {r}x{c} matrix"),
+    }
+}
+
+/// A declared item as seen from expressions.
+#[derive(Clone, Copy)]
+struct Declared {
+    section: Section,
+    shape: Shape,
+    /// Offset in the flat vector of its section (parameters: index of the parameter).
+    offset: usize,
+}
+
+/// What the code generator needs.
+pub struct Lowered {
+    pub graph: Graph,
+    pub derivatives: Vec<Id>,
+    pub outputs: Vec<Id>,
+    pub crossings: Vec<Id>,
+    pub updates: Vec<Id>,
+    pub nx: usize,
+    pub nu: usize,
+}
+
+struct Lowering<'a> {
+    component: &'a Component,
+    graph: Graph,
+    errors: Vec<syn::Error>,
+    declared: HashMap<String, Declared>,
+    locals: HashMap<String, Value>,
+}
+
+pub fn lower(component: &Component) -> Result<Lowered, Vec<syn::Error>> {
+    let mut lowering = Lowering {
+        component,
+        graph: Graph::default(),
+        errors: component.parse_errors.clone(),
+        declared: HashMap::new(),
+        locals: HashMap::new(),
+    };
+    lowering.declare_all();
+    let sizes = |section| -> usize { component.items(section).map(|i| i.shape.len()).sum() };
+    let (nx, nu, ny, ns) = (
+        sizes(Section::States),
+        sizes(Section::Inputs),
+        sizes(Section::Outputs),
+        sizes(Section::Switches),
+    );
+    let mut derivatives = vec![None; nx];
+    let mut outputs = vec![None; ny];
+    let mut crossings = vec![None; ns];
+    let mut updates = vec![None; ns];
+    for equation in &component.equations {
+        lowering.equation(equation, &mut derivatives, &mut outputs, &mut crossings, &mut updates);
+    }
+    lowering.require_all(Section::States, &derivatives, "der({})", "");
+    lowering.require_all(Section::Outputs, &outputs, "{} = ...", "");
+    lowering.require_all(Section::Switches, &crossings, "crossing({})", "the zero-crossing function that changes it");
+    lowering.require_all(Section::Switches, &updates, "update({})", "the value it takes at the crossing");
+    if !lowering.errors.is_empty() {
+        return Err(lowering.errors);
+    }
+    let flat = |v: Vec<Option<Id>>| v.into_iter().map(|id| id.unwrap_or(0)).collect();
+    Ok(Lowered {
+        graph: lowering.graph,
+        derivatives: flat(derivatives),
+        outputs: flat(outputs),
+        crossings: flat(crossings),
+        updates: flat(updates),
+        nx,
+        nu,
+    })
+}
+
+impl Lowering<'_> {
+    fn error(&mut self, span: Span, message: impl std::fmt::Display) {
+        self.errors.push(syn::Error::new(span, message));
+    }
+
+    fn declare_all(&mut self) {
+        let mut first: HashMap<String, Span> = HashMap::new();
+        let mut offsets: HashMap<&'static str, usize> = HashMap::new();
+        for (section, _, items) in &self.component.sections {
+            for item in items {
+                let offset = offsets.entry(section.keyword()).or_insert(0);
+                let name = key(&item.name);
+                if name == "t" {
+                    self.error(item.name.span(), "`t` is the simulation time and cannot be declared");
+                } else if let Some(&span) = first.get(&name) {
+                    let mut error = syn::Error::new(
+                        item.name.span(),
+                        format!("`{name}` is declared twice; every name must be unique in a component"),
+                    );
+                    error.combine(syn::Error::new(span, format!("`{name}` first declared here")));
+                    self.errors.push(error);
+                    continue;
+                } else {
+                    first.insert(name.clone(), item.name.span());
+                }
+                if *section == Section::Outputs && item.default.is_some() {
+                    self.error(item.name.span(), format!("output `{name}` takes its value from an equation, not a default"));
+                }
+                if let Shape::Table { cols } = item.shape {
+                    if cols < 2 {
+                        self.error(item.shape_span, "a table needs at least 2 columns: the independent variable and one value");
+                    }
+                }
+                if let Some(default) = &item.default {
+                    match default_values(item, default) {
+                        Err(e) => self.errors.push(e),
+                        Ok(values) => {
+                            if let Shape::Table { cols } = item.shape {
+                                let xs: Vec<f64> = values.iter().step_by(cols.max(1)).copied().collect();
+                                if xs.windows(2).any(|w| w[1] <= w[0]) {
+                                    self.errors.push(syn::Error::new_spanned(
+                                        default,
+                                        "the first column of a table must be strictly increasing",
+                                    ));
+                                }
+                            }
+                        }
+                    }
+                }
+                self.declared.insert(
+                    name,
+                    Declared {
+                        section: *section,
+                        shape: item.shape,
+                        offset: *offset,
+                    },
+                );
+                *offset += if *section == Section::Parameters { 1 } else { item.shape.len() };
+            }
+        }
+    }
+
+    fn equation(
+        &mut self,
+        equation: &Equation,
+        derivatives: &mut [Option<Id>],
+        outputs: &mut [Option<Id>],
+        crossings: &mut [Option<Id>],
+        updates: &mut [Option<Id>],
+    ) {
+        match equation {
+            Equation::Let { name, value } => {
+                if let Some(v) = self.expr(value) {
+                    if self.declared.contains_key(&key(&name)) {
+                        self.error(name.span(), format!("`{name}` is declared above; a `let` needs a new name"));
+                    }
+                    self.locals.insert(key(&name), v);
+                }
+            }
+            Equation::Output { name, value } => {
+                let Some(declared) = self.lookup_declared(name, Section::Outputs, "outputs", "; use `let name = ...;` for an intermediate value") else {
+                    return;
+                };
+                if let Some(v) = self.expr(value) {
+                    if self.assign(name, value.span(), declared, &v, outputs) {
+                        self.locals.insert(key(&name), v);
+                    }
+                }
+            }
+            Equation::Special { kind, arg, value } => {
+                let (section, table, what) = match kind.to_string().as_str() {
+                    "der" => (Section::States, derivatives, "states"),
+                    "crossing" => (Section::Switches, crossings, "switches"),
+                    _ => (Section::Switches, updates, "switches"),
+                };
+                let Some(declared) = self.lookup_declared(arg, section, what, "") else {
+                    return;
+                };
+                if let Some(v) = self.expr(value) {
+                    self.assign(arg, value.span(), declared, &v, table);
+                }
+            }
+        }
+    }
+
+    fn lookup_declared(&mut self, name: &Ident, section: Section, what: &str, hint: &str) -> Option<Declared> {
+        match self.declared.get(&key(&name)) {
+            Some(d) if d.section == section => Some(*d),
+            Some(d) => {
+                let d = *d;
+                self.error(
+                    name.span(),
+                    format!("`{name}` is declared under `{}`, but this needs it under `{what}`", d.section.keyword()),
+                );
+                None
+            }
+            None => {
+                self.error(name.span(), format!("`{name}` needs to be declared under `{what}`{hint}"));
+                None
+            }
+        }
+    }
+
+    fn assign(&mut self, name: &Ident, span: Span, declared: Declared, value: &Value, slots: &mut [Option<Id>]) -> bool {
+        let Shape::Real { rows, cols } = declared.shape else {
+            return false;
+        };
+        if value.boolean {
+            self.error(span, "expected a number, found a condition; use `if cond { a } else { b }`");
+            return false;
+        }
+        if (value.rows, value.cols) != (rows, cols) {
+            self.error(
+                span,
+                format!("`{name}` is {} but this is {}", shape_name(rows, cols), value.shape()),
+            );
+            return false;
+        }
+        if slots[declared.offset].is_some() {
+            self.error(name.span(), format!("`{name}` already has an equation"));
+            return false;
+        }
+        for (k, &id) in value.ids.iter().enumerate() {
+            slots[declared.offset + k] = Some(id);
+        }
+        true
+    }
+
+    fn require_all(&mut self, section: Section, slots: &[Option<Id>], form: &str, why: &str) {
+        let component = self.component;
+        for item in component.items(section) {
+            let offset = self.declared[&key(&item.name)].offset;
+            if item.shape.len() > 0 && slots[offset].is_none() {
+                let equation = form.replace("{}", &key(&item.name));
+                let why = if why.is_empty() { String::new() } else { format!(" ({why})") };
+                self.error(
+                    item.name.span(),
+                    format!("`{}` has no equation: add `{equation}`{why} under `equations`", item.name),
+                );
+            }
+        }
+    }
+
+    fn leaf_value(&mut self, declared: Declared, span: Span, name: &str) -> Option<Value> {
+        let Shape::Real { rows, cols } = declared.shape else {
+            self.error(span, format!("table `{name}` can only be read with `lookup({name}, x)`"));
+            return None;
+        };
+        if declared.section == Section::Outputs {
+            self.error(span, format!("output `{name}` is read before its equation"));
+            return None;
+        }
+        let ids = (0..rows * cols)
+            .map(|k| {
+                let leaf = match declared.section {
+                    Section::Parameters => Leaf::Param {
+                        param: declared.offset,
+                        element: k,
+                    },
+                    Section::Inputs => Leaf::Input(declared.offset + k),
+                    Section::States => Leaf::State(declared.offset + k),
+                    Section::Switches => Leaf::Switch(declared.offset + k),
+                    Section::Outputs => unreachable!("rejected above"),
+                };
+                self.graph.leaf(leaf)
+            })
+            .collect();
+        Some(Value {
+            rows,
+            cols,
+            ids,
+            boolean: false,
+        })
+    }
+
+    fn expr(&mut self, expr: &Expr) -> Option<Value> {
+        match expr {
+            Expr::Lit(lit) => match number(&lit.lit) {
+                Some(x) => Some(Value::scalar(self.graph.constant(x))),
+                None => {
+                    self.error(lit.span(), "expected a number");
+                    None
+                }
+            },
+            Expr::Path(path) => {
+                let Some(ident) = path.path.get_ident() else {
+                    self.error(path.span(), "expected a name");
+                    return None;
+                };
+                let name = key(&ident);
+                if let Some(v) = self.locals.get(&name) {
+                    return Some(v.clone());
+                }
+                if let Some(&declared) = self.declared.get(&name) {
+                    return self.leaf_value(declared, ident.span(), &name);
+                }
+                match name.as_str() {
+                    "t" => Some(Value::scalar(self.graph.leaf(Leaf::Time))),
+                    "PI" => Some(Value::scalar(self.graph.constant(std::f64::consts::PI))),
+                    _ => {
+                        self.error(
+                            ident.span(),
+                            format!(
+                                "`{name}` is not declared: declare it under `parameters`, `inputs`, \
+                                 `states` or `switches`, or define it with `let {name} = ...;` before this line"
+                            ),
+                        );
+                        None
+                    }
+                }
+            }
+            Expr::Paren(p) => self.expr(&p.expr),
+            Expr::Group(g) => self.expr(&g.expr),
+            Expr::Block(b) if b.block.stmts.len() == 1 => match &b.block.stmts[0] {
+                syn::Stmt::Expr(e, None) => self.expr(e),
+                other => {
+                    self.error(other.span(), "expected an expression");
+                    None
+                }
+            },
+            Expr::Unary(u) => {
+                let v = self.expr(&u.expr)?;
+                match u.op {
+                    UnOp::Neg(_) if !v.boolean => Some(self.map(&v, |g, a| g.neg(a))),
+                    UnOp::Not(_) if v.boolean => Some(Value {
+                        ids: vec![self.graph.not(v.ids[0])],
+                        ..v
+                    }),
+                    _ => {
+                        self.error(u.span(), "`-` applies to numbers and `!` to conditions");
+                        None
+                    }
+                }
+            }
+            Expr::Binary(b) => self.binary(b),
+            Expr::Index(index) => self.index(index),
+            Expr::Array(array) => self.array(array),
+            Expr::If(e) => self.if_expr(e),
+            Expr::Call(call) => {
+                let name = match &*call.func {
+                    Expr::Path(p) => p.path.get_ident().cloned(),
+                    _ => None,
+                };
+                let Some(name) = name else {
+                    self.error(call.func.span(), "expected a function name");
+                    return None;
+                };
+                let args: Vec<&Expr> = call.args.iter().collect();
+                self.call(&name, &args)
+            }
+            Expr::MethodCall(m) => {
+                let mut args: Vec<&Expr> = vec![&m.receiver];
+                args.extend(m.args.iter());
+                self.call(&m.method, &args)
+            }
+            other => {
+                self.error(other.span(), "this kind of expression is not supported in equations");
+                None
+            }
+        }
+    }
+
+    fn map(&mut self, v: &Value, mut f: impl FnMut(&mut Graph, Id) -> Id) -> Value {
+        Value {
+            ids: v.ids.iter().map(|&a| f(&mut self.graph, a)).collect(),
+            ..v.clone()
+        }
+    }
+
+    /// Element-wise combination of two values of the same shape (a scalar broadcasts
+    /// when `broadcast`).
+    fn zip(&mut self, span: Span, a: &Value, b: &Value, op: &str, broadcast: bool, mut f: impl FnMut(&mut Graph, Id, Id) -> Id) -> Option<Value> {
+        if a.boolean || b.boolean {
+            self.error(span, format!("`{op}` needs numbers, found a condition"));
+            return None;
+        }
+        let same = (a.rows, a.cols) == (b.rows, b.cols);
+        if same {
+            let ids = a.ids.iter().zip(&b.ids).map(|(&x, &y)| f(&mut self.graph, x, y)).collect();
+            return Some(Value { ids, ..a.clone() });
+        }
+        if broadcast && (a.is_scalar() || b.is_scalar()) {
+            let (big, scalar_first) = if a.is_scalar() { (b, true) } else { (a, false) };
+            let s = if scalar_first { a.ids[0] } else { b.ids[0] };
+            let ids = big
+                .ids
+                .iter()
+                .map(|&x| if scalar_first { f(&mut self.graph, s, x) } else { f(&mut self.graph, x, s) })
+                .collect();
+            return Some(Value { ids, ..big.clone() });
+        }
+        self.error(span, format!("shape mismatch: {} {op} {}", a.shape(), b.shape()));
+        None
+    }
+
+    fn binary(&mut self, b: &syn::ExprBinary) -> Option<Value> {
+        let (l, r) = (self.expr(&b.left), self.expr(&b.right));
+        let (l, r) = (l?, r?);
+        let span = b.span();
+        match b.op {
+            BinOp::Add(_) => self.zip(span, &l, &r, "+", false, |g, x, y| g.add(x, y)),
+            BinOp::Sub(_) => self.zip(span, &l, &r, "-", false, |g, x, y| g.sub(x, y)),
+            BinOp::Mul(_) => self.multiply(span, &l, &r),
+            BinOp::Div(_) => {
+                if !r.is_scalar() {
+                    self.error(span, format!("can only divide by a scalar, found {}", r.shape()));
+                    return None;
+                }
+                self.zip(span, &l, &r, "/", true, |g, x, y| g.div(x, y))
+            }
+            BinOp::Lt(_) | BinOp::Le(_) | BinOp::Gt(_) | BinOp::Ge(_) | BinOp::Eq(_) | BinOp::Ne(_) => {
+                let op = match b.op {
+                    BinOp::Lt(_) => Cmp::Lt,
+                    BinOp::Le(_) => Cmp::Le,
+                    BinOp::Gt(_) => Cmp::Gt,
+                    BinOp::Ge(_) => Cmp::Ge,
+                    BinOp::Eq(_) => Cmp::Eq,
+                    _ => Cmp::Ne,
+                };
+                if !l.is_scalar() || !r.is_scalar() || l.boolean || r.boolean {
+                    self.error(span, format!("comparisons need two scalars, found {} and {}", l.shape(), r.shape()));
+                    return None;
+                }
+                Some(Value {
+                    boolean: true,
+                    ..Value::scalar(self.graph.cmp(op, l.ids[0], r.ids[0]))
+                })
+            }
+            BinOp::And(_) | BinOp::Or(_) => {
+                if !l.boolean || !r.boolean {
+                    self.error(span, "`&&` and `||` need conditions on both sides");
+                    return None;
+                }
+                let id = if matches!(b.op, BinOp::And(_)) {
+                    self.graph.and(l.ids[0], r.ids[0])
+                } else {
+                    self.graph.or(l.ids[0], r.ids[0])
+                };
+                Some(Value {
+                    boolean: true,
+                    ..Value::scalar(id)
+                })
+            }
+            _ => {
+                self.error(b.op.span(), "unsupported operator: use + - * / comparisons && ||");
+                None
+            }
+        }
+    }
+
+    /// Scalar times anything, or the matrix product (vectors are columns).
+    fn multiply(&mut self, span: Span, a: &Value, b: &Value) -> Option<Value> {
+        if a.is_scalar() || b.is_scalar() {
+            return self.zip(span, a, b, "*", true, |g, x, y| g.mul(x, y));
+        }
+        if a.boolean || b.boolean || a.cols != b.rows {
+            self.error(
+                span,
+                format!(
+                    "shape mismatch: {} * {} (for the element-wise or dot product of vectors use `dot(a, b)`)",
+                    a.shape(),
+                    b.shape()
+                ),
+            );
+            return None;
+        }
+        let mut ids = Vec::with_capacity(a.rows * b.cols);
+        for i in 0..a.rows {
+            for j in 0..b.cols {
+                let mut sum = self.graph.constant(0.0);
+                for k in 0..a.cols {
+                    let p = self.graph.mul(a.ids[i * a.cols + k], b.ids[k * b.cols + j]);
+                    sum = self.graph.add(sum, p);
+                }
+                ids.push(sum);
+            }
+        }
+        Some(Value {
+            rows: a.rows,
+            cols: b.cols,
+            ids,
+            boolean: false,
+        })
+    }
+
+    fn index(&mut self, index: &syn::ExprIndex) -> Option<Value> {
+        let base = self.expr(&index.expr)?;
+        let k = match &*index.index {
+            Expr::Lit(syn::ExprLit { lit: Lit::Int(i), .. }) => i.base10_parse::<usize>().ok(),
+            _ => None,
+        };
+        let Some(k) = k else {
+            self.error(index.index.span(), "an index must be an integer literal (indices are resolved at compile time)");
+            return None;
+        };
+        if k >= base.rows {
+            self.error(index.index.span(), format!("index {k} is out of range for {} (indices start at 0)", base.shape()));
+            return None;
+        }
+        // A matrix row becomes a vector, so `m[i][j]` reads element (i, j).
+        let ids = base.ids[k * base.cols..(k + 1) * base.cols].to_vec();
+        Some(Value {
+            rows: base.cols,
+            cols: 1,
+            ids,
+            boolean: false,
+        })
+    }
+
+    fn array(&mut self, array: &syn::ExprArray) -> Option<Value> {
+        let elements: Vec<Option<Value>> = array.elems.iter().map(|e| self.expr(e)).collect();
+        let elements: Vec<Value> = elements.into_iter().collect::<Option<_>>()?;
+        let Some(first) = elements.first() else {
+            self.error(array.span(), "an empty array has no shape");
+            return None;
+        };
+        if first.cols != 1 || elements.iter().any(|e| (e.rows, e.cols) != (first.rows, 1) || e.boolean) {
+            self.error(array.span(), "array elements must all be scalars, or all vectors of one length (the rows of a matrix)");
+            return None;
+        }
+        let (rows, cols) = if first.rows == 1 {
+            (elements.len(), 1)
+        } else {
+            (elements.len(), first.rows)
+        };
+        Some(Value {
+            rows,
+            cols,
+            ids: elements.into_iter().flat_map(|e| e.ids).collect(),
+            boolean: false,
+        })
+    }
+
+    fn if_expr(&mut self, e: &syn::ExprIf) -> Option<Value> {
+        let cond = self.expr(&e.cond);
+        let then = self.block_value(&e.then_branch);
+        let otherwise = match &e.else_branch {
+            Some((_, other)) => self.expr(other),
+            None => {
+                self.error(e.span(), "an `if` in an equation needs an `else` branch");
+                None
+            }
+        };
+        let (cond, then, otherwise) = (cond?, then?, otherwise?);
+        if !cond.boolean {
+            self.error(e.cond.span(), "expected a condition such as `x > 0.0`");
+            return None;
+        }
+        let c = cond.ids[0];
+        self.zip(e.span(), &then, &otherwise, "if/else", false, |g, a, b| g.select(c, a, b))
+    }
+
+    fn block_value(&mut self, block: &syn::Block) -> Option<Value> {
+        match block.stmts.as_slice() {
+            [syn::Stmt::Expr(e, None)] => self.expr(e),
+            _ => {
+                self.error(block.span(), "a branch must be a single expression");
+                None
+            }
+        }
+    }
+
+    fn call(&mut self, name: &Ident, args: &[&Expr]) -> Option<Value> {
+        let fname = key(&name);
+        let unary = match fname.as_str() {
+            "sin" => Some(Func::Sin),
+            "cos" => Some(Func::Cos),
+            "tan" => Some(Func::Tan),
+            "asin" => Some(Func::Asin),
+            "acos" => Some(Func::Acos),
+            "atan" => Some(Func::Atan),
+            "sqrt" => Some(Func::Sqrt),
+            "exp" => Some(Func::Exp),
+            "ln" => Some(Func::Ln),
+            "abs" => Some(Func::Abs),
+            _ => None,
+        };
+        let binary = match fname.as_str() {
+            "atan2" => Some(Func2::Atan2),
+            "hypot" => Some(Func2::Hypot),
+            "powf" => Some(Func2::Powf),
+            "min" => Some(Func2::Min),
+            "max" => Some(Func2::Max),
+            _ => None,
+        };
+        let arity = match fname.as_str() {
+            _ if unary.is_some() => 1,
+            "norm" | "sum" | "transpose" => 1,
+            _ if binary.is_some() => 2,
+            "powi" | "dot" | "cross" | "qmul" | "lookup" => 2,
+            _ => {
+                self.error(
+                    name.span(),
+                    format!(
+                        "unknown function `{fname}`: available are sin cos tan asin acos atan atan2 sqrt exp \
+                         ln abs powi powf hypot min max dot cross norm sum transpose qmul lookup"
+                    ),
+                );
+                return None;
+            }
+        };
+        if args.len() != arity {
+            self.error(name.span(), format!("`{fname}` takes {arity} argument(s), {} given", args.len()));
+            return None;
+        }
+        if fname == "lookup" {
+            return self.lookup(name, args);
+        }
+        if fname == "powi" {
+            let base = self.expr(args[0])?;
+            let n = match args[1] {
+                Expr::Lit(syn::ExprLit { lit: Lit::Int(i), .. }) => i.base10_parse::<i32>().ok(),
+                Expr::Unary(syn::ExprUnary { op: UnOp::Neg(_), expr, .. }) => match &**expr {
+                    Expr::Lit(syn::ExprLit { lit: Lit::Int(i), .. }) => i.base10_parse::<i32>().ok().map(|n| -n),
+                    _ => None,
+                },
+                _ => None,
+            };
+            let Some(n) = n else {
+                self.error(args[1].span(), "the exponent of `powi` must be an integer literal");
+                return None;
+            };
+            return Some(self.map(&base, |g, a| g.powi(a, n)));
+        }
+        let values: Vec<Option<Value>> = args.iter().map(|a| self.expr(a)).collect();
+        let values: Vec<Value> = values.into_iter().collect::<Option<_>>()?;
+        if values.iter().any(|v| v.boolean) {
+            self.error(name.span(), format!("`{fname}` needs numbers, found a condition"));
+            return None;
+        }
+        let span = name.span();
+        if let Some(f) = unary {
+            return Some(self.map(&values[0], |g, a| g.call(f, a)));
+        }
+        if let Some(f) = binary {
+            return self.zip(span, &values[0], &values[1], &fname, true, |g, a, b| g.call2(f, a, b));
+        }
+        let vector = |v: &Value, n: Option<usize>| v.cols == 1 && n.is_none_or(|n| v.rows == n);
+        match fname.as_str() {
+            "sum" => {
+                let zero = self.graph.constant(0.0);
+                let id = values[0].ids.iter().fold(zero, |acc, &x| self.graph.add(acc, x));
+                Some(Value::scalar(id))
+            }
+            "transpose" => {
+                let v = &values[0];
+                let ids = (0..v.cols)
+                    .flat_map(|j| (0..v.rows).map(move |i| v.ids[i * v.cols + j]))
+                    .collect();
+                Some(Value {
+                    rows: v.cols,
+                    cols: v.rows,
+                    ids,
+                    boolean: false,
+                })
+            }
+            "norm" if vector(&values[0], None) => {
+                let squares = self.map(&values[0], |g, a| g.powi(a, 2));
+                let zero = self.graph.constant(0.0);
+                let total = squares.ids.iter().fold(zero, |acc, &x| self.graph.add(acc, x));
+                Some(Value::scalar(self.graph.call(Func::Sqrt, total)))
+            }
+            "dot" if vector(&values[0], None) && vector(&values[1], Some(values[0].rows)) => {
+                let products = self.zip(span, &values[0], &values[1], "dot", false, |g, a, b| g.mul(a, b))?;
+                let zero = self.graph.constant(0.0);
+                let id = products.ids.iter().fold(zero, |acc, &x| self.graph.add(acc, x));
+                Some(Value::scalar(id))
+            }
+            "cross" if vector(&values[0], Some(3)) && vector(&values[1], Some(3)) => {
+                let (a, b) = (&values[0].ids, &values[1].ids);
+                let mut component = |i: usize, j: usize| {
+                    let p = self.graph.mul(a[i], b[j]);
+                    let q = self.graph.mul(a[j], b[i]);
+                    self.graph.sub(p, q)
+                };
+                let ids = vec![component(1, 2), component(2, 0), component(0, 1)];
+                Some(Value {
+                    rows: 3,
+                    cols: 1,
+                    ids,
+                    boolean: false,
+                })
+            }
+            "qmul" if vector(&values[0], Some(4)) && vector(&values[1], Some(4)) => {
+                Some(self.quaternion_product(&values[0].ids, &values[1].ids))
+            }
+            _ => {
+                let shapes: Vec<String> = values.iter().map(Value::shape).collect();
+                self.error(
+                    span,
+                    format!(
+                        "`{fname}` does not take {} (norm/dot: vectors; cross: 3-vectors; qmul: 4-vector quaternions)",
+                        shapes.join(" and ")
+                    ),
+                );
+                None
+            }
+        }
+    }
+
+    /// Hamilton product of scalar-first quaternions.
+    fn quaternion_product(&mut self, p: &[Id], q: &[Id]) -> Value {
+        // (p0 q0 - pv.qv, p0 qv + q0 pv + pv x qv)
+        const SIGNS: [[(usize, usize, f64); 4]; 4] = [
+            [(0, 0, 1.0), (1, 1, -1.0), (2, 2, -1.0), (3, 3, -1.0)],
+            [(0, 1, 1.0), (1, 0, 1.0), (2, 3, 1.0), (3, 2, -1.0)],
+            [(0, 2, 1.0), (2, 0, 1.0), (3, 1, 1.0), (1, 3, -1.0)],
+            [(0, 3, 1.0), (3, 0, 1.0), (1, 2, 1.0), (2, 1, -1.0)],
+        ];
+        let ids = SIGNS
+            .iter()
+            .map(|terms| {
+                let mut sum = self.graph.constant(0.0);
+                for &(i, j, sign) in terms {
+                    let product = self.graph.mul(p[i], q[j]);
+                    sum = if sign > 0.0 {
+                        self.graph.add(sum, product)
+                    } else {
+                        self.graph.sub(sum, product)
+                    };
+                }
+                sum
+            })
+            .collect();
+        Value {
+            rows: 4,
+            cols: 1,
+            ids,
+            boolean: false,
+        }
+    }
+
+    /// `lookup(table, x)`: every dependent column of a table at `x`, as a vector.
+    fn lookup(&mut self, name: &Ident, args: &[&Expr]) -> Option<Value> {
+        let table = match args[0] {
+            Expr::Path(p) => p.path.get_ident().and_then(|i| self.declared.get(&key(&i)).copied()),
+            _ => None,
+        };
+        let Some(Declared {
+            shape: Shape::Table { cols },
+            offset,
+            ..
+        }) = table
+        else {
+            self.error(args[0].span(), "the first argument of `lookup` must be a `Table<C>` parameter");
+            return None;
+        };
+        let x = self.expr(args[1])?;
+        if !x.is_scalar() || x.boolean {
+            self.error(name.span(), format!("`lookup` needs a scalar independent variable, found {}", x.shape()));
+            return None;
+        }
+        let ids = (1..cols).map(|col| self.graph.lookup(offset, col, x.ids[0])).collect();
+        Some(Value {
+            rows: cols - 1,
+            cols: 1,
+            ids,
+            boolean: false,
+        })
+    }
+}
+
+pub fn number(lit: &Lit) -> Option<f64> {
+    match lit {
+        Lit::Float(f) => f.base10_parse().ok(),
+        Lit::Int(i) => i.base10_parse::<i64>().ok().map(|v| v as f64),
+        _ => None,
+    }
+}
+
+/// The flat, row-major default of an item: a number broadcasts, an array literal gives
+/// every element; tables take rows `[[x, y1, ...], ...]`.
+pub fn default_values(item: &Item, default: &Expr) -> syn::Result<Vec<f64>> {
+    let values = constant_array(default)?;
+    let expected = match item.shape {
+        Shape::Real { rows, cols } => {
+            if values.len() == 1 {
+                return Ok(vec![values[0]; rows * cols]);
+            }
+            rows * cols
+        }
+        Shape::Table { cols } => {
+            if values.len() % cols != 0 || values.is_empty() {
+                return Err(syn::Error::new_spanned(
+                    default,
+                    format!("a `Table<{cols}>` default needs rows of {cols} values"),
+                ));
+            }
+            return Ok(values);
+        }
+    };
+    if values.len() != expected {
+        return Err(syn::Error::new_spanned(
+            default,
+            format!("`{}` has {expected} elements but the default gives {}", item.name, values.len()),
+        ));
+    }
+    Ok(values)
+}
+
+fn constant_array(expr: &Expr) -> syn::Result<Vec<f64>> {
+    match expr {
+        Expr::Lit(lit) => number(&lit.lit)
+            .map(|v| vec![v])
+            .ok_or_else(|| syn::Error::new_spanned(expr, "expected a number")),
+        Expr::Unary(syn::ExprUnary { op: UnOp::Neg(_), expr: inner, .. }) => {
+            Ok(constant_array(inner)?.into_iter().map(|v| -v).collect())
+        }
+        Expr::Array(array) => {
+            let mut values = Vec::new();
+            for e in &array.elems {
+                values.extend(constant_array(e)?);
+            }
+            Ok(values)
+        }
+        Expr::Paren(p) => constant_array(&p.expr),
+        _ => Err(syn::Error::new_spanned(expr, "a default must be a number or an array of numbers")),
+    }
+}

@@ -1,0 +1,189 @@
+//! The contract between a component written with `component!` and the model that
+//! flattens it. A component is plain data (its parameters) plus pure functions of
+//! `(t, x, s, u)`: states, switch states and inputs are owned by the model.
+
+use crate::table::TableError;
+
+/// One declared item of a component: a parameter, input, state, switch state or output.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Port {
+    /// Name as declared (lower case in Rust, matched case-insensitively in files).
+    pub name: &'static str,
+    /// Rows x columns (a scalar is 1 x 1, a 3-vector 3 x 1); values are stored row-major.
+    pub rows: usize,
+    pub cols: usize,
+    /// Offset of the first scalar in the component's flat vector of this kind.
+    pub offset: usize,
+    /// SI unit, as written in the declaration ("m/s", "rad", "none").
+    pub unit: &'static str,
+    /// One-line description.
+    pub doc: &'static str,
+    /// An input without a default: the model refuses to build unless it is connected.
+    pub required: bool,
+    /// A state that only serves simulation (a gust's penetration distance): frozen,
+    /// i.e. left out, in linear analysis, as EASY5 does for BW, GA, GU and WM.
+    pub frozen: bool,
+}
+
+impl Port {
+    pub const fn len(&self) -> usize {
+        self.rows * self.cols
+    }
+
+    pub const fn is_empty(&self) -> bool {
+        self.len() == 0
+    }
+
+    /// Name of scalar element `k` of this port, EASY5 style: `st(2)`, `a(1,3)` (1-based).
+    pub fn element_name(&self, k: usize) -> String {
+        if self.len() == 1 {
+            self.name.to_string()
+        } else if self.cols == 1 {
+            format!("{}({})", self.name, k + 1)
+        } else {
+            format!("{}({},{})", self.name, k / self.cols + 1, k % self.cols + 1)
+        }
+    }
+}
+
+/// Everything the model needs to know about a component type, known at compile time.
+#[derive(Debug, Clone, Copy)]
+pub struct ComponentMeta {
+    /// Rust type name, e.g. `LinearLongitudinal`.
+    pub type_name: &'static str,
+    /// EASY5 code, e.g. `LL` (empty for general-purpose blocks).
+    pub code: &'static str,
+    pub parameters: &'static [Port],
+    pub inputs: &'static [Port],
+    pub states: &'static [Port],
+    pub switches: &'static [Port],
+    pub outputs: &'static [Port],
+    /// Defaults of the inputs, flattened (an unconnected input keeps its default).
+    pub input_defaults: &'static [f64],
+    /// Initial values of the continuous states, flattened.
+    pub state_initial: &'static [f64],
+    /// Initial values of the switch states, flattened.
+    pub switch_initial: &'static [f64],
+    /// Structural non-zeros of the four Jacobian blocks as (row, column) pairs;
+    /// `Component::jacobian` writes the values in this order.
+    pub dfdx: &'static [(u32, u32)],
+    pub dfdu: &'static [(u32, u32)],
+    pub dydx: &'static [(u32, u32)],
+    pub dydu: &'static [(u32, u32)],
+}
+
+impl ComponentMeta {
+    pub const fn nx(&self) -> usize {
+        self.state_initial.len()
+    }
+    pub const fn nu(&self) -> usize {
+        self.input_defaults.len()
+    }
+    pub const fn ns(&self) -> usize {
+        self.switch_initial.len()
+    }
+    pub fn ny(&self) -> usize {
+        self.outputs.iter().map(Port::len).sum()
+    }
+
+    /// Scalar input `j` feeds scalar output `i` directly (`dy_i/du_j` structurally non-zero).
+    pub fn feeds_through(&self, output: usize, input: usize) -> bool {
+        self.dydu
+            .iter()
+            .any(|&(i, j)| i as usize == output && j as usize == input)
+    }
+
+    /// The port of `ports` holding flat scalar index `k`, with the element within it.
+    pub fn locate(ports: &'static [Port], k: usize) -> Option<(&'static Port, usize)> {
+        ports
+            .iter()
+            .find(|p| k >= p.offset && k < p.offset + p.len())
+            .map(|p| (p, k - p.offset))
+    }
+}
+
+/// Destination of one Jacobian evaluation: values in the order of the patterns of
+/// [`ComponentMeta`].
+pub struct JacobianBlocks<'a> {
+    pub dfdx: &'a mut [f64],
+    pub dfdu: &'a mut [f64],
+    pub dydx: &'a mut [f64],
+    pub dydu: &'a mut [f64],
+}
+
+/// Why a parameter could not be set.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum ParameterError {
+    #[error("`{name}` is not a parameter of {component}")]
+    Unknown { component: &'static str, name: String },
+    #[error("{component} parameter `{name}` holds {expected} values, {given} were given")]
+    WrongLength {
+        component: &'static str,
+        name: String,
+        expected: usize,
+        given: usize,
+    },
+    #[error("{component} parameter `{name}`: {source}")]
+    Table {
+        component: &'static str,
+        name: String,
+        source: TableError,
+    },
+    #[error("{component} parameter `{name}` element {index} is not finite ({value})")]
+    NotFinite {
+        component: &'static str,
+        name: String,
+        index: usize,
+        value: f64,
+    },
+}
+
+/// A component generated by `component!`.
+///
+/// Slices are flat: `x` the component's states, `s` its switch states, `u` its inputs,
+/// `y` its outputs, in the order of [`ComponentMeta`]. The model guarantees the lengths.
+pub trait Component: Clone {
+    const META: ComponentMeta;
+
+    /// Outputs `y = g(t, x, s, u)`.
+    fn outputs(&self, t: f64, x: &[f64], s: &[f64], u: &[f64], y: &mut [f64]);
+    /// State derivatives `dx = f(t, x, s, u)`.
+    fn derivatives(&self, t: f64, x: &[f64], s: &[f64], u: &[f64], dx: &mut [f64]);
+    /// Exact (symbolic) Jacobian blocks at `(t, x, s, u)`.
+    fn jacobian(&self, t: f64, x: &[f64], s: &[f64], u: &[f64], jac: JacobianBlocks<'_>);
+    /// One zero-crossing function per switch state; the switch changes when its
+    /// function changes sign.
+    fn zero_crossings(&self, t: f64, x: &[f64], s: &[f64], u: &[f64], z: &mut [f64]);
+    /// The value switch state `k` takes when its zero-crossing function changes sign.
+    fn switch_update(&self, k: usize, t: f64, x: &[f64], s: &[f64], u: &[f64]) -> f64;
+    /// Set a parameter by name (case-insensitive) from its flat, row-major values.
+    fn set_parameter(&mut self, name: &str, values: &[f64]) -> Result<(), ParameterError>;
+    /// The flat, row-major values of a parameter, by name (case-insensitive).
+    fn parameter(&self, name: &str) -> Option<Vec<f64>>;
+}
+
+/// Check the values given for a parameter of `expected` scalars (used by generated code).
+pub fn check_values(
+    component: &'static str,
+    name: &str,
+    values: &[f64],
+    expected: usize,
+) -> Result<(), ParameterError> {
+    if values.len() != expected {
+        return Err(ParameterError::WrongLength {
+            component,
+            name: name.to_string(),
+            expected,
+            given: values.len(),
+        });
+    }
+    match values.iter().position(|v| !v.is_finite()) {
+        Some(index) => Err(ParameterError::NotFinite {
+            component,
+            name: name.to_string(),
+            index,
+            value: values[index],
+        }),
+        None => Ok(()),
+    }
+}

@@ -1,0 +1,26 @@
+//! The runtime of ae: components' contract, model flattening, integrators, linear
+//! analysis and EASY5 file formats.
+
+pub mod check;
+pub mod component;
+pub mod io;
+pub mod linear;
+pub mod model;
+pub mod output;
+pub mod ode;
+pub mod simulation;
+pub mod solve;
+pub mod table;
+
+pub use component::{Component, ComponentMeta, JacobianBlocks, ParameterError, Port};
+pub use model::{Components, Link, Model, ModelError, Signal};
+pub use ode::OdeSystem;
+pub use simulation::{Simulation, SimulationError};
+pub use solve::{simulate, Method, SimOptions, SolveError, Stats};
+pub use table::{Table1, TableError};
+
+/// Re-exported for the code `component!` generates.
+#[doc(hidden)]
+pub mod __private {
+    pub use core;
+}

@@ -1,0 +1,294 @@
+//! EASY5-style plots: each display is one panel of variables against time; all the
+//! displays of a call are stacked vertically in one SVG file, as the EASY5 plotter
+//! lays several displays out on one page.
+
+use super::{OutputError, TimeHistory};
+use plotters::prelude::*;
+use std::ops::Range;
+use std::path::Path;
+
+/// Width of the SVG, px.
+const WIDTH: u32 = 900;
+/// Height of one display's panel, px.
+const PANEL_HEIGHT: u32 = 320;
+/// Distinct, readable colours for the first series of a display; further series
+/// take colours from plotters' 99-colour palette.
+const COLOURS: [RGBColor; 8] = [
+    RGBColor(31, 119, 180),
+    RGBColor(214, 39, 40),
+    RGBColor(44, 160, 44),
+    RGBColor(148, 103, 189),
+    RGBColor(255, 127, 14),
+    RGBColor(23, 190, 207),
+    RGBColor(140, 86, 75),
+    RGBColor(0, 0, 0),
+];
+
+/// One EASY5 "display": a plot of several variables of a time history against time.
+#[derive(Debug, Clone, PartialEq, Default, serde::Serialize, serde::Deserialize)]
+pub struct Display {
+    /// Caption of the panel.
+    pub title: String,
+    /// Label of the y axis (quantity and unit).
+    pub y_label: String,
+    /// Names of the time history's variables to plot, one line each.
+    pub series: Vec<String>,
+}
+
+impl Display {
+    /// A display of `series` under `title`, y axis labelled `y_label`.
+    pub fn new<S>(title: impl Into<String>, y_label: impl Into<String>, series: S) -> Display
+    where
+        S: IntoIterator,
+        S::Item: Into<String>,
+    {
+        Display {
+            title: title.into(),
+            y_label: y_label.into(),
+            series: series.into_iter().map(Into::into).collect(),
+        }
+    }
+}
+
+/// Draws every display of `displays` as one panel of an SVG written to `path`
+/// (900 x 320 px per panel, stacked top to bottom in the given
+/// order): time on the x axis, each variable a line of its own colour, a legend
+/// with the variable names.
+///
+/// Checked before anything is written: every series must be a variable of
+/// `history` ([`OutputError::UnknownSeries`] names the first that is not), every
+/// display must have a series, and there must be at least one display.
+/// Non-finite values are left out of the lines; a constant variable gets a range
+/// around its value.
+pub fn plot_displays(
+    history: &TimeHistory,
+    displays: &[Display],
+    path: &Path,
+) -> Result<(), OutputError> {
+    if displays.is_empty() {
+        return Err(OutputError::NoDisplays {
+            path: path.to_path_buf(),
+        });
+    }
+    let columns = displays
+        .iter()
+        .map(|display| display_columns(history, display))
+        .collect::<Result<Vec<_>, _>>()?;
+    let svg = render(history, displays, &columns).map_err(|message| OutputError::Plot {
+        path: path.to_path_buf(),
+        message,
+    })?;
+    std::fs::write(path, svg).map_err(|source| OutputError::Io {
+        path: path.to_path_buf(),
+        source,
+    })
+}
+
+/// The values of each series of `display`, in order.
+fn display_columns(history: &TimeHistory, display: &Display) -> Result<Vec<Vec<f64>>, OutputError> {
+    if display.series.is_empty() {
+        return Err(OutputError::EmptyDisplay {
+            display: display.title.clone(),
+        });
+    }
+    display
+        .series
+        .iter()
+        .map(|name| {
+            let column = history.index_of(name).and_then(|_| history.column(name));
+            column.ok_or_else(|| OutputError::UnknownSeries {
+                display: display.title.clone(),
+                series: name.clone(),
+            })
+        })
+        .collect()
+}
+
+/// The SVG text of all panels.
+fn render(
+    history: &TimeHistory,
+    displays: &[Display],
+    columns: &[Vec<Vec<f64>>],
+) -> Result<String, String> {
+    let height = PANEL_HEIGHT.saturating_mul(displays.len() as u32);
+    let mut svg = String::new();
+    {
+        let root = SVGBackend::with_string(&mut svg, (WIDTH, height)).into_drawing_area();
+        root.fill(&WHITE).map_err(|e| e.to_string())?;
+        let panels = root.split_evenly((displays.len(), 1));
+        for ((panel, display), series) in panels.iter().zip(displays).zip(columns) {
+            draw_panel(panel, &history.time, display, series)?;
+        }
+        root.present().map_err(|e| e.to_string())?;
+    }
+    Ok(svg)
+}
+
+/// One display: axes, one line per series, legend.
+fn draw_panel<DB: DrawingBackend>(
+    panel: &DrawingArea<DB, plotters::coord::Shift>,
+    time: &[f64],
+    display: &Display,
+    series: &[Vec<f64>],
+) -> Result<(), String> {
+    let x_range = axis_range(time.iter().copied());
+    let y_range = axis_range(series.iter().flatten().copied());
+    let mut chart = ChartBuilder::on(panel)
+        .caption(&display.title, ("sans-serif", 24))
+        .margin(12)
+        .x_label_area_size(45)
+        .y_label_area_size(85)
+        .build_cartesian_2d(x_range, y_range)
+        .map_err(|e| e.to_string())?;
+    chart
+        .configure_mesh()
+        .x_desc("time (s)")
+        .y_desc(display.y_label.as_str())
+        .label_style(("sans-serif", 16))
+        .axis_desc_style(("sans-serif", 18))
+        .draw()
+        .map_err(|e| e.to_string())?;
+    for (k, (name, values)) in display.series.iter().zip(series).enumerate() {
+        let colour = colour(k);
+        let points = time
+            .iter()
+            .zip(values)
+            .filter(|(t, v)| t.is_finite() && v.is_finite())
+            .map(|(&t, &v)| (t, v));
+        chart
+            .draw_series(LineSeries::new(points, colour.stroke_width(2)))
+            .map_err(|e| e.to_string())?
+            .label(name.as_str())
+            .legend(move |(x, y)| {
+                PathElement::new(vec![(x, y), (x + 20, y)], colour.stroke_width(2))
+            });
+    }
+    chart
+        .configure_series_labels()
+        .position(SeriesLabelPosition::UpperRight)
+        .label_font(("sans-serif", 16))
+        .background_style(WHITE.mix(0.85))
+        .border_style(BLACK)
+        .draw()
+        .map_err(|e| e.to_string())
+}
+
+/// Colour of the k-th series of a display.
+fn colour(k: usize) -> RGBAColor {
+    match COLOURS.get(k) {
+        Some(c) => c.to_rgba(),
+        None => Palette99::pick(k).to_rgba(),
+    }
+}
+
+/// An axis range covering the finite `values` with a 5 % margin each side; a
+/// constant value gets +-10 % of itself (+-1 for zero), no finite value at all 0..1.
+pub(crate) fn axis_range(values: impl Iterator<Item = f64>) -> Range<f64> {
+    let (low, high) = values
+        .filter(|v| v.is_finite())
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), v| {
+            (lo.min(v), hi.max(v))
+        });
+    if low > high {
+        return 0.0..1.0;
+    }
+    let span = high - low;
+    // A span lost in the rounding of the values is treated as constant.
+    if span <= 1e-12 * low.abs().max(high.abs()) {
+        let pad = if low == 0.0 { 1.0 } else { 0.1 * low.abs() };
+        return (low - pad)..(high + pad);
+    }
+    let margin = 0.05 * span;
+    (low - margin)..(high + margin)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::super::tests::scratch_dir;
+    use super::*;
+
+    fn history() -> TimeHistory {
+        let mut h = TimeHistory::new(["alpha", "theta", "gust"], ["rad", "rad", "m/s"]);
+        for k in 0..=50 {
+            let t = 0.2 * k as f64;
+            h.push(t, &[0.05 * (-0.3 * t).exp(), (0.5 * t).sin(), 10.0])
+                .unwrap();
+        }
+        h
+    }
+
+    #[test]
+    fn writes_one_svg_with_every_series_named() {
+        let dir = scratch_dir("plot");
+        let path = dir.join("response.svg");
+        let displays = [
+            Display::new("Longitudinal response", "rad", ["alpha", "theta"]),
+            Display::new("Vertical gust", "m/s", ["gust"]),
+        ];
+        plot_displays(&history(), &displays, &path).unwrap();
+        let svg = std::fs::read_to_string(&path).unwrap();
+        assert!(svg.len() > 1000, "{} bytes", svg.len());
+        assert!(svg.starts_with("<svg"));
+        for needle in [
+            "alpha",
+            "theta",
+            "gust",
+            "Longitudinal response",
+            "Vertical gust",
+            "time (s)",
+        ] {
+            assert!(svg.contains(needle), "missing {needle}");
+        }
+        // Two lines in the first panel, in different colours.
+        assert!(svg.contains("#1F77B4") || svg.contains("rgb(31,119,180)"));
+        assert!(svg.contains("#D62728") || svg.contains("rgb(214,39,40)"));
+        assert!(svg.contains(&format!("height=\"{}\"", 2 * PANEL_HEIGHT)));
+    }
+
+    #[test]
+    fn unknown_series_is_an_error_naming_it() {
+        let dir = scratch_dir("plot-unknown");
+        let path = dir.join("bad.svg");
+        let displays = [Display::new("Pitch", "rad", ["theta", "pitch_rate"])];
+        let err = plot_displays(&history(), &displays, &path).unwrap_err();
+        assert!(matches!(
+            &err,
+            OutputError::UnknownSeries { series, .. } if series == "pitch_rate"
+        ));
+        assert!(err.to_string().contains("pitch_rate"));
+        assert!(!path.exists());
+        // "time" is not a variable to plot against time.
+        let displays = [Display::new("T", "s", ["time"])];
+        assert!(plot_displays(&history(), &displays, &path).is_err());
+        assert!(matches!(
+            plot_displays(&history(), &[], &path),
+            Err(OutputError::NoDisplays { .. })
+        ));
+        let empty = [Display::new("Nothing", "", Vec::<String>::new())];
+        assert!(matches!(
+            plot_displays(&history(), &empty, &path),
+            Err(OutputError::EmptyDisplay { .. })
+        ));
+    }
+
+    #[test]
+    fn empty_history_still_plots() {
+        let dir = scratch_dir("plot-empty");
+        let path = dir.join("empty.svg");
+        let h = TimeHistory::new(["x"], ["m"]);
+        plot_displays(&h, &[Display::new("X", "m", ["x"])], &path).unwrap();
+        assert!(std::fs::metadata(&path).unwrap().len() > 0);
+    }
+
+    #[test]
+    fn axis_ranges() {
+        let r = axis_range([0.0, 10.0].into_iter());
+        assert_eq!(r, -0.5..10.5);
+        assert_eq!(axis_range([10.0, 10.0].into_iter()), 9.0..11.0);
+        assert_eq!(axis_range([0.0].into_iter()), -1.0..1.0);
+        assert_eq!(axis_range([-4.0, f64::NAN].into_iter()), -4.4..-3.6);
+        assert_eq!(axis_range(std::iter::empty()), 0.0..1.0);
+        let tiny = axis_range([1e6, 1e6 + 1e-7].into_iter());
+        assert!(tiny.start < 1e6 - 1.0 && tiny.end > 1e6 + 1.0);
+    }
+}

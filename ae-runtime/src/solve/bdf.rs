@@ -1,0 +1,619 @@
+//! Variable-step, variable-order (1-5) backward differentiation formulas: EASY5's Gear.
+//!
+//! The formulation is that of Shampine & Reichelt, "The MATLAB ODE Suite" (1997), as
+//! implemented in SciPy's `scipy/integrate/_ivp/bdf.py`: quasi-constant step size, the
+//! history kept as the array `D` of backward differences (rescaled when the step size
+//! changes), order and step chosen from the error estimates of orders `k-1`, `k`, `k+1`.
+//! All `kappa` coefficients are zero, so the formulas are the true BDFs, not the NDFs.
+//!
+//! The corrector is solved by a simplified Newton iteration on `I - c*J` with the
+//! system's exact Jacobian. As in CVODE, `J` is kept until the Newton iteration fails
+//! to converge or it is [`JACOBIAN_MAX_AGE`] steps old, and `I - c*J` is refactorised
+//! only after a new `J` or when `c` drifted by more than [`REFACTOR_CHANGE`].
+
+use faer::dyn_stack::{MemBuffer, MemStack};
+use faer::linalg::lu::partial_pivoting::{factor as lu_factor, solve as lu_solve};
+use faer::perm::PermRef;
+use faer::{Mat, MatMut, Par};
+
+use super::events::{self, AcceptedStep, InitialStep, Monitor, NonFiniteTrial};
+use super::{RunSummary, SimOptions, SolveError, Stats};
+use crate::ode::OdeSystem;
+
+const MAX_ORDER: usize = 5;
+/// Rows of the difference array: the state, `MAX_ORDER` differences, and the two extra
+/// differences the order `k+1` error estimate needs.
+const DIFFERENCE_ROWS: usize = MAX_ORDER + 3;
+const NEWTON_MAX_ITERATIONS: usize = 4;
+/// Bounds of the step ratio chosen after an error test.
+const MIN_RATIO: f64 = 0.2;
+const MAX_RATIO: f64 = 10.0;
+/// Step ratio after the Newton iteration failed even with a fresh Jacobian.
+const NON_CONVERGENCE_RATIO: f64 = 0.5;
+/// Step ratio after a trial produced non-finite derivatives: such a step was far too
+/// long, so shrink faster than for a slow Newton iteration.
+const NON_FINITE_RATIO: f64 = 0.25;
+/// Accepted steps after which the Jacobian is re-evaluated even if Newton converges.
+const JACOBIAN_MAX_AGE: usize = 20;
+/// Relative change of `c` beyond which `I - c*J` is refactorised.
+const REFACTOR_CHANGE: f64 = 0.3;
+
+/// `gamma_k = sum_{j=1..k} 1/j`; with all `kappa = 0` this is also `alpha_k`, the
+/// coefficient of the corrector in the order-`k` formula.
+fn gamma(k: usize) -> f64 {
+    (1..=k).map(|j| 1.0 / j as f64).sum()
+}
+
+/// Error constant of the order-`k` BDF: the local error is about this times
+/// `D^(k+1) y`.
+fn error_constant(k: usize) -> f64 {
+    1.0 / (k + 1) as f64
+}
+
+/// Integrates `sys` from `x0` with variable-order BDF under `options` (`rtol`, `atol`,
+/// `h_max`, `h_initial`, `max_steps`), calling `record` as described in
+/// [`super::simulate`] with states from the BDF interpolating polynomial.
+pub fn bdf<S: OdeSystem>(
+    sys: &mut S,
+    x0: &[f64],
+    options: &SimOptions,
+    mut record: impl FnMut(&mut S, f64, &[f64]),
+) -> Result<RunSummary, SolveError> {
+    events::check_span_and_output(options)?;
+    events::check_tolerances_and_steps(options)?;
+    events::check_initial_state(sys, options.t_start, x0)?;
+
+    let mut stats = Stats::default();
+    let mut gear = Bdf::new(x0.len(), options);
+    gear.start(sys, options.t_start, x0, options.h_initial, &mut stats)?;
+    let mut monitor = Monitor::start(sys, options, x0, &mut record);
+
+    while gear.t < options.t_stop {
+        if stats.steps >= options.max_steps {
+            return Err(SolveError::TooManySteps {
+                t: gear.t,
+                max_steps: options.max_steps,
+            });
+        }
+        gear.step(sys, &mut stats)?;
+        if std::env::var("BDF_TRACE").is_ok() { eprintln!("TRACE t={:.6e} h={:.3e} k={} err={:.3e} eq={}", gear.t, gear.h, gear.order, gear.error_norm, gear.equal_steps); }
+        stats.steps += 1;
+
+        let interpolant = Interpolant {
+            t_new: gear.t,
+            h: gear.h,
+            order: gear.order,
+            differences: &gear.differences,
+        };
+        let dense = |t: f64, out: &mut [f64]| interpolant.eval(t, out);
+        let accepted = AcceptedStep {
+            t_old: gear.t_old,
+            t_new: gear.t,
+            x_new: gear.differences.row(0),
+            dense: &dense,
+        };
+        match monitor.after_step(sys, accepted, &mut gear.x_event, &mut stats, &mut record) {
+            Some(t_event) => {
+                let x_event = std::mem::take(&mut gear.x_event);
+                gear.start(sys, t_event, &x_event, None, &mut stats)?;
+                gear.x_event = x_event;
+            }
+            None => gear.choose_order_and_step(),
+        }
+    }
+
+    let final_state = gear.differences.row(0).to_vec();
+    let events = monitor.finish(sys, options.t_stop, &final_state, &mut record);
+    Ok(RunSummary {
+        stats,
+        events,
+        final_state,
+    })
+}
+
+/// Integrator state and workspace, allocated once per run.
+struct Bdf {
+    n: usize,
+    rtol: f64,
+    atol: f64,
+    h_max: f64,
+    t_stop: f64,
+    /// Newton iterations stop when the estimated remaining correction is below this
+    /// (in the error norm); SciPy's choice.
+    newton_tol: f64,
+
+    t: f64,
+    /// Start of the last accepted step.
+    t_old: f64,
+    /// Step size the differences are scaled to.
+    h: f64,
+    order: usize,
+    /// Steps taken with the current order and step size; order changes wait for
+    /// `order + 1` of them, so the differences reflect the current step size.
+    equal_steps: usize,
+    differences: Differences,
+    newton: NewtonMatrix,
+    /// Accepted steps since the Jacobian was evaluated.
+    jacobian_age: usize,
+    /// The Jacobian was evaluated during the current step; a Newton failure then means
+    /// the step is too long, not the Jacobian too old.
+    jacobian_fresh: bool,
+    /// Error norm and step-size safety factor of the last accepted step.
+    error_norm: f64,
+    safety: f64,
+
+    y_predict: Vec<f64>,
+    psi: Vec<f64>,
+    /// Error weights `atol + rtol*|y|`: of the prediction during Newton, of the accepted
+    /// state afterwards.
+    scale: Vec<f64>,
+    y_new: Vec<f64>,
+    /// Accumulated Newton correction `y_new - y_predict` (= `D^(k+1)` of the new step).
+    correction: Vec<f64>,
+    delta: Vec<f64>,
+    f: Vec<f64>,
+    x_event: Vec<f64>,
+}
+
+/// How the corrector iteration of one trial step ended.
+enum Corrector {
+    Converged { iterations: usize },
+    /// Did not converge; `Some` when a derivative was non-finite.
+    Failed(Option<NonFiniteTrial>),
+}
+
+impl Bdf {
+    fn new(n: usize, options: &SimOptions) -> Self {
+        let zeros = || vec![0.0; n];
+        let rtol = options.rtol;
+        Bdf {
+            n,
+            rtol,
+            atol: options.atol,
+            h_max: options.h_max.unwrap_or(f64::INFINITY),
+            t_stop: options.t_stop,
+            newton_tol: (10.0 * f64::EPSILON / rtol).max(rtol.sqrt().min(0.03)),
+            t: options.t_start,
+            t_old: options.t_start,
+            h: 0.0,
+            order: 1,
+            equal_steps: 0,
+            differences: Differences::new(n),
+            newton: NewtonMatrix::new(n),
+            jacobian_age: 0,
+            jacobian_fresh: false,
+            error_norm: 0.0,
+            safety: 1.0,
+            y_predict: zeros(),
+            psi: zeros(),
+            scale: zeros(),
+            y_new: zeros(),
+            correction: zeros(),
+            delta: zeros(),
+            f: zeros(),
+            x_event: zeros(),
+        }
+    }
+
+    /// (Re)starts at `(t, x)` with order 1 and no history: at the beginning of the run
+    /// and after every event, where the right-hand side may have jumped.
+    fn start<S: OdeSystem>(
+        &mut self,
+        sys: &mut S,
+        t: f64,
+        x: &[f64],
+        h_initial: Option<f64>,
+        stats: &mut Stats,
+    ) -> Result<(), SolveError> {
+        self.t = t;
+        self.t_old = t;
+        sys.rhs(t, x, &mut self.f);
+        stats.rhs_evaluations += 1;
+        events::ensure_finite(sys, t, &self.f)?;
+        self.evaluate_jacobian(sys, t, x, stats);
+        self.h = match h_initial {
+            Some(h) => h.min(self.h_max),
+            None => {
+                let input = InitialStep {
+                    t0: t,
+                    x0: x,
+                    f0: &self.f,
+                    t_stop: self.t_stop,
+                    h_max: self.h_max,
+                    error_order: 1,
+                    rtol: self.rtol,
+                    atol: self.atol,
+                };
+                events::initial_step(sys, input, &mut self.y_new, &mut self.delta, stats)
+            }
+        };
+        self.differences.reset(x, &self.f, self.h);
+        self.order = 1;
+        self.equal_steps = 0;
+        Ok(())
+    }
+
+    fn evaluate_jacobian<S: OdeSystem>(&mut self, sys: &mut S, t: f64, x: &[f64], stats: &mut Stats) {
+        sys.jacobian(t, x, self.newton.jacobian.as_mut());
+        stats.jacobian_evaluations += 1;
+        self.jacobian_age = 0;
+        self.jacobian_fresh = true;
+        self.newton.invalidate();
+    }
+
+    /// Changes the step size by `ratio`, rescaling the differences to it.
+    fn rescale_step(&mut self, ratio: f64) {
+        self.differences.rescale(self.order, ratio);
+        self.h *= ratio;
+        self.equal_steps = 0;
+    }
+
+    /// Takes one step from `t`, retrying with smaller steps until the corrector
+    /// converges and the error test passes; updates `t`, `t_old` and the differences.
+    fn step<S: OdeSystem>(&mut self, sys: &mut S, stats: &mut Stats) -> Result<(), SolveError> {
+        let t = self.t;
+        self.jacobian_fresh = false;
+        if self.h > self.h_max {
+            self.rescale_step(self.h_max / self.h);
+        }
+        let mut non_finite: Option<NonFiniteTrial> = None;
+        loop {
+            if self.h < events::min_step(t) {
+                return Err(events::step_too_small_error(sys, t, self.h, non_finite));
+            }
+            let (h, t_new) = events::step_towards_stop(t, self.h, self.t_stop);
+            if h != self.h {
+                self.rescale_step(h / self.h);
+            }
+            self.predict();
+            match self.solve_corrector(sys, t_new, stats) {
+                Corrector::Failed(cause) => {
+                    non_finite = cause;
+                    stats.rejected_steps += 1;
+                    let ratio = match cause {
+                        Some(_) => NON_FINITE_RATIO,
+                        None => NON_CONVERGENCE_RATIO,
+                    };
+                    self.rescale_step(ratio);
+                }
+                Corrector::Converged { iterations } => {
+                    non_finite = None;
+                    // Fewer Newton iterations suggest the step could be a bit longer.
+                    let max_iterations = NEWTON_MAX_ITERATIONS as f64;
+                    let safety = 0.9 * (2.0 * max_iterations + 1.0)
+                        / (2.0 * max_iterations + iterations as f64);
+                    let error_norm = self.local_error_norm();
+                    if error_norm > 1.0 {
+                        stats.rejected_steps += 1;
+                        let exponent = -1.0 / (self.order + 1) as f64;
+                        self.rescale_step(MIN_RATIO.max(safety * error_norm.powf(exponent)));
+                        continue;
+                    }
+                    self.accept(t, t_new, error_norm, safety);
+                    return Ok(());
+                }
+            }
+        }
+    }
+
+    /// The predictor (the interpolating polynomial extrapolated to `t + h`), the error
+    /// weights at it and `psi`, the history term of the corrector equation.
+    fn predict(&mut self) {
+        let order = self.order;
+        let d = &self.differences;
+        let alpha = gamma(order);
+        for i in 0..self.n {
+            self.y_predict[i] = (0..=order).map(|j| d.row(j)[i]).sum();
+            self.scale[i] = self.atol + self.rtol * self.y_predict[i].abs();
+            self.psi[i] = (1..=order).map(|j| gamma(j) * d.row(j)[i]).sum::<f64>() / alpha;
+        }
+    }
+
+    /// Solves the corrector equation at `t_new`, refreshing the Jacobian once if the
+    /// iteration fails with an old one.
+    fn solve_corrector<S: OdeSystem>(&mut self, sys: &mut S, t_new: f64, stats: &mut Stats) -> Corrector {
+        let c = self.h / gamma(self.order);
+        loop {
+            if !self.jacobian_fresh && self.jacobian_age >= JACOBIAN_MAX_AGE {
+                let y_predict = std::mem::take(&mut self.y_predict);
+                self.evaluate_jacobian(sys, t_new, &y_predict, stats);
+                self.y_predict = y_predict;
+            }
+            if self.newton.needs_factoring(c) {
+                self.newton.factor(c);
+                stats.factorizations += 1;
+            }
+            let outcome = self.newton_iterations(sys, t_new, c, stats);
+            if let Corrector::Failed(_) = outcome {
+                stats.newton_failures += 1;
+                if !self.jacobian_fresh {
+                    let y_predict = std::mem::take(&mut self.y_predict);
+                    self.evaluate_jacobian(sys, t_new, &y_predict, stats);
+                    self.y_predict = y_predict;
+                    continue;
+                }
+            }
+            return outcome;
+        }
+    }
+
+    /// Simplified Newton iteration for `d - c*f(t_new, y_predict + d) + psi = 0` (SciPy's
+    /// `solve_bdf_system`), stopping early when the observed convergence rate says the
+    /// tolerance cannot be reached in the remaining iterations.
+    fn newton_iterations<S: OdeSystem>(&mut self, sys: &mut S, t_new: f64, c: f64, stats: &mut Stats) -> Corrector {
+        self.y_new.copy_from_slice(&self.y_predict);
+        self.correction.fill(0.0);
+        // With `I - c_old*J` factorised for an older `c`, CVODE's scaling of the
+        // increment by 2/(1 + c/c_old) compensates most of the mismatch.
+        let c_ratio = c / self.newton.c_factored.unwrap_or(c);
+        let increment_scale = if c_ratio == 1.0 { 1.0 } else { 2.0 / (1.0 + c_ratio) };
+        let mut previous_norm: Option<f64> = None;
+        for k in 0..NEWTON_MAX_ITERATIONS {
+            sys.rhs(t_new, &self.y_new, &mut self.f);
+            stats.rhs_evaluations += 1;
+            stats.newton_iterations += 1;
+            if let Some(index) = events::first_non_finite(&self.f) {
+                let value = self.f[index];
+                return Corrector::Failed(Some(NonFiniteTrial { t: t_new, index, value }));
+            }
+            for i in 0..self.n {
+                self.delta[i] = c * self.f[i] - self.psi[i] - self.correction[i];
+            }
+            self.newton.solve(&mut self.delta);
+            self.delta.iter_mut().for_each(|v| *v *= increment_scale);
+            let norm = events::rms(self.n, |i| self.delta[i] / self.scale[i]);
+            if !norm.is_finite() {
+                // A singular Newton matrix: treat as divergence.
+                return Corrector::Failed(None);
+            }
+            let rate = previous_norm.map(|previous| norm / previous);
+            if let Some(rate) = rate {
+                let remaining = (NEWTON_MAX_ITERATIONS - k) as i32;
+                if rate >= 1.0 || rate.powi(remaining) / (1.0 - rate) * norm > self.newton_tol {
+                    return Corrector::Failed(None);
+                }
+            }
+            for i in 0..self.n {
+                self.y_new[i] += self.delta[i];
+                self.correction[i] += self.delta[i];
+            }
+            let converged = norm == 0.0 || rate.is_some_and(|rate| rate / (1.0 - rate) * norm < self.newton_tol);
+            if converged {
+                return Corrector::Converged { iterations: k + 1 };
+            }
+            previous_norm = Some(norm);
+        }
+        Corrector::Failed(None)
+    }
+
+    /// RMS norm of the local error estimate `C_k * D^(k+1)`, weighted at the new state;
+    /// leaves those weights in `scale` for the order selection.
+    fn local_error_norm(&mut self) -> f64 {
+        for i in 0..self.n {
+            self.scale[i] = self.atol + self.rtol * self.y_new[i].abs();
+        }
+        let constant = error_constant(self.order);
+        events::rms(self.n, |i| constant * self.correction[i] / self.scale[i])
+    }
+
+    fn accept(&mut self, t: f64, t_new: f64, error_norm: f64, safety: f64) {
+        self.t_old = t;
+        self.t = t_new;
+        self.error_norm = error_norm;
+        self.safety = safety;
+        self.differences.absorb_step(self.order, &self.correction);
+        self.equal_steps += 1;
+        self.jacobian_age += 1;
+    }
+
+    /// After `order + 1` steps of equal size, moves to the order (`k-1`, `k` or `k+1`)
+    /// allowing the longest next step, and rescales to that step.
+    fn choose_order_and_step(&mut self) {
+        let order = self.order;
+        if self.equal_steps < order + 1 {
+            return;
+        }
+        let d = &self.differences;
+        let weighted = |k: usize, row: usize| {
+            events::rms(self.n, |i| error_constant(k) * d.row(row)[i] / self.scale[i])
+        };
+        let error_lower = if order > 1 { weighted(order - 1, order) } else { f64::INFINITY };
+        let error_higher = if order < MAX_ORDER { weighted(order + 1, order + 2) } else { f64::INFINITY };
+        let ratios = [
+            error_lower.powf(-1.0 / order as f64),
+            self.error_norm.powf(-1.0 / (order + 1) as f64),
+            error_higher.powf(-1.0 / (order + 2) as f64),
+        ];
+        // The first of equal ratios wins, as numpy's argmax in SciPy.
+        let (best, best_ratio) = ratios
+            .iter()
+            .copied()
+            .enumerate()
+            .fold((0, f64::NEG_INFINITY), |best, (i, r)| if r > best.1 { (i, r) } else { best });
+        self.order = order + best - 1;
+        self.rescale_step(MAX_RATIO.min(self.safety * best_ratio));
+    }
+}
+
+/// The modified divided differences of Shampine & Reichelt: row 0 is the current state,
+/// row `j` the `j`-th backward difference for steps of the current size `h`.
+struct Differences {
+    n: usize,
+    rows: Vec<f64>,
+    /// For the rescaling, which mixes rows.
+    scratch: Vec<f64>,
+}
+
+impl Differences {
+    fn new(n: usize) -> Self {
+        Differences {
+            n,
+            rows: vec![0.0; DIFFERENCE_ROWS * n],
+            scratch: vec![0.0; (MAX_ORDER + 1) * n],
+        }
+    }
+
+    fn row(&self, j: usize) -> &[f64] {
+        &self.rows[j * self.n..(j + 1) * self.n]
+    }
+
+    fn row_mut(&mut self, j: usize) -> &mut [f64] {
+        &mut self.rows[j * self.n..(j + 1) * self.n]
+    }
+
+    /// History of a first-order start: `x` and one Euler step `h*f`.
+    fn reset(&mut self, x: &[f64], f: &[f64], h: f64) {
+        self.rows.fill(0.0);
+        self.row_mut(0).copy_from_slice(x);
+        for (d, &fi) in self.row_mut(1).iter_mut().zip(f) {
+            *d = h * fi;
+        }
+    }
+
+    /// Rescales rows `0..=order` from step `h` to `ratio*h`: SciPy's `change_D`,
+    /// `D <- (R(ratio) U)^T D` with the matrices of Shampine & Reichelt.
+    fn rescale(&mut self, order: usize, ratio: f64) {
+        let r = rescale_matrix(order, ratio);
+        let u = rescale_matrix(order, 1.0);
+        let n = self.n;
+        for i in 0..=order {
+            let target = &mut self.scratch[i * n..(i + 1) * n];
+            target.fill(0.0);
+            for j in 0..=order {
+                // (R U)[j][i]
+                let weight: f64 = (0..=order).map(|k| r[j][k] * u[k][i]).sum();
+                let source = &self.rows[j * n..(j + 1) * n];
+                for (t, &s) in target.iter_mut().zip(source) {
+                    *t += weight * s;
+                }
+            }
+        }
+        self.rows[..(order + 1) * n].copy_from_slice(&self.scratch[..(order + 1) * n]);
+    }
+
+    /// Updates the differences with the accepted step's correction `d = D^(k+1) y_new`:
+    /// `D^(j+1) y_n = D^j y_n - D^j y_(n-1)` rearranged, as in SciPy.
+    fn absorb_step(&mut self, order: usize, correction: &[f64]) {
+        let n = self.n;
+        let (head, tail) = self.rows.split_at_mut((order + 2) * n);
+        let previous_top = &head[(order + 1) * n..];
+        for i in 0..n {
+            tail[i] = correction[i] - previous_top[i];
+        }
+        head[(order + 1) * n..].copy_from_slice(correction);
+        for j in (0..=order).rev() {
+            let (lower, upper) = self.rows.split_at_mut((j + 1) * n);
+            for (d, &above) in lower[j * n..].iter_mut().zip(&upper[..n]) {
+                *d += above;
+            }
+        }
+    }
+}
+
+/// Shampine & Reichelt's matrix `R`, `(order+1)` square, for a step ratio `ratio`
+/// (SciPy's `compute_R`): `R[i][j] = prod_{m=1..i} (m - 1 - ratio*j) / m`.
+fn rescale_matrix(order: usize, ratio: f64) -> [[f64; MAX_ORDER + 1]; MAX_ORDER + 1] {
+    let mut r = [[0.0; MAX_ORDER + 1]; MAX_ORDER + 1];
+    r[0][..=order].fill(1.0);
+    for i in 1..=order {
+        for j in 1..=order {
+            r[i][j] = r[i - 1][j] * (i as f64 - 1.0 - ratio * j as f64) / i as f64;
+        }
+    }
+    r
+}
+
+/// The polynomial interpolating the last `order + 1` solution values (SciPy's
+/// `BdfDenseOutput`), valid on the last step.
+struct Interpolant<'a> {
+    t_new: f64,
+    h: f64,
+    order: usize,
+    differences: &'a Differences,
+}
+
+impl Interpolant<'_> {
+    fn eval(&self, t: f64, out: &mut [f64]) {
+        out.copy_from_slice(self.differences.row(0));
+        let mut product = 1.0;
+        for j in 0..self.order {
+            product *= (t - (self.t_new - self.h * j as f64)) / (self.h * (j + 1) as f64);
+            for (o, &d) in out.iter_mut().zip(self.differences.row(j + 1)) {
+                *o += product * d;
+            }
+        }
+    }
+}
+
+/// `J`, the LU factors of `I - c*J` and the factorisation's workspace.
+struct NewtonMatrix {
+    jacobian: Mat<f64>,
+    lu: Mat<f64>,
+    row_perm: Vec<usize>,
+    row_perm_inverse: Vec<usize>,
+    scratch: MemBuffer,
+    /// `c` of the current factors; `None` when they are not of the current `J`.
+    c_factored: Option<f64>,
+}
+
+impl NewtonMatrix {
+    fn new(n: usize) -> Self {
+        let factor_req = lu_factor::lu_in_place_scratch::<usize, f64>(n, n, Par::Seq, Default::default());
+        let solve_req = lu_solve::solve_in_place_scratch::<usize, f64>(n, 1, Par::Seq);
+        NewtonMatrix {
+            jacobian: Mat::zeros(n, n),
+            lu: Mat::zeros(n, n),
+            row_perm: vec![0; n],
+            row_perm_inverse: vec![0; n],
+            scratch: MemBuffer::new(factor_req.or(solve_req)),
+            c_factored: None,
+        }
+    }
+
+    fn invalidate(&mut self) {
+        self.c_factored = None;
+    }
+
+    fn needs_factoring(&self, c: f64) -> bool {
+        match self.c_factored {
+            Some(c_factored) => (c / c_factored - 1.0).abs() > REFACTOR_CHANGE,
+            None => true,
+        }
+    }
+
+    /// Factorises `I - c*J` in place with partial pivoting.
+    fn factor(&mut self, c: f64) {
+        let n = self.jacobian.nrows();
+        for j in 0..n {
+            for i in 0..n {
+                let identity = if i == j { 1.0 } else { 0.0 };
+                self.lu[(i, j)] = identity - c * self.jacobian[(i, j)];
+            }
+        }
+        lu_factor::lu_in_place(
+            self.lu.as_mut(),
+            &mut self.row_perm,
+            &mut self.row_perm_inverse,
+            Par::Seq,
+            MemStack::new(&mut self.scratch),
+            Default::default(),
+        );
+        self.c_factored = Some(c);
+    }
+
+    /// Overwrites `rhs` with `(I - c*J)^-1 rhs`.
+    fn solve(&mut self, rhs: &mut [f64]) {
+        let n = rhs.len();
+        let perm = PermRef::new_checked(&self.row_perm, &self.row_perm_inverse, n);
+        let rhs = MatMut::from_column_major_slice_mut(rhs, n, 1);
+        // The unit lower factor L and the upper factor U share the one matrix.
+        lu_solve::solve_in_place(
+            self.lu.as_ref(),
+            self.lu.as_ref(),
+            perm,
+            rhs,
+            Par::Seq,
+            MemStack::new(&mut self.scratch),
+        );
+    }
+}

@@ -1,0 +1,121 @@
+//! Integrators: variable-step variable-order BDF ("Gear", the default, as in EASY5),
+//! Dormand-Prince 5(4) and fixed-step RK4, all with switch-state events located on
+//! their dense output and output at a fixed time increment.
+
+mod bdf;
+mod dopri;
+mod events;
+mod rk4;
+#[cfg(test)]
+mod tests;
+
+pub use bdf::bdf;
+pub use dopri::dopri5;
+pub use rk4::rk4;
+
+use crate::ode::OdeSystem;
+
+/// Which integrator to use.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub enum Method {
+    /// Variable-step, variable-order (1-5) backward differences with Newton iterations
+    /// on the exact Jacobian (EASY5's "BCS Gear").
+    #[default]
+    Gear,
+    /// Explicit Runge-Kutta 5(4) of Dormand and Prince with error control.
+    DormandPrince,
+    /// Classical fourth-order Runge-Kutta with a fixed step.
+    Rk4 { step: f64 },
+}
+
+/// Settings of one simulation run.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SimOptions {
+    pub t_start: f64,
+    pub t_stop: f64,
+    /// Output every `dt_out` seconds (the EASY5 "time increment"), plus the stop time.
+    pub dt_out: f64,
+    pub method: Method,
+    /// Relative and absolute local error tolerances.
+    pub rtol: f64,
+    pub atol: f64,
+    /// Largest step; `None` means unlimited.
+    pub h_max: Option<f64>,
+    /// Initial step; `None` chooses one from the derivatives.
+    pub h_initial: Option<f64>,
+    /// Give up after this many steps.
+    pub max_steps: usize,
+}
+
+impl Default for SimOptions {
+    fn default() -> Self {
+        SimOptions {
+            t_start: 0.0,
+            t_stop: 1.0,
+            dt_out: 0.1,
+            method: Method::Gear,
+            rtol: 1e-6,
+            atol: 1e-8,
+            h_max: None,
+            h_initial: None,
+            max_steps: 10_000_000,
+        }
+    }
+}
+
+/// Work done by a run.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, serde::Serialize)]
+pub struct Stats {
+    pub steps: usize,
+    pub rejected_steps: usize,
+    pub rhs_evaluations: usize,
+    pub jacobian_evaluations: usize,
+    pub factorizations: usize,
+    pub newton_iterations: usize,
+    pub newton_failures: usize,
+    pub events: usize,
+}
+
+/// Why a run stopped early.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum SolveError {
+    #[error("step size {h:e} too small at t = {t} s")]
+    StepSizeTooSmall { t: f64, h: f64 },
+    #[error("state {state} became non-finite ({value}) at t = {t} s")]
+    NonFinite { t: f64, state: String, value: f64 },
+    #[error("more than {max_steps} steps before t = {t} s")]
+    TooManySteps { t: f64, max_steps: usize },
+    #[error("invalid options: {0}")]
+    BadOptions(String),
+}
+
+/// A switch event: the zero-crossing function `index` changed sign at `t`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Event {
+    pub t: f64,
+    pub index: usize,
+}
+
+/// What a run produced besides the recorded outputs.
+#[derive(Debug, Clone, PartialEq)]
+pub struct RunSummary {
+    pub stats: Stats,
+    pub events: Vec<Event>,
+    pub final_state: Vec<f64>,
+}
+
+/// Integrate `sys` from `x0` over `[t_start, t_stop]`. `record(sys, t, x)` is called at
+/// `t_start`, at every multiple of `dt_out` and at `t_stop`, with the state interpolated
+/// on the integrator's dense output.
+pub fn simulate<S: OdeSystem>(
+    sys: &mut S,
+    x0: &[f64],
+    options: &SimOptions,
+    record: impl FnMut(&mut S, f64, &[f64]),
+) -> Result<RunSummary, SolveError> {
+    match options.method {
+        Method::Gear => bdf(sys, x0, options, record),
+        Method::DormandPrince => dopri5(sys, x0, options, record),
+        Method::Rk4 { step } => rk4(sys, x0, options, step, record),
+    }
+}

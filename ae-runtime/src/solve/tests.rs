@@ -1,0 +1,416 @@
+//! Integrator tests against analytic solutions and published reference values.
+
+use faer::MatMut;
+
+use super::{bdf, dopri5, rk4, simulate, Method, RunSummary, SimOptions, SolveError};
+use crate::ode::OdeSystem;
+
+/// `dx/dt = A x` with a dense constant `A`.
+struct Linear {
+    a: Vec<Vec<f64>>,
+}
+
+impl OdeSystem for Linear {
+    fn len(&self) -> usize {
+        self.a.len()
+    }
+    fn rhs(&mut self, _t: f64, x: &[f64], dx: &mut [f64]) {
+        for (row, d) in self.a.iter().zip(dx.iter_mut()) {
+            *d = row.iter().zip(x).map(|(a, x)| a * x).sum();
+        }
+    }
+    fn jacobian(&mut self, _t: f64, _x: &[f64], mut jac: MatMut<'_, f64>) {
+        for (i, row) in self.a.iter().enumerate() {
+            for (j, &a) in row.iter().enumerate() {
+                jac[(i, j)] = a;
+            }
+        }
+    }
+}
+
+fn decay() -> Linear {
+    Linear {
+        a: vec![vec![-1.0]],
+    }
+}
+
+/// Eigenvalues -1 (eigenvector (1, 1)) and -1000 (eigenvector (1, -1)).
+fn stiff_pair() -> Linear {
+    Linear {
+        a: vec![vec![-500.5, 499.5], vec![499.5, -500.5]],
+    }
+}
+
+/// `x'' = -x` as `(x, v)`.
+fn oscillator() -> Linear {
+    Linear {
+        a: vec![vec![0.0, 1.0], vec![-1.0, 0.0]],
+    }
+}
+
+/// Robertson's chemical kinetics (Robertson 1966; Hairer & Wanner, "Solving ODEs II",
+/// IV.1).
+struct Robertson;
+
+impl OdeSystem for Robertson {
+    fn len(&self) -> usize {
+        3
+    }
+    fn rhs(&mut self, _t: f64, y: &[f64], dy: &mut [f64]) {
+        dy[0] = -0.04 * y[0] + 1e4 * y[1] * y[2];
+        dy[2] = 3e7 * y[1] * y[1];
+        dy[1] = -dy[0] - dy[2];
+    }
+    fn jacobian(&mut self, _t: f64, y: &[f64], mut jac: MatMut<'_, f64>) {
+        jac[(0, 0)] = -0.04;
+        jac[(0, 1)] = 1e4 * y[2];
+        jac[(0, 2)] = 1e4 * y[1];
+        jac[(2, 0)] = 0.0;
+        jac[(2, 1)] = 6e7 * y[1];
+        jac[(2, 2)] = 0.0;
+        for j in 0..3 {
+            jac[(1, j)] = -jac[(0, j)] - jac[(2, j)];
+        }
+    }
+}
+
+/// `dx/dt = s`, where the switch `s` turns on when `t` crosses 0.3 and off when it
+/// crosses 0.8: `x(1) = 0.8 - 0.3 = 0.5`.
+struct Switch {
+    phase: usize,
+}
+
+impl Switch {
+    const TIMES: [f64; 2] = [0.3, 0.8];
+}
+
+impl OdeSystem for Switch {
+    fn len(&self) -> usize {
+        1
+    }
+    fn rhs(&mut self, _t: f64, _x: &[f64], dx: &mut [f64]) {
+        dx[0] = if self.phase == 1 { 1.0 } else { 0.0 };
+    }
+    fn jacobian(&mut self, _t: f64, _x: &[f64], mut jac: MatMut<'_, f64>) {
+        jac[(0, 0)] = 0.0;
+    }
+    fn n_events(&self) -> usize {
+        1
+    }
+    fn events(&mut self, t: f64, _x: &[f64], g: &mut [f64]) {
+        // After the second switch there is nothing left to trigger.
+        g[0] = Switch::TIMES.get(self.phase).map_or(-1.0, |t_switch| t - t_switch);
+    }
+    fn apply_events(&mut self, _t: f64, _x: &[f64], crossed: &[bool]) {
+        if crossed[0] {
+            self.phase += 1;
+        }
+    }
+}
+
+/// `dx/dt = x^2`, `x(0) = 1`: `x = 1/(1 - t)`, infinite at `t = 1`.
+struct BlowUp;
+
+impl OdeSystem for BlowUp {
+    fn len(&self) -> usize {
+        1
+    }
+    fn rhs(&mut self, _t: f64, x: &[f64], dx: &mut [f64]) {
+        dx[0] = x[0] * x[0];
+    }
+    fn jacobian(&mut self, _t: f64, x: &[f64], mut jac: MatMut<'_, f64>) {
+        jac[(0, 0)] = 2.0 * x[0];
+    }
+    fn state_name(&self, i: usize) -> String {
+        format!("blow_up.x[{i}]")
+    }
+}
+
+type Record = Vec<(f64, Vec<f64>)>;
+
+/// Runs `simulate` and collects every recorded `(t, x)`.
+fn run<S: OdeSystem>(
+    sys: &mut S,
+    x0: &[f64],
+    options: &SimOptions,
+) -> Result<(RunSummary, Record), SolveError> {
+    let mut outputs = Vec::new();
+    let summary = simulate(sys, x0, options, |_, t, x| outputs.push((t, x.to_vec())))?;
+    Ok((summary, outputs))
+}
+
+fn options(method: Method, t_stop: f64, dt_out: f64, rtol: f64, atol: f64) -> SimOptions {
+    SimOptions {
+        t_stop,
+        dt_out,
+        method,
+        rtol,
+        atol,
+        ..SimOptions::default()
+    }
+}
+
+/// Largest `|x - exact(t)|` over the outputs, relative to `max(|exact|, floor)`.
+fn max_error(outputs: &Record, exact: impl Fn(f64) -> Vec<f64>, floor: f64) -> f64 {
+    outputs
+        .iter()
+        .flat_map(|(t, x)| {
+            let e = exact(*t);
+            x.iter()
+                .zip(e)
+                .map(|(xi, ei)| (xi - ei).abs() / ei.abs().max(floor))
+                .collect::<Vec<_>>()
+        })
+        .fold(0.0, f64::max)
+}
+
+#[test]
+fn exponential_decay_matches_exp_for_all_methods() {
+    // Expected: x(t) = exp(-t) exactly. Bounds are a few times the local tolerance
+    // (BDF and DOPRI5) or the O(h^4) global error of RK4 with h = 0.01 (about 1e-10).
+    let cases = [
+        (Method::Gear, 1e-8, 1e-6),
+        (Method::DormandPrince, 1e-10, 1e-8),
+        (Method::Rk4 { step: 0.01 }, 1e-6, 1e-8),
+    ];
+    for (method, rtol, bound) in cases {
+        let opts = options(method, 5.0, 0.1, rtol, 1e-12);
+        let (summary, outputs) = run(&mut decay(), &[1.0], &opts).unwrap();
+        let error = max_error(&outputs, |t| vec![(-t).exp()], 1e-3);
+        assert!(error < bound, "{method:?}: max relative error {error:e}");
+        assert!((summary.final_state[0] - (-5.0f64).exp()).abs() < bound * 1e-2);
+        assert_eq!(outputs.len(), 51, "{method:?}");
+    }
+}
+
+/// `x(0) = (2, 0)`: `x = (e^-t + e^-1000t, e^-t - e^-1000t)`.
+fn stiff_exact(t: f64) -> Vec<f64> {
+    let (slow, fast) = ((-t).exp(), (-1000.0 * t).exp());
+    vec![slow + fast, slow - fast]
+}
+
+#[test]
+fn gear_solves_stiff_linear_system_in_few_steps() {
+    // Expected: the analytic solution above. Relative error floor 1e-3 of the solution
+    // scale, so the vanishing fast mode is judged absolutely.
+    let gear_opts = options(Method::Gear, 100.0, 0.1, 1e-8, 1e-12);
+    let (gear, outputs) = run(&mut stiff_pair(), &[2.0, 0.0], &gear_opts).unwrap();
+    let error = max_error(&outputs, stiff_exact, 1e-3);
+    assert!(error < 1e-6, "Gear max relative error {error:e}");
+    let final_error = max_error(
+        &vec![(10.0, gear.final_state.clone())],
+        stiff_exact,
+        0.0,
+    );
+    assert!(final_error < 1e-6, "Gear relative error at t = 10: {final_error:e}");
+
+    let dopri_opts = SimOptions {
+        method: Method::DormandPrince,
+        ..gear_opts
+    };
+    let (dopri, _) = run(&mut stiff_pair(), &[2.0, 0.0], &dopri_opts).unwrap();
+    println!("stiff 2x2, Gear:   {:?}", gear.stats);
+    println!("stiff 2x2, DOPRI5: {:?}", dopri.stats);
+    // DOPRI5 is stability-limited to h < 3.3/1000 on [0, 10]: at least ~3000 steps.
+    assert!(dopri.stats.steps > 3000, "{:?}", dopri.stats);
+    assert!(
+        gear.stats.steps * 10 < dopri.stats.steps,
+        "Gear {} steps vs DOPRI5 {}",
+        gear.stats.steps,
+        dopri.stats.steps
+    );
+}
+
+#[test]
+fn harmonic_oscillator_over_ten_periods() {
+    // Expected: x = cos t, v = -sin t; absolute error (solution amplitude 1).
+    let t_stop = 20.0 * std::f64::consts::PI;
+    let exact = |t: f64| vec![t.cos(), -t.sin()];
+    for (method, rtol, bound) in [(Method::DormandPrince, 1e-12, 1e-9), (Method::Gear, 1e-10, 1e-6)] {
+        let opts = options(method, t_stop, 0.1, rtol, rtol);
+        let (summary, outputs) = run(&mut oscillator(), &[1.0, 0.0], &opts).unwrap();
+        let error = max_error(&outputs, exact, 1.0);
+        println!("oscillator {method:?}: max error {error:e}, {:?}", summary.stats);
+        assert!(error < bound, "{method:?}: max error {error:e}");
+    }
+}
+
+#[test]
+fn gear_matches_robertson_reference_at_40() {
+    // Expected: y(40) = (0.7158, 9.185e-6, 0.2842), Hairer & Wanner, "Solving ODEs II",
+    // and the reference solutions of the Test Set for IVP Solvers (Mazzia & Magherini);
+    // asserted to 3 significant figures.
+    let opts = options(Method::Gear, 40.0, 1.0, 1e-6, 1e-10);
+    let (summary, _) = run(&mut Robertson, &[1.0, 0.0, 0.0], &opts).unwrap();
+    let y = &summary.final_state;
+    println!("Robertson y(40) = {y:?}, {:?}", summary.stats);
+    let reference = [0.7158, 9.185e-6, 0.2842];
+    for (yi, ri) in y.iter().zip(reference) {
+        assert!((yi - ri).abs() / ri < 5e-4, "{yi} vs {ri}");
+    }
+    assert!(summary.stats.steps < 1000, "{:?}", summary.stats);
+}
+
+#[test]
+fn switch_events_are_located_exactly_for_all_methods() {
+    // Expected: events at 0.3 and 0.8 (g = t - t_switch), x(1) = 0.8 - 0.3 = 0.5; x is
+    // 0 before 0.3 and t - 0.3 between the events.
+    for method in [Method::Gear, Method::DormandPrince, Method::Rk4 { step: 0.07 }] {
+        let opts = options(method, 1.0, 0.1, 1e-8, 1e-10);
+        let mut sys = Switch { phase: 0 };
+        let (summary, outputs) = run(&mut sys, &[0.0], &opts).unwrap();
+        assert_eq!(summary.events.len(), 2, "{method:?}");
+        assert_eq!(summary.stats.events, 2);
+        for (event, expected) in summary.events.iter().zip(Switch::TIMES) {
+            assert_eq!(event.index, 0);
+            assert!((event.t - expected).abs() < 1e-10, "{method:?}: event at {}", event.t);
+        }
+        assert!((summary.final_state[0] - 0.5).abs() < 1e-10, "{method:?}: {:?}", summary.final_state);
+        let exact = |t: f64| (t.clamp(0.3, 0.8) - 0.3).max(0.0);
+        for (t, x) in &outputs {
+            assert!((x[0] - exact(*t)).abs() < 1e-10, "{method:?}: x({t}) = {}", x[0]);
+        }
+    }
+}
+
+#[test]
+fn output_times_are_exact_multiples_plus_stop() {
+    // Expected: t_start + k*dt_out (computed, not accumulated) for every value below
+    // t_stop, then t_stop itself, bit for bit.
+    let t_start = 0.1;
+    let t_stop = 1.05;
+    let dt_out = 0.1;
+    let mut expected: Vec<f64> = (0..)
+        .map(|k| t_start + k as f64 * dt_out)
+        .take_while(|&t| t < t_stop)
+        .collect();
+    expected.push(t_stop);
+    for method in [Method::Gear, Method::DormandPrince, Method::Rk4 { step: 0.03 }] {
+        let opts = SimOptions {
+            t_start,
+            ..options(method, t_stop, dt_out, 1e-6, 1e-8)
+        };
+        let (_, outputs) = run(&mut decay(), &[1.0], &opts).unwrap();
+        let times: Vec<f64> = outputs.iter().map(|(t, _)| *t).collect();
+        assert_eq!(times, expected, "{method:?}");
+        for (t, x) in &outputs {
+            assert!((x[0] - (t_start - t).exp()).abs() < 1e-5, "{method:?} at {t}");
+        }
+    }
+}
+
+#[test]
+fn blow_up_reports_the_non_finite_state() {
+    // Expected: x = 1/(1 - t) is infinite at t = 1. RK4's fixed steps overshoot the
+    // singularity and overflow within a few steps; the error names the state.
+    let opts = options(Method::Rk4 { step: 0.01 }, 2.0, 0.1, 1e-6, 1e-8);
+    match run(&mut BlowUp, &[1.0], &opts) {
+        Err(SolveError::NonFinite { t, state, value }) => {
+            assert_eq!(state, "blow_up.x[0]");
+            assert!(!value.is_finite());
+            assert!((1.0..1.2).contains(&t), "t = {t}");
+        }
+        other => panic!("expected NonFinite, got {other:?}"),
+    }
+    // The error-controlled methods follow the singularity with ever smaller steps and
+    // never produce an infinite value: they stop at the step-size floor just before
+    // t = 1 (before it by the global error of the solution, about 1e-5 here).
+    for method in [Method::Gear, Method::DormandPrince] {
+        let opts = options(method, 2.0, 0.1, 1e-6, 1e-8);
+        let result = run(&mut BlowUp, &[1.0], &opts);
+        println!("x' = x^2 with {method:?}: {:?}", result.as_ref().map(|r| r.0.stats));
+        match result {
+            Err(SolveError::StepSizeTooSmall { t, h }) => {
+                assert!((t - 1.0).abs() < 1e-3, "{method:?}: t = {t}");
+                assert!(h < 1e-13, "{method:?}: h = {h}");
+            }
+            other => panic!("{method:?}: expected StepSizeTooSmall, got {other:?}"),
+        }
+    }
+}
+
+/// `dx/dt = sqrt(1 - t)`: NaN past `t = 1`, like a model leaving its valid range.
+struct RootOfRemainingTime;
+
+impl OdeSystem for RootOfRemainingTime {
+    fn len(&self) -> usize {
+        1
+    }
+    fn rhs(&mut self, t: f64, _x: &[f64], dx: &mut [f64]) {
+        dx[0] = (1.0 - t).sqrt();
+    }
+    fn jacobian(&mut self, _t: f64, _x: &[f64], mut jac: MatMut<'_, f64>) {
+        jac[(0, 0)] = 0.0;
+    }
+    fn state_name(&self, i: usize) -> String {
+        format!("root.x[{i}]")
+    }
+}
+
+#[test]
+fn non_finite_derivative_is_reported_by_all_methods() {
+    // Expected: the derivative is NaN for t > 1, so no method gets past t = 1; the
+    // adaptive ones retry shorter steps until the step-size floor, then report the
+    // state whose derivative was NaN.
+    for method in [Method::Gear, Method::DormandPrince, Method::Rk4 { step: 0.03 }] {
+        let opts = options(method, 2.0, 0.1, 1e-6, 1e-8);
+        let result = run(&mut RootOfRemainingTime, &[0.0], &opts);
+        println!("x' = sqrt(1 - t) with {method:?}: {result:?}");
+        match result {
+            Err(SolveError::NonFinite { t, state, value }) => {
+                assert_eq!(state, "root.x[0]");
+                assert!(value.is_nan());
+                assert!((1.0..1.05).contains(&t), "{method:?}: t = {t}");
+            }
+            other => panic!("{method:?}: expected NonFinite, got {other:?}"),
+        }
+    }
+}
+
+#[test]
+fn bad_options_are_rejected_with_the_option_named() {
+    let cases: [(SimOptions, &str); 6] = [
+        (SimOptions { t_stop: -1.0, ..SimOptions::default() }, "t_stop"),
+        (SimOptions { dt_out: 0.0, ..SimOptions::default() }, "dt_out"),
+        (SimOptions { rtol: -1e-6, ..SimOptions::default() }, "rtol"),
+        (SimOptions { atol: f64::NAN, ..SimOptions::default() }, "atol"),
+        (SimOptions { h_max: Some(0.0), ..SimOptions::default() }, "h_max"),
+        (SimOptions { h_initial: Some(-1.0), ..SimOptions::default() }, "h_initial"),
+    ];
+    for (opts, name) in cases {
+        for method in [Method::Gear, Method::DormandPrince] {
+            let opts = SimOptions { method, ..opts.clone() };
+            match run(&mut decay(), &[1.0], &opts) {
+                Err(SolveError::BadOptions(message)) => {
+                    assert!(message.contains(name), "{message}")
+                }
+                other => panic!("{name} with {method:?}: got {other:?}"),
+            }
+        }
+    }
+    for step in [0.0, -0.1, f64::NAN, f64::INFINITY] {
+        let opts = SimOptions::default();
+        let result = rk4(&mut decay(), &[1.0], &opts, step, |_, _, _| {});
+        assert!(matches!(result, Err(SolveError::BadOptions(m)) if m.contains("step")));
+    }
+    let result = bdf(&mut decay(), &[1.0, 2.0], &SimOptions::default(), |_, _, _| {});
+    assert!(matches!(result, Err(SolveError::BadOptions(m)) if m.contains("x0")));
+}
+
+#[test]
+fn too_many_steps_is_reported() {
+    let opts = SimOptions {
+        max_steps: 5,
+        ..options(Method::DormandPrince, 10.0, 0.1, 1e-8, 1e-10)
+    };
+    let result = dopri5(&mut decay(), &[1.0], &opts, |_, _, _| {});
+    assert!(matches!(result, Err(SolveError::TooManySteps { max_steps: 5, .. })));
+}
+
+#[test]
+fn zero_length_run_records_start_once() {
+    let opts = options(Method::Gear, 0.0, 0.1, 1e-6, 1e-8);
+    let (summary, outputs) = run(&mut decay(), &[1.0], &opts).unwrap();
+    assert_eq!(outputs, vec![(0.0, vec![1.0])]);
+    assert_eq!(summary.stats.steps, 0);
+}

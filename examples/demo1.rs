@@ -1,0 +1,149 @@
+//! Demo 1 of the EASY5 AE guide: the tutorial's linear 747 airframe at appendix C
+//! case 3 (Mach 0.8, 12,192 m). Prints the linear model (A, B, C, D, eigenvalues),
+//! simulates 0-150 s through the two 10 m/s, 5 s gusts with the Gear (BDF)
+//! integrator, and writes the time histories (CSV) and the tutorial's six displays
+//! (SVG) into an output folder.
+//!
+//! ```text
+//! cargo run --release --example demo1 -- [--out DIR] [--json FILE] [--rtol R] [--atol A]
+//! ```
+
+use std::path::PathBuf;
+use std::time::Instant;
+
+use ae::demos::demo1::{self, DISPLAYS, INPUTS, OUTPUTS};
+use ae::demos::data_dir;
+use ae::runtime::linear::format_matrix;
+use ae::runtime::output::{plot_displays, write_json, Display};
+use ae::runtime::{Method, SimOptions};
+use clap::Parser;
+
+#[derive(Parser)]
+#[command(about = "Demo 1: the tutorial's linear airframe (LL, LD, LO, LA, GU, UN)")]
+struct Args {
+    /// Folder for the CSV and the plots.
+    #[arg(long, default_value = "out/demo1")]
+    out: PathBuf,
+    /// Also write A, B, C, D, eigenvalues, final state and statistics as JSON.
+    #[arg(long)]
+    json: Option<PathBuf>,
+    /// Relative tolerance of the integrator.
+    #[arg(long, default_value_t = 1e-8)]
+    rtol: f64,
+    /// Absolute tolerance of the integrator.
+    #[arg(long, default_value_t = 1e-10)]
+    atol: f64,
+}
+
+#[derive(serde::Serialize)]
+struct Report {
+    states: Vec<String>,
+    inputs: Vec<String>,
+    outputs: Vec<String>,
+    a: Vec<Vec<f64>>,
+    b: Vec<Vec<f64>>,
+    c: Vec<Vec<f64>>,
+    d: Vec<Vec<f64>>,
+    eigenvalues: Vec<[f64; 2]>,
+    final_state: Vec<f64>,
+    final_time: f64,
+    stats: ae::runtime::Stats,
+    wall_time_s: f64,
+}
+
+fn rows(m: &nalgebra::DMatrix<f64>) -> Vec<Vec<f64>> {
+    m.row_iter().map(|r| r.iter().copied().collect()).collect()
+}
+
+fn main() {
+    if let Err(e) = run(Args::parse()) {
+        eprintln!("demo1: {e}");
+        std::process::exit(1);
+    }
+}
+
+fn run(args: Args) -> Result<(), Box<dyn std::error::Error>> {
+    let mut model = demo1::build(&data_dir())?;
+
+    // Linear model at the flight condition (all perturbations zero), from the exact
+    // Jacobian of the flattened model.
+    let x0 = model.initial_state().to_vec();
+    let linear = model.linearize(0.0, &x0, &INPUTS, &OUTPUTS)?;
+    println!("{}", format_matrix("SYSTEM MATRIX - A", &linear.a, &linear.state_names, &linear.state_names));
+    println!("{}", format_matrix("CONTROL MATRIX - B", &linear.b, &linear.state_names, &linear.input_names));
+    println!("{}", format_matrix("OUTPUT MATRIX - C", &linear.c, &linear.output_names, &linear.state_names));
+    println!("EIGENVALUES\n{}", linear.mode_table());
+    println!(
+        "controllability rank {} of {}, observability rank {} of {}\n",
+        linear.controllability_rank(),
+        linear.n_states(),
+        linear.observability_rank(),
+        linear.n_states()
+    );
+
+    let options = SimOptions {
+        t_start: 0.0,
+        t_stop: 150.0,
+        dt_out: 0.1,
+        method: Method::Gear,
+        rtol: args.rtol,
+        atol: args.atol,
+        ..SimOptions::default()
+    };
+    let signals: Vec<&str> = DISPLAYS.iter().flat_map(|d| d.2.iter().copied()).collect();
+    eprintln!("simulating 0-150 s with Gear (rtol {:e}, atol {:e}) ...", args.rtol, args.atol);
+    let started = Instant::now();
+    let run = model.simulate(&options, &signals)?;
+    let wall = started.elapsed().as_secs_f64();
+    let s = run.summary.stats;
+    println!(
+        "SIMULATION 0-150 s, Gear: {wall:.4} s wall, {} steps ({} rejected), {} derivative evaluations, \
+         {} Jacobian evaluations, {} factorisations, {} switch events at t = {:?}",
+        s.steps,
+        s.rejected_steps,
+        s.rhs_evaluations,
+        s.jacobian_evaluations,
+        s.factorizations,
+        s.events,
+        run.summary.events.iter().map(|e| e.t).collect::<Vec<_>>()
+    );
+
+    std::fs::create_dir_all(&args.out)?;
+    let csv = args.out.join("demo1.csv");
+    run.history.write_csv(&csv)?;
+    let displays: Vec<Display> = DISPLAYS
+        .iter()
+        .map(|(title, unit, series)| {
+            let names = series.iter().map(|s| run.history.names[run.history.names.iter().position(|n| n == s).unwrap_or(0)].clone());
+            Display::new(*title, *unit, names)
+        })
+        .collect();
+    let plot = args.out.join("demo1_displays.svg");
+    plot_displays(&run.history, &displays, &plot)?;
+    println!("wrote {} and {} (folder {})", csv.display(), plot.display(), args.out.display());
+
+    if let Some(path) = args.json {
+        let final_state = run.summary.final_state.clone();
+        let report = Report {
+            states: linear.state_names.clone(),
+            inputs: linear.input_names.clone(),
+            outputs: linear.output_names.clone(),
+            a: rows(&linear.a),
+            b: rows(&linear.b),
+            c: rows(&linear.c),
+            d: rows(&linear.d),
+            eigenvalues: linear.eigenvalues().iter().map(|l| [l.re, l.im]).collect(),
+            final_state: model
+                .analysed_states()
+                .iter()
+                .map(|&i| final_state[i])
+                .collect(),
+            final_time: options.t_stop,
+            stats: s,
+            wall_time_s: wall,
+        };
+        write_json(&report, &path)?;
+        println!("wrote {}", path.display());
+    }
+    Ok(())
+}

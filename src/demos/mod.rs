@@ -1,0 +1,19 @@
+//! The models of the guide's demos, shared by the examples, tests and benchmarks.
+
+pub mod demo1;
+
+use std::path::PathBuf;
+
+/// The data files shipped with ae (`.ax`, matrix-editor files, appendix C as JSON).
+pub fn data_dir() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("data")
+}
+
+/// Why a demo could not be set up.
+#[derive(Debug, thiserror::Error)]
+pub enum DemoError {
+    #[error(transparent)]
+    File(#[from] crate::runtime::io::AuxError),
+    #[error(transparent)]
+    Model(#[from] crate::runtime::ModelError),
+}
