@@ -11,8 +11,8 @@
 use std::path::PathBuf;
 use std::time::Instant;
 
-use ae::demos::demo1::{self, DISPLAYS, INPUTS, OUTPUTS};
 use ae::demos::data_dir;
+use ae::demos::demo1::{self, DISPLAYS, INPUTS, OUTPUTS};
 use ae::runtime::linear::format_matrix;
 use ae::runtime::output::{plot_displays, write_json, Display};
 use ae::runtime::{Method, SimOptions};
@@ -69,9 +69,33 @@ fn run(args: Args) -> Result<(), Box<dyn std::error::Error>> {
     // Jacobian of the flattened model.
     let x0 = model.initial_state().to_vec();
     let linear = model.linearize(0.0, &x0, &INPUTS, &OUTPUTS)?;
-    println!("{}", format_matrix("SYSTEM MATRIX - A", &linear.a, &linear.state_names, &linear.state_names));
-    println!("{}", format_matrix("CONTROL MATRIX - B", &linear.b, &linear.state_names, &linear.input_names));
-    println!("{}", format_matrix("OUTPUT MATRIX - C", &linear.c, &linear.output_names, &linear.state_names));
+    println!(
+        "{}",
+        format_matrix(
+            "SYSTEM MATRIX - A",
+            &linear.a,
+            &linear.state_names,
+            &linear.state_names
+        )
+    );
+    println!(
+        "{}",
+        format_matrix(
+            "CONTROL MATRIX - B",
+            &linear.b,
+            &linear.state_names,
+            &linear.input_names
+        )
+    );
+    println!(
+        "{}",
+        format_matrix(
+            "OUTPUT MATRIX - C",
+            &linear.c,
+            &linear.output_names,
+            &linear.state_names
+        )
+    );
     println!("EIGENVALUES\n{}", linear.mode_table());
     println!(
         "controllability rank {} of {}, observability rank {} of {}\n",
@@ -91,7 +115,10 @@ fn run(args: Args) -> Result<(), Box<dyn std::error::Error>> {
         ..SimOptions::default()
     };
     let signals: Vec<&str> = DISPLAYS.iter().flat_map(|d| d.2.iter().copied()).collect();
-    eprintln!("simulating 0-150 s with Gear (rtol {:e}, atol {:e}) ...", args.rtol, args.atol);
+    eprintln!(
+        "simulating 0-150 s with Gear (rtol {:e}, atol {:e}) ...",
+        args.rtol, args.atol
+    );
     let started = Instant::now();
     let run = model.simulate(&options, &signals)?;
     let wall = started.elapsed().as_secs_f64();
@@ -114,13 +141,21 @@ fn run(args: Args) -> Result<(), Box<dyn std::error::Error>> {
     let displays: Vec<Display> = DISPLAYS
         .iter()
         .map(|(title, unit, series)| {
-            let names = series.iter().map(|s| run.history.names[run.history.names.iter().position(|n| n == s).unwrap_or(0)].clone());
+            let names = series.iter().map(|s| {
+                run.history.names[run.history.names.iter().position(|n| n == s).unwrap_or(0)]
+                    .clone()
+            });
             Display::new(*title, *unit, names)
         })
         .collect();
     let plot = args.out.join("demo1_displays.svg");
     plot_displays(&run.history, &displays, &plot)?;
-    println!("wrote {} and {} (folder {})", csv.display(), plot.display(), args.out.display());
+    println!(
+        "wrote {} and {} (folder {})",
+        csv.display(),
+        plot.display(),
+        args.out.display()
+    );
 
     if let Some(path) = args.json {
         let final_state = run.summary.final_state.clone();

@@ -8,6 +8,10 @@
 //! - [`components`]: the AE library components (LL, LD, LO, LA, GU, UN, ...).
 //! - [`runtime`]: integrators (Gear/BDF, Dormand-Prince, RK4), linear analysis,
 //!   EASY5 file formats and results output.
+//!
+//! The README follows (its examples are tested).
+#![doc = ""]
+#![doc = include_str!("../README.md")]
 
 pub use ae_components as components;
 pub use ae_macros::component;

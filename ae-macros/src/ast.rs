@@ -72,10 +72,20 @@ pub struct Item {
 }
 
 pub enum Equation {
-    Let { name: Ident, value: Expr },
+    Let {
+        name: Ident,
+        value: Expr,
+    },
     /// `target(arg) = value` with target in der / crossing / update.
-    Special { kind: Ident, arg: Ident, value: Expr },
-    Output { name: Ident, value: Expr },
+    Special {
+        kind: Ident,
+        arg: Ident,
+        value: Expr,
+    },
+    Output {
+        name: Ident,
+        value: Expr,
+    },
 }
 
 pub struct Component {
@@ -164,11 +174,20 @@ fn parse_item(input: ParseStream, section: Section) -> syn::Result<Item> {
     let attrs = input.call(Attribute::parse_outer)?;
     let docs = doc_lines(&attrs);
     let frozen = attrs.iter().any(|a| a.path().is_ident("frozen"));
-    if let Some(other) = attrs.iter().find(|a| !a.path().is_ident("doc") && !a.path().is_ident("frozen")) {
-        return Err(syn::Error::new_spanned(other, "only doc comments and `#[frozen]` (on states) are allowed here"));
+    if let Some(other) = attrs
+        .iter()
+        .find(|a| !a.path().is_ident("doc") && !a.path().is_ident("frozen"))
+    {
+        return Err(syn::Error::new_spanned(
+            other,
+            "only doc comments and `#[frozen]` (on states) are allowed here",
+        ));
     }
     if frozen && section != Section::States {
-        return Err(syn::Error::new(input.span(), "`#[frozen]` applies to states only"));
+        return Err(syn::Error::new(
+            input.span(),
+            "`#[frozen]` applies to states only",
+        ));
     }
     let name: Ident = input.parse()?;
     input.parse::<Token![:]>()?;
@@ -211,7 +230,10 @@ fn parse_shape(input: ParseStream, section: Section) -> syn::Result<Shape> {
         let len: usize = len.base10_parse()?;
         return match element {
             Shape::Real { rows: 1, cols: 1 } => Ok(Shape::Real { rows: len, cols: 1 }),
-            Shape::Real { rows, cols: 1 } => Ok(Shape::Real { rows: len, cols: rows }),
+            Shape::Real { rows, cols: 1 } => Ok(Shape::Real {
+                rows: len,
+                cols: rows,
+            }),
             _ => Err(syn::Error::new(
                 input.span(),
                 "only `f64`, `[f64; N]` and `[[f64; C]; R]` are supported",
@@ -235,7 +257,9 @@ fn parse_shape(input: ParseStream, section: Section) -> syn::Result<Shape> {
         )),
         other => Err(syn::Error::new(
             ty.span(),
-            format!("unknown type `{other}`: expected `f64`, `[f64; N]`, `[[f64; C]; R]` or `Table<C>`"),
+            format!(
+                "unknown type `{other}`: expected `f64`, `[f64; N]`, `[[f64; C]; R]` or `Table<C>`"
+            ),
         )),
     }
 }
@@ -264,7 +288,8 @@ fn parse_equations(input: ParseStream, component: &mut Component) -> syn::Result
                         .push(syn::Error::new_spanned(name, "`let` needs a value")),
                 }
             }
-            syn::Stmt::Expr(Expr::Assign(assign), _) => match equation(*assign.left, *assign.right) {
+            syn::Stmt::Expr(Expr::Assign(assign), _) => match equation(*assign.left, *assign.right)
+            {
                 Ok(eq) => component.equations.push(eq),
                 Err(e) => component.parse_errors.push(e),
             },

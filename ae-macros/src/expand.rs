@@ -66,7 +66,12 @@ pub fn expand(component: &Component, mut lowered: Lowered) -> TokenStream {
         let pairs = block.iter().map(|(i, j, _)| quote!((#i, #j)));
         quote!(&[#(#pairs),*])
     };
-    let (pfx, pfu, pyx, pyu) = (pattern(&dfdx), pattern(&dfdu), pattern(&dydx), pattern(&dydu));
+    let (pfx, pfu, pyx, pyu) = (
+        pattern(&dfdx),
+        pattern(&dfdu),
+        pattern(&dydx),
+        pattern(&dydu),
+    );
     let ports = |section| ports(component, section);
     let (p_params, p_inputs, p_states, p_switches, p_outputs) = (
         ports(Section::Parameters),
@@ -91,7 +96,11 @@ pub fn expand(component: &Component, mut lowered: Lowered) -> TokenStream {
         flat_defaults(Section::Switches),
     );
     let type_name = key(&name);
-    let code = component.code.as_ref().map(|c| c.value()).unwrap_or_default();
+    let code = component
+        .code
+        .as_ref()
+        .map(|c| c.value())
+        .unwrap_or_default();
     let set_arms = params.iter().map(|item| set_arm(item, &type_name));
     let get_arms = params.iter().map(|item| get_arm(item));
 
@@ -288,7 +297,9 @@ fn doc_tables(component: &Component) -> String {
         }
         let mut title = section.keyword().to_string();
         title[..1].make_ascii_uppercase();
-        text.push_str(&format!("# {title}\n\n| name | size | unit | default | description |\n|---|---|---|---|---|\n"));
+        text.push_str(&format!(
+            "# {title}\n\n| name | size | unit | default | description |\n|---|---|---|---|---|\n"
+        ));
         for item in items {
             let size = match item.shape {
                 Shape::Real { rows: 1, cols: 1 } => "1".to_string(),
@@ -398,8 +409,15 @@ fn lets(graph: &Graph, params: &[&Item], roots: &[Id]) -> TokenStream {
 }
 
 /// The lets for all roots of all targets, then `target[k] = node` for each.
-fn assignments(graph: &Graph, params: &[&Item], targets: &[(TokenStream, &Vec<Id>)]) -> TokenStream {
-    let all: Vec<Id> = targets.iter().flat_map(|(_, ids)| ids.iter().copied()).collect();
+fn assignments(
+    graph: &Graph,
+    params: &[&Item],
+    targets: &[(TokenStream, &Vec<Id>)],
+) -> TokenStream {
+    let all: Vec<Id> = targets
+        .iter()
+        .flat_map(|(_, ids)| ids.iter().copied())
+        .collect();
     let lets = lets(graph, params, &all);
     let stores = targets.iter().flat_map(|(target, ids)| {
         ids.iter().enumerate().map(move |(k, &id)| {

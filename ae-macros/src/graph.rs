@@ -14,7 +14,10 @@ pub enum Leaf {
     Input(usize),
     Switch(usize),
     /// Scalar `element` of parameter number `param`.
-    Param { param: usize, element: usize },
+    Param {
+        param: usize,
+        element: usize,
+    },
 }
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
@@ -73,13 +76,24 @@ pub enum Node {
     /// `if cond { a } else { b }`.
     Select(Id, Id, Id),
     /// Column `col` of table parameter `param` at `arg`, and its slope.
-    Lookup { param: usize, col: usize, arg: Id },
-    Slope { param: usize, col: usize, arg: Id },
+    Lookup {
+        param: usize,
+        col: usize,
+        arg: Id,
+    },
+    Slope {
+        param: usize,
+        col: usize,
+        arg: Id,
+    },
 }
 
 impl Node {
     pub fn is_bool(&self) -> bool {
-        matches!(self, Node::Cmp(..) | Node::And(..) | Node::Or(..) | Node::Not(..))
+        matches!(
+            self,
+            Node::Cmp(..) | Node::And(..) | Node::Or(..) | Node::Not(..)
+        )
     }
 }
 
@@ -501,7 +515,15 @@ mod tests {
     const Y: Leaf = Leaf::State(1);
 
     fn at(x: f64, y: f64) -> impl Fn(Leaf) -> f64 {
-        move |l| if l == X { x } else if l == Y { y } else { 0.0 }
+        move |l| {
+            if l == X {
+                x
+            } else if l == Y {
+                y
+            } else {
+                0.0
+            }
+        }
     }
 
     #[test]
@@ -537,7 +559,7 @@ mod tests {
         let f = g.add(p, a);
         let dfdx = g.derivative(f, X);
         let dfdy = g.derivative(f, Y);
-        let (xv, yv) = (0.7, -1.3);
+        let (xv, yv) = (0.7f64, -1.3f64);
         let expected_dx = xv.cos() * yv.powi(3) - yv / (xv * xv + yv * yv);
         let expected_dy = 3.0 * xv.sin() * yv * yv + xv / (xv * xv + yv * yv);
         assert!((g.eval(dfdx, &at(xv, yv)) - expected_dx).abs() < 1e-14);

@@ -96,12 +96,28 @@ pub fn lower(component: &Component) -> Result<Lowered, Vec<syn::Error>> {
     let mut crossings = vec![None; ns];
     let mut updates = vec![None; ns];
     for equation in &component.equations {
-        lowering.equation(equation, &mut derivatives, &mut outputs, &mut crossings, &mut updates);
+        lowering.equation(
+            equation,
+            &mut derivatives,
+            &mut outputs,
+            &mut crossings,
+            &mut updates,
+        );
     }
     lowering.require_all(Section::States, &derivatives, "der({})", "");
     lowering.require_all(Section::Outputs, &outputs, "{} = ...", "");
-    lowering.require_all(Section::Switches, &crossings, "crossing({})", "the zero-crossing function that changes it");
-    lowering.require_all(Section::Switches, &updates, "update({})", "the value it takes at the crossing");
+    lowering.require_all(
+        Section::Switches,
+        &crossings,
+        "crossing({})",
+        "the zero-crossing function that changes it",
+    );
+    lowering.require_all(
+        Section::Switches,
+        &updates,
+        "update({})",
+        "the value it takes at the crossing",
+    );
     if !lowering.errors.is_empty() {
         return Err(lowering.errors);
     }
@@ -130,20 +146,31 @@ impl Lowering<'_> {
                 let offset = offsets.entry(section.keyword()).or_insert(0);
                 let name = key(&item.name);
                 if name == "t" {
-                    self.error(item.name.span(), "`t` is the simulation time and cannot be declared");
+                    self.error(
+                        item.name.span(),
+                        "`t` is the simulation time and cannot be declared",
+                    );
                 } else if let Some(&span) = first.get(&name) {
                     let mut error = syn::Error::new(
                         item.name.span(),
-                        format!("`{name}` is declared twice; every name must be unique in a component"),
+                        format!(
+                            "`{name}` is declared twice; every name must be unique in a component"
+                        ),
                     );
-                    error.combine(syn::Error::new(span, format!("`{name}` first declared here")));
+                    error.combine(syn::Error::new(
+                        span,
+                        format!("`{name}` first declared here"),
+                    ));
                     self.errors.push(error);
                     continue;
                 } else {
                     first.insert(name.clone(), item.name.span());
                 }
                 if *section == Section::Outputs && item.default.is_some() {
-                    self.error(item.name.span(), format!("output `{name}` takes its value from an equation, not a default"));
+                    self.error(
+                        item.name.span(),
+                        format!("output `{name}` takes its value from an equation, not a default"),
+                    );
                 }
                 if let Shape::Table { cols } = item.shape {
                     if cols < 2 {
@@ -155,7 +182,8 @@ impl Lowering<'_> {
                         Err(e) => self.errors.push(e),
                         Ok(values) => {
                             if let Shape::Table { cols } = item.shape {
-                                let xs: Vec<f64> = values.iter().step_by(cols.max(1)).copied().collect();
+                                let xs: Vec<f64> =
+                                    values.iter().step_by(cols.max(1)).copied().collect();
                                 if xs.windows(2).any(|w| w[1] <= w[0]) {
                                     self.errors.push(syn::Error::new_spanned(
                                         default,
@@ -174,7 +202,11 @@ impl Lowering<'_> {
                         offset: *offset,
                     },
                 );
-                *offset += if *section == Section::Parameters { 1 } else { item.shape.len() };
+                *offset += if *section == Section::Parameters {
+                    1
+                } else {
+                    item.shape.len()
+                };
             }
         }
     }
@@ -191,13 +223,21 @@ impl Lowering<'_> {
             Equation::Let { name, value } => {
                 if let Some(v) = self.expr(value) {
                     if self.declared.contains_key(&key(&name)) {
-                        self.error(name.span(), format!("`{name}` is declared above; a `let` needs a new name"));
+                        self.error(
+                            name.span(),
+                            format!("`{name}` is declared above; a `let` needs a new name"),
+                        );
                     }
                     self.locals.insert(key(&name), v);
                 }
             }
             Equation::Output { name, value } => {
-                let Some(declared) = self.lookup_declared(name, Section::Outputs, "outputs", "; use `let name = ...;` for an intermediate value") else {
+                let Some(declared) = self.lookup_declared(
+                    name,
+                    Section::Outputs,
+                    "outputs",
+                    "; use `let name = ...;` for an intermediate value",
+                ) else {
                     return;
                 };
                 if let Some(v) = self.expr(value) {
@@ -222,36 +262,62 @@ impl Lowering<'_> {
         }
     }
 
-    fn lookup_declared(&mut self, name: &Ident, section: Section, what: &str, hint: &str) -> Option<Declared> {
+    fn lookup_declared(
+        &mut self,
+        name: &Ident,
+        section: Section,
+        what: &str,
+        hint: &str,
+    ) -> Option<Declared> {
         match self.declared.get(&key(&name)) {
             Some(d) if d.section == section => Some(*d),
             Some(d) => {
                 let d = *d;
                 self.error(
                     name.span(),
-                    format!("`{name}` is declared under `{}`, but this needs it under `{what}`", d.section.keyword()),
+                    format!(
+                        "`{name}` is declared under `{}`, but this needs it under `{what}`",
+                        d.section.keyword()
+                    ),
                 );
                 None
             }
             None => {
-                self.error(name.span(), format!("`{name}` needs to be declared under `{what}`{hint}"));
+                self.error(
+                    name.span(),
+                    format!("`{name}` needs to be declared under `{what}`{hint}"),
+                );
                 None
             }
         }
     }
 
-    fn assign(&mut self, name: &Ident, span: Span, declared: Declared, value: &Value, slots: &mut [Option<Id>]) -> bool {
+    fn assign(
+        &mut self,
+        name: &Ident,
+        span: Span,
+        declared: Declared,
+        value: &Value,
+        slots: &mut [Option<Id>],
+    ) -> bool {
         let Shape::Real { rows, cols } = declared.shape else {
             return false;
         };
         if value.boolean {
-            self.error(span, "expected a number, found a condition; use `if cond { a } else { b }`");
+            self.error(
+                span,
+                "expected a number, found a condition; use `if cond { a } else { b }`",
+            );
             return false;
         }
         if (value.rows, value.cols) != (rows, cols) {
             self.error(
                 span,
-                format!("`{name}` is {} but this is {}", shape_name(rows, cols), value.shape()),
+                format!(
+                    "`{name}` is {} but this is {}",
+                    shape_name(rows, cols),
+                    value.shape()
+                ),
             );
             return false;
         }
@@ -271,10 +337,17 @@ impl Lowering<'_> {
             let offset = self.declared[&key(&item.name)].offset;
             if item.shape.len() > 0 && slots[offset].is_none() {
                 let equation = form.replace("{}", &key(&item.name));
-                let why = if why.is_empty() { String::new() } else { format!(" ({why})") };
+                let why = if why.is_empty() {
+                    String::new()
+                } else {
+                    format!(" ({why})")
+                };
                 self.error(
                     item.name.span(),
-                    format!("`{}` has no equation: add `{equation}`{why} under `equations`", item.name),
+                    format!(
+                        "`{}` has no equation: add `{equation}`{why} under `equations`",
+                        item.name
+                    ),
                 );
             }
         }
@@ -282,7 +355,10 @@ impl Lowering<'_> {
 
     fn leaf_value(&mut self, declared: Declared, span: Span, name: &str) -> Option<Value> {
         let Shape::Real { rows, cols } = declared.shape else {
-            self.error(span, format!("table `{name}` can only be read with `lookup({name}, x)`"));
+            self.error(
+                span,
+                format!("table `{name}` can only be read with `lookup({name}, x)`"),
+            );
             return None;
         };
         if declared.section == Section::Outputs {
@@ -393,7 +469,10 @@ impl Lowering<'_> {
                 self.call(&m.method, &args)
             }
             other => {
-                self.error(other.span(), "this kind of expression is not supported in equations");
+                self.error(
+                    other.span(),
+                    "this kind of expression is not supported in equations",
+                );
                 None
             }
         }
@@ -408,14 +487,27 @@ impl Lowering<'_> {
 
     /// Element-wise combination of two values of the same shape (a scalar broadcasts
     /// when `broadcast`).
-    fn zip(&mut self, span: Span, a: &Value, b: &Value, op: &str, broadcast: bool, mut f: impl FnMut(&mut Graph, Id, Id) -> Id) -> Option<Value> {
+    fn zip(
+        &mut self,
+        span: Span,
+        a: &Value,
+        b: &Value,
+        op: &str,
+        broadcast: bool,
+        mut f: impl FnMut(&mut Graph, Id, Id) -> Id,
+    ) -> Option<Value> {
         if a.boolean || b.boolean {
             self.error(span, format!("`{op}` needs numbers, found a condition"));
             return None;
         }
         let same = (a.rows, a.cols) == (b.rows, b.cols);
         if same {
-            let ids = a.ids.iter().zip(&b.ids).map(|(&x, &y)| f(&mut self.graph, x, y)).collect();
+            let ids = a
+                .ids
+                .iter()
+                .zip(&b.ids)
+                .map(|(&x, &y)| f(&mut self.graph, x, y))
+                .collect();
             return Some(Value { ids, ..a.clone() });
         }
         if broadcast && (a.is_scalar() || b.is_scalar()) {
@@ -424,11 +516,20 @@ impl Lowering<'_> {
             let ids = big
                 .ids
                 .iter()
-                .map(|&x| if scalar_first { f(&mut self.graph, s, x) } else { f(&mut self.graph, x, s) })
+                .map(|&x| {
+                    if scalar_first {
+                        f(&mut self.graph, s, x)
+                    } else {
+                        f(&mut self.graph, x, s)
+                    }
+                })
                 .collect();
             return Some(Value { ids, ..big.clone() });
         }
-        self.error(span, format!("shape mismatch: {} {op} {}", a.shape(), b.shape()));
+        self.error(
+            span,
+            format!("shape mismatch: {} {op} {}", a.shape(), b.shape()),
+        );
         None
     }
 
@@ -442,12 +543,20 @@ impl Lowering<'_> {
             BinOp::Mul(_) => self.multiply(span, &l, &r),
             BinOp::Div(_) => {
                 if !r.is_scalar() {
-                    self.error(span, format!("can only divide by a scalar, found {}", r.shape()));
+                    self.error(
+                        span,
+                        format!("can only divide by a scalar, found {}", r.shape()),
+                    );
                     return None;
                 }
                 self.zip(span, &l, &r, "/", true, |g, x, y| g.div(x, y))
             }
-            BinOp::Lt(_) | BinOp::Le(_) | BinOp::Gt(_) | BinOp::Ge(_) | BinOp::Eq(_) | BinOp::Ne(_) => {
+            BinOp::Lt(_)
+            | BinOp::Le(_)
+            | BinOp::Gt(_)
+            | BinOp::Ge(_)
+            | BinOp::Eq(_)
+            | BinOp::Ne(_) => {
                 let op = match b.op {
                     BinOp::Lt(_) => Cmp::Lt,
                     BinOp::Le(_) => Cmp::Le,
@@ -457,7 +566,14 @@ impl Lowering<'_> {
                     _ => Cmp::Ne,
                 };
                 if !l.is_scalar() || !r.is_scalar() || l.boolean || r.boolean {
-                    self.error(span, format!("comparisons need two scalars, found {} and {}", l.shape(), r.shape()));
+                    self.error(
+                        span,
+                        format!(
+                            "comparisons need two scalars, found {} and {}",
+                            l.shape(),
+                            r.shape()
+                        ),
+                    );
                     return None;
                 }
                 Some(Value {
@@ -481,7 +597,10 @@ impl Lowering<'_> {
                 })
             }
             _ => {
-                self.error(b.op.span(), "unsupported operator: use + - * / comparisons && ||");
+                self.error(
+                    b.op.span(),
+                    "unsupported operator: use + - * / comparisons && ||",
+                );
                 None
             }
         }
@@ -525,15 +644,26 @@ impl Lowering<'_> {
     fn index(&mut self, index: &syn::ExprIndex) -> Option<Value> {
         let base = self.expr(&index.expr)?;
         let k = match &*index.index {
-            Expr::Lit(syn::ExprLit { lit: Lit::Int(i), .. }) => i.base10_parse::<usize>().ok(),
+            Expr::Lit(syn::ExprLit {
+                lit: Lit::Int(i), ..
+            }) => i.base10_parse::<usize>().ok(),
             _ => None,
         };
         let Some(k) = k else {
-            self.error(index.index.span(), "an index must be an integer literal (indices are resolved at compile time)");
+            self.error(
+                index.index.span(),
+                "an index must be an integer literal (indices are resolved at compile time)",
+            );
             return None;
         };
         if k >= base.rows {
-            self.error(index.index.span(), format!("index {k} is out of range for {} (indices start at 0)", base.shape()));
+            self.error(
+                index.index.span(),
+                format!(
+                    "index {k} is out of range for {} (indices start at 0)",
+                    base.shape()
+                ),
+            );
             return None;
         }
         // A matrix row becomes a vector, so `m[i][j]` reads element (i, j).
@@ -553,7 +683,11 @@ impl Lowering<'_> {
             self.error(array.span(), "an empty array has no shape");
             return None;
         };
-        if first.cols != 1 || elements.iter().any(|e| (e.rows, e.cols) != (first.rows, 1) || e.boolean) {
+        if first.cols != 1
+            || elements
+                .iter()
+                .any(|e| (e.rows, e.cols) != (first.rows, 1) || e.boolean)
+        {
             self.error(array.span(), "array elements must all be scalars, or all vectors of one length (the rows of a matrix)");
             return None;
         }
@@ -586,7 +720,9 @@ impl Lowering<'_> {
             return None;
         }
         let c = cond.ids[0];
-        self.zip(e.span(), &then, &otherwise, "if/else", false, |g, a, b| g.select(c, a, b))
+        self.zip(e.span(), &then, &otherwise, "if/else", false, |g, a, b| {
+            g.select(c, a, b)
+        })
     }
 
     fn block_value(&mut self, block: &syn::Block) -> Option<Value> {
@@ -639,7 +775,10 @@ impl Lowering<'_> {
             }
         };
         if args.len() != arity {
-            self.error(name.span(), format!("`{fname}` takes {arity} argument(s), {} given", args.len()));
+            self.error(
+                name.span(),
+                format!("`{fname}` takes {arity} argument(s), {} given", args.len()),
+            );
             return None;
         }
         if fname == "lookup" {
@@ -648,15 +787,26 @@ impl Lowering<'_> {
         if fname == "powi" {
             let base = self.expr(args[0])?;
             let n = match args[1] {
-                Expr::Lit(syn::ExprLit { lit: Lit::Int(i), .. }) => i.base10_parse::<i32>().ok(),
-                Expr::Unary(syn::ExprUnary { op: UnOp::Neg(_), expr, .. }) => match &**expr {
-                    Expr::Lit(syn::ExprLit { lit: Lit::Int(i), .. }) => i.base10_parse::<i32>().ok().map(|n| -n),
+                Expr::Lit(syn::ExprLit {
+                    lit: Lit::Int(i), ..
+                }) => i.base10_parse::<i32>().ok(),
+                Expr::Unary(syn::ExprUnary {
+                    op: UnOp::Neg(_),
+                    expr,
+                    ..
+                }) => match &**expr {
+                    Expr::Lit(syn::ExprLit {
+                        lit: Lit::Int(i), ..
+                    }) => i.base10_parse::<i32>().ok().map(|n| -n),
                     _ => None,
                 },
                 _ => None,
             };
             let Some(n) = n else {
-                self.error(args[1].span(), "the exponent of `powi` must be an integer literal");
+                self.error(
+                    args[1].span(),
+                    "the exponent of `powi` must be an integer literal",
+                );
                 return None;
             };
             return Some(self.map(&base, |g, a| g.powi(a, n)));
@@ -664,7 +814,10 @@ impl Lowering<'_> {
         let values: Vec<Option<Value>> = args.iter().map(|a| self.expr(a)).collect();
         let values: Vec<Value> = values.into_iter().collect::<Option<_>>()?;
         if values.iter().any(|v| v.boolean) {
-            self.error(name.span(), format!("`{fname}` needs numbers, found a condition"));
+            self.error(
+                name.span(),
+                format!("`{fname}` needs numbers, found a condition"),
+            );
             return None;
         }
         let span = name.span();
@@ -672,13 +825,18 @@ impl Lowering<'_> {
             return Some(self.map(&values[0], |g, a| g.call(f, a)));
         }
         if let Some(f) = binary {
-            return self.zip(span, &values[0], &values[1], &fname, true, |g, a, b| g.call2(f, a, b));
+            return self.zip(span, &values[0], &values[1], &fname, true, |g, a, b| {
+                g.call2(f, a, b)
+            });
         }
         let vector = |v: &Value, n: Option<usize>| v.cols == 1 && n.is_none_or(|n| v.rows == n);
         match fname.as_str() {
             "sum" => {
                 let zero = self.graph.constant(0.0);
-                let id = values[0].ids.iter().fold(zero, |acc, &x| self.graph.add(acc, x));
+                let id = values[0]
+                    .ids
+                    .iter()
+                    .fold(zero, |acc, &x| self.graph.add(acc, x));
                 Some(Value::scalar(id))
             }
             "transpose" => {
@@ -696,13 +854,22 @@ impl Lowering<'_> {
             "norm" if vector(&values[0], None) => {
                 let squares = self.map(&values[0], |g, a| g.powi(a, 2));
                 let zero = self.graph.constant(0.0);
-                let total = squares.ids.iter().fold(zero, |acc, &x| self.graph.add(acc, x));
+                let total = squares
+                    .ids
+                    .iter()
+                    .fold(zero, |acc, &x| self.graph.add(acc, x));
                 Some(Value::scalar(self.graph.call(Func::Sqrt, total)))
             }
             "dot" if vector(&values[0], None) && vector(&values[1], Some(values[0].rows)) => {
-                let products = self.zip(span, &values[0], &values[1], "dot", false, |g, a, b| g.mul(a, b))?;
+                let products =
+                    self.zip(span, &values[0], &values[1], "dot", false, |g, a, b| {
+                        g.mul(a, b)
+                    })?;
                 let zero = self.graph.constant(0.0);
-                let id = products.ids.iter().fold(zero, |acc, &x| self.graph.add(acc, x));
+                let id = products
+                    .ids
+                    .iter()
+                    .fold(zero, |acc, &x| self.graph.add(acc, x));
                 Some(Value::scalar(id))
             }
             "cross" if vector(&values[0], Some(3)) && vector(&values[1], Some(3)) => {
@@ -772,7 +939,10 @@ impl Lowering<'_> {
     /// `lookup(table, x)`: every dependent column of a table at `x`, as a vector.
     fn lookup(&mut self, name: &Ident, args: &[&Expr]) -> Option<Value> {
         let table = match args[0] {
-            Expr::Path(p) => p.path.get_ident().and_then(|i| self.declared.get(&key(&i)).copied()),
+            Expr::Path(p) => p
+                .path
+                .get_ident()
+                .and_then(|i| self.declared.get(&key(&i)).copied()),
             _ => None,
         };
         let Some(Declared {
@@ -781,15 +951,26 @@ impl Lowering<'_> {
             ..
         }) = table
         else {
-            self.error(args[0].span(), "the first argument of `lookup` must be a `Table<C>` parameter");
+            self.error(
+                args[0].span(),
+                "the first argument of `lookup` must be a `Table<C>` parameter",
+            );
             return None;
         };
         let x = self.expr(args[1])?;
         if !x.is_scalar() || x.boolean {
-            self.error(name.span(), format!("`lookup` needs a scalar independent variable, found {}", x.shape()));
+            self.error(
+                name.span(),
+                format!(
+                    "`lookup` needs a scalar independent variable, found {}",
+                    x.shape()
+                ),
+            );
             return None;
         }
-        let ids = (1..cols).map(|col| self.graph.lookup(offset, col, x.ids[0])).collect();
+        let ids = (1..cols)
+            .map(|col| self.graph.lookup(offset, col, x.ids[0]))
+            .collect();
         Some(Value {
             rows: cols - 1,
             cols: 1,
@@ -831,7 +1012,11 @@ pub fn default_values(item: &Item, default: &Expr) -> syn::Result<Vec<f64>> {
     if values.len() != expected {
         return Err(syn::Error::new_spanned(
             default,
-            format!("`{}` has {expected} elements but the default gives {}", item.name, values.len()),
+            format!(
+                "`{}` has {expected} elements but the default gives {}",
+                item.name,
+                values.len()
+            ),
         ));
     }
     Ok(values)
@@ -842,9 +1027,11 @@ fn constant_array(expr: &Expr) -> syn::Result<Vec<f64>> {
         Expr::Lit(lit) => number(&lit.lit)
             .map(|v| vec![v])
             .ok_or_else(|| syn::Error::new_spanned(expr, "expected a number")),
-        Expr::Unary(syn::ExprUnary { op: UnOp::Neg(_), expr: inner, .. }) => {
-            Ok(constant_array(inner)?.into_iter().map(|v| -v).collect())
-        }
+        Expr::Unary(syn::ExprUnary {
+            op: UnOp::Neg(_),
+            expr: inner,
+            ..
+        }) => Ok(constant_array(inner)?.into_iter().map(|v| -v).collect()),
         Expr::Array(array) => {
             let mut values = Vec::new();
             for e in &array.elems {
@@ -853,6 +1040,9 @@ fn constant_array(expr: &Expr) -> syn::Result<Vec<f64>> {
             Ok(values)
         }
         Expr::Paren(p) => constant_array(&p.expr),
-        _ => Err(syn::Error::new_spanned(expr, "a default must be a number or an array of numbers")),
+        _ => Err(syn::Error::new_spanned(
+            expr,
+            "a default must be a number or an array of numbers",
+        )),
     }
 }

@@ -30,7 +30,13 @@ fn dense(pattern: &[(u32, u32)], values: &[f64], rows: usize, cols: usize) -> Ve
 /// Compare all four Jacobian blocks of `c` at `(t, x, s, u)` with central differences
 /// of its derivatives and outputs, over every entry (so a missing pattern entry is
 /// caught as well as a wrong value).
-pub fn component_jacobian<C: Component>(c: &C, t: f64, x: &[f64], s: &[f64], u: &[f64]) -> JacobianCheck {
+pub fn component_jacobian<C: Component>(
+    c: &C,
+    t: f64,
+    x: &[f64],
+    s: &[f64],
+    u: &[f64],
+) -> JacobianCheck {
     let m = C::META;
     let (nx, nu, ny) = (m.nx(), m.nu(), m.ny());
     let mut values = [
@@ -41,7 +47,18 @@ pub fn component_jacobian<C: Component>(c: &C, t: f64, x: &[f64], s: &[f64], u: 
     ];
     {
         let [fx, fu, yx, yu] = &mut values;
-        c.jacobian(t, x, s, u, JacobianBlocks { dfdx: fx, dfdu: fu, dydx: yx, dydu: yu });
+        c.jacobian(
+            t,
+            x,
+            s,
+            u,
+            JacobianBlocks {
+                dfdx: fx,
+                dfdu: fu,
+                dydx: yx,
+                dydu: yu,
+            },
+        );
     }
     let analytic = [
         dense(m.dfdx, &values[0], nx, nx),
@@ -55,28 +72,44 @@ pub fn component_jacobian<C: Component>(c: &C, t: f64, x: &[f64], s: &[f64], u: 
         c.outputs(t, x, s, u, &mut y);
         (f, y)
     };
-    let mut check = JacobianCheck { max_error: 0.0, worst: String::new(), entries: 0 };
-    let mut compare = |block: usize, name: &str, rows: usize, cols: usize, column: usize, fd: &[f64]| {
-        for i in 0..rows {
-            let a = analytic[block][i * cols + column];
-            let error = (a - fd[i]).abs() / a.abs().max(1.0);
-            if a != 0.0 {
-                check.entries += 1;
-            }
-            if error > check.max_error {
-                check.max_error = error;
-                check.worst = format!("{name}({i},{column}): analytic {a:e}, finite difference {:e}", fd[i]);
-            }
-        }
+    let mut check = JacobianCheck {
+        max_error: 0.0,
+        worst: String::new(),
+        entries: 0,
     };
+    let mut compare =
+        |block: usize, name: &str, rows: usize, cols: usize, column: usize, fd: &[f64]| {
+            for i in 0..rows {
+                let a = analytic[block][i * cols + column];
+                let error = (a - fd[i]).abs() / a.abs().max(1.0);
+                if a != 0.0 {
+                    check.entries += 1;
+                }
+                if error > check.max_error {
+                    check.max_error = error;
+                    check.worst = format!(
+                        "{name}({i},{column}): analytic {a:e}, finite difference {:e}",
+                        fd[i]
+                    );
+                }
+            }
+        };
     for j in 0..nx {
         let h = step(x[j]);
         let (mut xp, mut xm) = (x.to_vec(), x.to_vec());
         xp[j] += h;
         xm[j] -= h;
         let ((fp, yp), (fm, ym)) = (eval(&xp, u), eval(&xm, u));
-        let df: Vec<f64> = fp.iter().zip(&fm).map(|(a, b)| (a - b) / (2.0 * h)).collect();
-        let dy: Vec<f64> = yp.iter().zip(&ym).map(|(a, b)| (a - b) / (2.0 * h)).collect();
+        let df: Vec<f64> = fp
+            .iter()
+            .zip(&fm)
+            .map(|(a, b)| (a - b) / (2.0 * h))
+            .collect();
+        let dy: Vec<f64> = yp
+            .iter()
+            .zip(&ym)
+            .map(|(a, b)| (a - b) / (2.0 * h))
+            .collect();
         compare(0, "df/dx", nx, nx, j, &df);
         compare(2, "dy/dx", ny, nx, j, &dy);
     }
@@ -86,8 +119,16 @@ pub fn component_jacobian<C: Component>(c: &C, t: f64, x: &[f64], s: &[f64], u: 
         up[j] += h;
         um[j] -= h;
         let ((fp, yp), (fm, ym)) = (eval(x, &up), eval(x, &um));
-        let df: Vec<f64> = fp.iter().zip(&fm).map(|(a, b)| (a - b) / (2.0 * h)).collect();
-        let dy: Vec<f64> = yp.iter().zip(&ym).map(|(a, b)| (a - b) / (2.0 * h)).collect();
+        let df: Vec<f64> = fp
+            .iter()
+            .zip(&fm)
+            .map(|(a, b)| (a - b) / (2.0 * h))
+            .collect();
+        let dy: Vec<f64> = yp
+            .iter()
+            .zip(&ym)
+            .map(|(a, b)| (a - b) / (2.0 * h))
+            .collect();
         compare(1, "df/du", nx, nu, j, &df);
         compare(3, "dy/du", ny, nu, j, &dy);
     }
@@ -99,7 +140,11 @@ pub fn system_jacobian<S: OdeSystem>(sys: &mut S, t: f64, x: &[f64]) -> Jacobian
     let n = sys.len();
     let mut jac = faer::Mat::<f64>::zeros(n, n);
     sys.jacobian(t, x, jac.as_mut());
-    let mut check = JacobianCheck { max_error: 0.0, worst: String::new(), entries: 0 };
+    let mut check = JacobianCheck {
+        max_error: 0.0,
+        worst: String::new(),
+        entries: 0,
+    };
     let (mut fp, mut fm) = (vec![0.0; n], vec![0.0; n]);
     for j in 0..n {
         let h = step(x[j]);
@@ -117,7 +162,11 @@ pub fn system_jacobian<S: OdeSystem>(sys: &mut S, t: f64, x: &[f64]) -> Jacobian
             let error = (a - fd).abs() / a.abs().max(1.0);
             if error > check.max_error {
                 check.max_error = error;
-                check.worst = format!("({}, {}): analytic {a:e}, finite difference {fd:e}", sys.state_name(i), sys.state_name(j));
+                check.worst = format!(
+                    "({}, {}): analytic {a:e}, finite difference {fd:e}",
+                    sys.state_name(i),
+                    sys.state_name(j)
+                );
             }
         }
     }

@@ -115,7 +115,10 @@ pub struct JacobianBlocks<'a> {
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum ParameterError {
     #[error("`{name}` is not a parameter of {component}")]
-    Unknown { component: &'static str, name: String },
+    Unknown {
+        component: &'static str,
+        name: String,
+    },
     #[error("{component} parameter `{name}` holds {expected} values, {given} were given")]
     WrongLength {
         component: &'static str,

@@ -33,7 +33,8 @@ pub trait Components: Clone {
     fn jacobian(&self, k: usize, t: f64, x: &[f64], s: &[f64], u: &[f64], jac: JacobianBlocks<'_>);
     fn zero_crossings(&self, k: usize, t: f64, x: &[f64], s: &[f64], u: &[f64], z: &mut [f64]);
     fn switch_update(&self, k: usize, j: usize, t: f64, x: &[f64], s: &[f64], u: &[f64]) -> f64;
-    fn set_parameter(&mut self, k: usize, name: &str, values: &[f64]) -> Result<(), ParameterError>;
+    fn set_parameter(&mut self, k: usize, name: &str, values: &[f64])
+        -> Result<(), ParameterError>;
     fn parameter(&self, k: usize, name: &str) -> Option<Vec<f64>>;
 }
 
@@ -62,7 +63,9 @@ pub enum ModelError {
         first: String,
         second: String,
     },
-    #[error("`{from} => {to}` connects nothing: no output of {from} has the name of an input of {to}")]
+    #[error(
+        "`{from} => {to}` connects nothing: no output of {from} has the name of an input of {to}"
+    )]
     NothingInCommon { from: String, to: String },
     #[error("input {input} has no default and is not connected")]
     Unconnected { input: String },
@@ -204,7 +207,10 @@ impl<C: Components> Model<C> {
             }
         }
         let defaults = |f: fn(&ComponentMeta) -> &'static [f64]| -> Vec<f64> {
-            instances.iter().flat_map(|i| f(i.meta).iter().copied()).collect()
+            instances
+                .iter()
+                .flat_map(|i| f(i.meta).iter().copied())
+                .collect()
         };
         let mut model = Model {
             components,
@@ -258,11 +264,19 @@ impl<C: Components> Model<C> {
             for local_row in 0..count {
                 // (column, local jacobian entry, source entry or DIRECT)
                 let mut contributions: Vec<(u32, u32, u32)> = Vec::new();
-                for (e, &(i, j)) in by_x.iter().enumerate().filter(|(_, p)| p.0 as usize == local_row) {
+                for (e, &(i, j)) in by_x
+                    .iter()
+                    .enumerate()
+                    .filter(|(_, p)| p.0 as usize == local_row)
+                {
                     let _ = i;
                     contributions.push(((off.x + j as usize) as u32, (x_base + e) as u32, DIRECT));
                 }
-                for (e, &(_, j)) in by_u.iter().enumerate().filter(|(_, p)| p.0 as usize == local_row) {
+                for (e, &(_, j)) in by_u
+                    .iter()
+                    .enumerate()
+                    .filter(|(_, p)| p.0 as usize == local_row)
+                {
                     let input = off.u + j as usize;
                     match (self.source[input], self.free_column[input]) {
                         (Some(y), _) => {
@@ -273,7 +287,11 @@ impl<C: Components> Model<C> {
                                 continue;
                             }
                             for entry in start[r]..start[r + 1] {
-                                contributions.push((cols[entry], (u_base + e) as u32, entry as u32));
+                                contributions.push((
+                                    cols[entry],
+                                    (u_base + e) as u32,
+                                    entry as u32,
+                                ));
                             }
                         }
                         (None, Some(column)) => {
@@ -330,7 +348,12 @@ impl<C: Components> Model<C> {
         &self,
         k: usize,
         x: &'a [f64],
-    ) -> (std::ops::Range<usize>, &'a [f64], std::ops::Range<usize>, std::ops::Range<usize>) {
+    ) -> (
+        std::ops::Range<usize>,
+        &'a [f64],
+        std::ops::Range<usize>,
+        std::ops::Range<usize>,
+    ) {
         let meta = C::INSTANCES[k].meta;
         let o = &self.offsets[k];
         (
@@ -385,7 +408,8 @@ impl<C: Components> Model<C> {
                 dydx: yx,
                 dydu: yu,
             };
-            self.components.jacobian(k, t, xk, &self.s[s], &self.u[u], blocks);
+            self.components
+                .jacobian(k, t, xk, &self.s[s], &self.u[u], blocks);
         }
         self.values.fill(0.0);
         for op in &self.tape {
@@ -425,20 +449,35 @@ impl<C: Components> Model<C> {
 
     /// Unit of a global output.
     pub fn output_unit(&self, i: usize) -> &'static str {
-        self.port_of(i, |o| o.y, |m| m.outputs).map_or("", |p| p.unit)
+        self.port_of(i, |o| o.y, |m| m.outputs)
+            .map_or("", |p| p.unit)
     }
 
     /// Unit of a state.
     pub fn state_unit(&self, i: usize) -> &'static str {
-        self.port_of(i, |o| o.x, |m| m.states).map_or("", |p| p.unit)
+        self.port_of(i, |o| o.x, |m| m.states)
+            .map_or("", |p| p.unit)
     }
 
-    fn port_of(&self, i: usize, start: fn(&Offsets) -> usize, ports: fn(&ComponentMeta) -> &'static [Port]) -> Option<&'static Port> {
-        let k = (0..C::INSTANCES.len()).rev().find(|&k| start(&self.offsets[k]) <= i)?;
-        ComponentMeta::locate(ports(C::INSTANCES[k].meta), i - start(&self.offsets[k])).map(|(p, _)| p)
+    fn port_of(
+        &self,
+        i: usize,
+        start: fn(&Offsets) -> usize,
+        ports: fn(&ComponentMeta) -> &'static [Port],
+    ) -> Option<&'static Port> {
+        let k = (0..C::INSTANCES.len())
+            .rev()
+            .find(|&k| start(&self.offsets[k]) <= i)?;
+        ComponentMeta::locate(ports(C::INSTANCES[k].meta), i - start(&self.offsets[k]))
+            .map(|(p, _)| p)
     }
 
-    fn label(&self, i: usize, start: fn(&Offsets) -> usize, ports: fn(&ComponentMeta) -> &'static [Port]) -> String {
+    fn label(
+        &self,
+        i: usize,
+        start: fn(&Offsets) -> usize,
+        ports: fn(&ComponentMeta) -> &'static [Port],
+    ) -> String {
         let k = (0..C::INSTANCES.len())
             .rev()
             .find(|&k| start(&self.offsets[k]) <= i)
@@ -460,12 +499,12 @@ impl<C: Components> Model<C> {
     /// Resolve `instance.port` or `instance.port(k)` (1-based element) among `kind`.
     fn resolve(&self, name: &str, kind: Kind) -> Result<Vec<usize>, ModelError> {
         let (path, element) = split_element(name);
-        let (instance, port_name) = path
-            .split_once('.')
-            .ok_or_else(|| ModelError::UnknownName {
-                name: name.to_string(),
-                hint: " (write `instance.port` or `instance.port(k)`)".to_string(),
-            })?;
+        let (instance, port_name) =
+            path.split_once('.')
+                .ok_or_else(|| ModelError::UnknownName {
+                    name: name.to_string(),
+                    hint: " (write `instance.port` or `instance.port(k)`)".to_string(),
+                })?;
         let k = self.instance_index(instance)?;
         let inst = C::INSTANCES[k];
         let (ports, base, kind_name) = match kind {
@@ -519,7 +558,12 @@ impl<C: Components> Model<C> {
     }
 
     /// Set a parameter of an instance: `set_parameter("ll", "qbr", &[8474.0])`.
-    pub fn set_parameter(&mut self, instance: &str, name: &str, values: &[f64]) -> Result<(), ModelError> {
+    pub fn set_parameter(
+        &mut self,
+        instance: &str,
+        name: &str,
+        values: &[f64],
+    ) -> Result<(), ModelError> {
         let k = self.instance_index(instance)?;
         self.components
             .set_parameter(k, name, values)
@@ -532,24 +576,27 @@ impl<C: Components> Model<C> {
     /// A parameter's flat values.
     pub fn parameter(&self, instance: &str, name: &str) -> Result<Vec<f64>, ModelError> {
         let k = self.instance_index(instance)?;
-        self.components.parameter(k, name).ok_or_else(|| ModelError::UnknownPort {
-            instance: C::INSTANCES[k].name.to_string(),
-            type_name: C::INSTANCES[k].meta.type_name,
-            kind: "parameter",
-            port: name.to_string(),
-        })
+        self.components
+            .parameter(k, name)
+            .ok_or_else(|| ModelError::UnknownPort {
+                instance: C::INSTANCES[k].name.to_string(),
+                type_name: C::INSTANCES[k].meta.type_name,
+                kind: "parameter",
+                port: name.to_string(),
+            })
     }
 
     /// Indices of outputs (or, failing that, states) by name, for recording and C/D.
     pub fn signal(&self, name: &str) -> Result<Signal, ModelError> {
         match self.resolve(name, Kind::Output) {
             Ok(indices) => Ok(Signal::Outputs(indices)),
-            Err(ModelError::UnknownPort { .. }) => self.resolve(name, Kind::State).map(Signal::States).map_err(|_| {
-                ModelError::UnknownName {
+            Err(ModelError::UnknownPort { .. }) => self
+                .resolve(name, Kind::State)
+                .map(Signal::States)
+                .map_err(|_| ModelError::UnknownName {
                     name: name.to_string(),
                     hint: " as an output or a state".to_string(),
-                }
-            }),
+                }),
             Err(e) => Err(e),
         }
     }
@@ -588,9 +635,13 @@ impl<C: Components> Model<C> {
     pub fn analysed_states(&self) -> Vec<usize> {
         (0..self.nx)
             .filter(|&i| {
-                let k = (0..C::INSTANCES.len()).rev().find(|&k| self.offsets[k].x <= i).unwrap_or(0);
+                let k = (0..C::INSTANCES.len())
+                    .rev()
+                    .find(|&k| self.offsets[k].x <= i)
+                    .unwrap_or(0);
                 let meta = C::INSTANCES[k].meta;
-                ComponentMeta::locate(meta.states, i - self.offsets[k].x).is_some_and(|(p, _)| !p.frozen)
+                ComponentMeta::locate(meta.states, i - self.offsets[k].x)
+                    .is_some_and(|(p, _)| !p.frozen)
             })
             .collect()
     }
@@ -644,7 +695,10 @@ impl<C: Components> Model<C> {
         let mut b = nalgebra::DMatrix::zeros(ns, ni);
         let mut c = nalgebra::DMatrix::zeros(no, ns);
         let mut d = nalgebra::DMatrix::zeros(no, ni);
-        let fill_row = |row: usize, r: usize, left: &mut nalgebra::DMatrix<f64>, right: &mut nalgebra::DMatrix<f64>| {
+        let fill_row = |row: usize,
+                        r: usize,
+                        left: &mut nalgebra::DMatrix<f64>,
+                        right: &mut nalgebra::DMatrix<f64>| {
             for e in self.rows.row(row) {
                 let col = self.rows.cols[e] as usize;
                 let v = self.values[e];
@@ -689,14 +743,19 @@ impl<C: Components> Model<C> {
         let mut pending: Vec<(usize, String, Vec<f64>, usize)> = Vec::new();
         for assignment in &aux.assignments {
             let located = |e: ModelError| ModelError::UnknownName {
-                name: format!("{}:{}:{}: {}", aux.file, assignment.line, assignment.column, assignment.name),
+                name: format!(
+                    "{}:{}:{}: {}",
+                    aux.file, assignment.line, assignment.column, assignment.name
+                ),
                 hint: format!(" ({e})"),
             };
             let (k, item) = self.split_easy5_name(&assignment.name).map_err(located)?;
             let inst = C::INSTANCES[k];
             let full = format!("{}.{}", inst.name, item);
             if let Some(current) = self.components.parameter(k, &item) {
-                let cols = find_port(inst.meta.parameters, &item).map(|p| p.cols).unwrap_or(1);
+                let cols = find_port(inst.meta.parameters, &item)
+                    .map(|p| p.cols)
+                    .unwrap_or(1);
                 let slot = match pending.iter().position(|p| p.0 == k && p.1 == item) {
                     Some(i) => i,
                     None => {
@@ -707,13 +766,17 @@ impl<C: Components> Model<C> {
                 place(&mut pending[slot].2, cols, assignment).map_err(located)?;
             } else if let Ok(indices) = self.resolve(&full, Kind::Input) {
                 let mut values: Vec<f64> = indices.iter().map(|&i| self.u[i]).collect();
-                let cols = find_port(inst.meta.inputs, &item).map(|p| p.cols).unwrap_or(1);
+                let cols = find_port(inst.meta.inputs, &item)
+                    .map(|p| p.cols)
+                    .unwrap_or(1);
                 place(&mut values, cols, assignment).map_err(located)?;
                 self.set_input(&full, &values).map_err(located)?;
             } else {
                 let indices = self.resolve(&full, Kind::State).map_err(located)?;
                 let mut values: Vec<f64> = indices.iter().map(|&i| self.x_initial[i]).collect();
-                let cols = find_port(inst.meta.states, &item).map(|p| p.cols).unwrap_or(1);
+                let cols = find_port(inst.meta.states, &item)
+                    .map(|p| p.cols)
+                    .unwrap_or(1);
                 place(&mut values, cols, assignment).map_err(located)?;
                 self.set_initial(&full, &values).map_err(located)?;
             }
@@ -822,7 +885,11 @@ fn finite(name: &str, value: f64) -> Result<(), ModelError> {
 /// Write an assignment's values into a flat row-major array of `cols` columns,
 /// growing it by whole rows where a row-order write runs past its end (a table's
 /// number of rows is the data's, as EASY5's variable dimension N).
-fn place(values: &mut Vec<f64>, cols: usize, assignment: &crate::io::Assignment) -> Result<(), ModelError> {
+fn place(
+    values: &mut Vec<f64>,
+    cols: usize,
+    assignment: &crate::io::Assignment,
+) -> Result<(), ModelError> {
     use crate::io::Order;
     let cols = cols.max(1);
     let rows_now = values.len() / cols;
@@ -923,8 +990,10 @@ fn resolve_links(
                 kind,
                 port: port.to_string(),
             };
-            let out = find_port(ma.outputs, link.from_port).ok_or_else(|| unknown("output", link.from_port, a))?;
-            let input = find_port(mb.inputs, link.to_port).ok_or_else(|| unknown("input", link.to_port, b))?;
+            let out = find_port(ma.outputs, link.from_port)
+                .ok_or_else(|| unknown("output", link.from_port, a))?;
+            let input = find_port(mb.inputs, link.to_port)
+                .ok_or_else(|| unknown("input", link.to_port, b))?;
             vec![(out, input)]
         };
         for (out, input) in pairs {
@@ -945,9 +1014,12 @@ fn resolve_links(
             }
             if let Some(existing) = source[u0] {
                 let first_k = owners(instances, |m| m.ny())[existing];
-                let first_port = ComponentMeta::locate(instances[first_k].meta.outputs, existing - offsets[first_k].y)
-                    .map(|(p, _)| port_name(instances[first_k].name, p, None))
-                    .unwrap_or_default();
+                let first_port = ComponentMeta::locate(
+                    instances[first_k].meta.outputs,
+                    existing - offsets[first_k].y,
+                )
+                .map(|(p, _)| port_name(instances[first_k].name, p, None))
+                .unwrap_or_default();
                 return Err(ModelError::TwoSources {
                     input: to,
                     first: first_port,
@@ -979,7 +1051,9 @@ fn evaluation_order(
         let meta = instances[b].meta;
         let mut from_seen = vec![false; n];
         for j in 0..meta.nu() {
-            let Some(y) = source[offsets[b].u + j] else { continue };
+            let Some(y) = source[offsets[b].u + j] else {
+                continue;
+            };
             let feeds = meta.dydu.iter().any(|&(_, jj)| jj as usize == j);
             let a = owner_of_output[y];
             if feeds {
@@ -1018,16 +1092,25 @@ fn evaluation_order(
     let mut visited = Vec::new();
     while !visited.contains(&at) {
         visited.push(at);
-        let Some(&(b, y, u)) = edges[at].iter().find(|(b, _, _)| left.contains(b)) else { break };
+        let Some(&(b, y, u)) = edges[at].iter().find(|(b, _, _)| left.contains(b)) else {
+            break;
+        };
         let out = ComponentMeta::locate(instances[at].meta.outputs, y - offsets[at].y);
         let inp = ComponentMeta::locate(instances[b].meta.inputs, u - offsets[b].u);
         if let (Some((op, _)), Some((ip, _))) = (out, inp) {
-            path.push(format!("{} -> {}", port_name(instances[at].name, op, None), port_name(instances[b].name, ip, None)));
+            path.push(format!(
+                "{} -> {}",
+                port_name(instances[at].name, op, None),
+                port_name(instances[b].name, ip, None)
+            ));
         }
         at = b;
     }
     Err(ModelError::AlgebraicLoop {
-        path: format!("{} (each input feeds its component's outputs directly)", path.join(", ")),
+        path: format!(
+            "{} (each input feeds its component's outputs directly)",
+            path.join(", ")
+        ),
     })
 }
 
@@ -1083,7 +1166,17 @@ impl<C: Components> crate::ode::OdeSystem for Model<C> {
                 .filter(|&j| crossed[j])
                 .map(|j| {
                     let local = j - s.start;
-                    (j, self.components.switch_update(k, local, t, xk, &self.s[s.clone()], &self.u[u.clone()]))
+                    (
+                        j,
+                        self.components.switch_update(
+                            k,
+                            local,
+                            t,
+                            xk,
+                            &self.s[s.clone()],
+                            &self.u[u.clone()],
+                        ),
+                    )
                 })
                 .collect();
             for (j, v) in updates {

@@ -50,12 +50,20 @@ impl<C: Components> Model<C> {
 
     /// Simulate from the initial state and record the named signals
     /// (`instance.port` or `instance.port(k)`, outputs or states) at every output time.
-    pub fn simulate(&mut self, options: &SimOptions, record: &[&str]) -> Result<Simulation, SimulationError> {
+    pub fn simulate(
+        &mut self,
+        options: &SimOptions,
+        record: &[&str],
+    ) -> Result<Simulation, SimulationError> {
         let mut signals = Vec::with_capacity(record.len());
         let (mut names, mut units) = (Vec::new(), Vec::new());
         for name in record {
             let signal = self.signal(name)?;
-            let (indices, label, unit): (&Vec<usize>, fn(&Self, usize) -> String, fn(&Self, usize) -> &'static str) = match &signal {
+            let (indices, label, unit): (
+                &Vec<usize>,
+                fn(&Self, usize) -> String,
+                fn(&Self, usize) -> &'static str,
+            ) = match &signal {
                 Signal::Outputs(i) => (i, Self::output_label, Self::output_unit),
                 Signal::States(i) => (i, Self::state_label, Self::state_unit),
             };

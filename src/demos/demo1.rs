@@ -4,7 +4,9 @@
 
 use std::path::Path;
 
-use crate::components::{Gust, LateralDerivatives, LinearLateral, LinearLongitudinal, LongitudinalDerivatives, Units};
+use crate::components::{
+    Gust, LateralDerivatives, LinearLateral, LinearLongitudinal, LongitudinalDerivatives, Units,
+};
 use crate::runtime::io::{read_ax, read_matrix_file};
 use crate::runtime::Model;
 
@@ -33,15 +35,29 @@ crate::model! {
 pub const INPUTS: [&str; 4] = ["ll.de", "ll.dp", "ld.da", "ld.dr"];
 
 /// Linear-model outputs (the states), in the guide's order.
-pub const OUTPUTS: [&str; 8] = ["ll.du", "ll.w", "ll.q", "ll.dt", "ld.v", "ld.p", "ld.r", "ld.phi"];
+pub const OUTPUTS: [&str; 8] = [
+    "ll.du", "ll.w", "ll.q", "ll.dt", "ld.v", "ld.p", "ld.r", "ld.phi",
+];
 
 /// The tutorial's six displays: (title, unit label, signals).
 pub const DISPLAYS: [(&str, &str, &[&str]); 6] = [
-    ("Display 1: gust profiles WM2GU(3), WM2GU11(2)", "m/s", &["gu.wm(3)", "gu11.wm(2)"]),
-    ("Display 2: Q LL, DT LL, NZ LL", "rad/s, rad, -", &["ll.q", "ll.dt", "ll.nz"]),
+    (
+        "Display 1: gust profiles WM2GU(3), WM2GU11(2)",
+        "m/s",
+        &["gu.wm(3)", "gu11.wm(2)"],
+    ),
+    (
+        "Display 2: Q LL, DT LL, NZ LL",
+        "rad/s, rad, -",
+        &["ll.q", "ll.dt", "ll.nz"],
+    ),
     ("Display 3: DU LL, W LL", "m/s", &["ll.du", "ll.w"]),
     ("Display 4: R LD, PHI LD", "rad/s, rad", &["ld.r", "ld.phi"]),
-    ("Display 5: V LD, P LD, PD LD", "m/s, rad/s, rad/s^2", &["ld.v", "ld.p", "ld.pd"]),
+    (
+        "Display 5: V LD, P LD, PD LD",
+        "m/s, rad/s, rad/s^2",
+        &["ld.v", "ld.p", "ld.pd"],
+    ),
     ("Display 6: BET LD, ALP LL", "rad", &["ld.bet", "ll.alp"]),
 ];
 

@@ -76,7 +76,6 @@ pub fn bdf<S: OdeSystem>(
             });
         }
         gear.step(sys, &mut stats)?;
-        if std::env::var("BDF_TRACE").is_ok() { eprintln!("TRACE t={:.6e} h={:.3e} k={} err={:.3e} eq={}", gear.t, gear.h, gear.order, gear.error_norm, gear.equal_steps); }
         stats.steps += 1;
 
         let interpolant = Interpolant {
@@ -157,7 +156,9 @@ struct Bdf {
 
 /// How the corrector iteration of one trial step ended.
 enum Corrector {
-    Converged { iterations: usize },
+    Converged {
+        iterations: usize,
+    },
     /// Did not converge; `Some` when a derivative was non-finite.
     Failed(Option<NonFiniteTrial>),
 }
@@ -233,7 +234,13 @@ impl Bdf {
         Ok(())
     }
 
-    fn evaluate_jacobian<S: OdeSystem>(&mut self, sys: &mut S, t: f64, x: &[f64], stats: &mut Stats) {
+    fn evaluate_jacobian<S: OdeSystem>(
+        &mut self,
+        sys: &mut S,
+        t: f64,
+        x: &[f64],
+        stats: &mut Stats,
+    ) {
         sys.jacobian(t, x, self.newton.jacobian.as_mut());
         stats.jacobian_evaluations += 1;
         self.jacobian_age = 0;
@@ -256,6 +263,8 @@ impl Bdf {
         if self.h > self.h_max {
             self.rescale_step(self.h_max / self.h);
         }
+        // Non-finite values in any trial of this step make that the reported cause if
+        // the step size collapses.
         let mut non_finite: Option<NonFiniteTrial> = None;
         loop {
             if self.h < events::min_step(t) {
@@ -268,7 +277,7 @@ impl Bdf {
             self.predict();
             match self.solve_corrector(sys, t_new, stats) {
                 Corrector::Failed(cause) => {
-                    non_finite = cause;
+                    non_finite = cause.or(non_finite);
                     stats.rejected_steps += 1;
                     let ratio = match cause {
                         Some(_) => NON_FINITE_RATIO,
@@ -277,7 +286,6 @@ impl Bdf {
                     self.rescale_step(ratio);
                 }
                 Corrector::Converged { iterations } => {
-                    non_finite = None;
                     // Fewer Newton iterations suggest the step could be a bit longer.
                     let max_iterations = NEWTON_MAX_ITERATIONS as f64;
                     let safety = 0.9 * (2.0 * max_iterations + 1.0)
@@ -311,7 +319,12 @@ impl Bdf {
 
     /// Solves the corrector equation at `t_new`, refreshing the Jacobian once if the
     /// iteration fails with an old one.
-    fn solve_corrector<S: OdeSystem>(&mut self, sys: &mut S, t_new: f64, stats: &mut Stats) -> Corrector {
+    fn solve_corrector<S: OdeSystem>(
+        &mut self,
+        sys: &mut S,
+        t_new: f64,
+        stats: &mut Stats,
+    ) -> Corrector {
         let c = self.h / gamma(self.order);
         loop {
             if !self.jacobian_fresh && self.jacobian_age >= JACOBIAN_MAX_AGE {
@@ -340,13 +353,23 @@ impl Bdf {
     /// Simplified Newton iteration for `d - c*f(t_new, y_predict + d) + psi = 0` (SciPy's
     /// `solve_bdf_system`), stopping early when the observed convergence rate says the
     /// tolerance cannot be reached in the remaining iterations.
-    fn newton_iterations<S: OdeSystem>(&mut self, sys: &mut S, t_new: f64, c: f64, stats: &mut Stats) -> Corrector {
+    fn newton_iterations<S: OdeSystem>(
+        &mut self,
+        sys: &mut S,
+        t_new: f64,
+        c: f64,
+        stats: &mut Stats,
+    ) -> Corrector {
         self.y_new.copy_from_slice(&self.y_predict);
         self.correction.fill(0.0);
         // With `I - c_old*J` factorised for an older `c`, CVODE's scaling of the
         // increment by 2/(1 + c/c_old) compensates most of the mismatch.
         let c_ratio = c / self.newton.c_factored.unwrap_or(c);
-        let increment_scale = if c_ratio == 1.0 { 1.0 } else { 2.0 / (1.0 + c_ratio) };
+        let increment_scale = if c_ratio == 1.0 {
+            1.0
+        } else {
+            2.0 / (1.0 + c_ratio)
+        };
         let mut previous_norm: Option<f64> = None;
         for k in 0..NEWTON_MAX_ITERATIONS {
             sys.rhs(t_new, &self.y_new, &mut self.f);
@@ -354,7 +377,11 @@ impl Bdf {
             stats.newton_iterations += 1;
             if let Some(index) = events::first_non_finite(&self.f) {
                 let value = self.f[index];
-                return Corrector::Failed(Some(NonFiniteTrial { t: t_new, index, value }));
+                return Corrector::Failed(Some(NonFiniteTrial {
+                    t: t_new,
+                    index,
+                    value,
+                }));
             }
             for i in 0..self.n {
                 self.delta[i] = c * self.f[i] - self.psi[i] - self.correction[i];
@@ -377,7 +404,8 @@ impl Bdf {
                 self.y_new[i] += self.delta[i];
                 self.correction[i] += self.delta[i];
             }
-            let converged = norm == 0.0 || rate.is_some_and(|rate| rate / (1.0 - rate) * norm < self.newton_tol);
+            let converged = norm == 0.0
+                || rate.is_some_and(|rate| rate / (1.0 - rate) * norm < self.newton_tol);
             if converged {
                 return Corrector::Converged { iterations: k + 1 };
             }
@@ -415,21 +443,38 @@ impl Bdf {
         }
         let d = &self.differences;
         let weighted = |k: usize, row: usize| {
-            events::rms(self.n, |i| error_constant(k) * d.row(row)[i] / self.scale[i])
+            events::rms(self.n, |i| {
+                error_constant(k) * d.row(row)[i] / self.scale[i]
+            })
         };
-        let error_lower = if order > 1 { weighted(order - 1, order) } else { f64::INFINITY };
-        let error_higher = if order < MAX_ORDER { weighted(order + 1, order + 2) } else { f64::INFINITY };
+        let error_lower = if order > 1 {
+            weighted(order - 1, order)
+        } else {
+            f64::INFINITY
+        };
+        let error_higher = if order < MAX_ORDER {
+            weighted(order + 1, order + 2)
+        } else {
+            f64::INFINITY
+        };
         let ratios = [
             error_lower.powf(-1.0 / order as f64),
             self.error_norm.powf(-1.0 / (order + 1) as f64),
             error_higher.powf(-1.0 / (order + 2) as f64),
         ];
         // The first of equal ratios wins, as numpy's argmax in SciPy.
-        let (best, best_ratio) = ratios
-            .iter()
-            .copied()
-            .enumerate()
-            .fold((0, f64::NEG_INFINITY), |best, (i, r)| if r > best.1 { (i, r) } else { best });
+        let (best, best_ratio) =
+            ratios
+                .iter()
+                .copied()
+                .enumerate()
+                .fold((0, f64::NEG_INFINITY), |best, (i, r)| {
+                    if r > best.1 {
+                        (i, r)
+                    } else {
+                        best
+                    }
+                });
         self.order = order + best - 1;
         self.rescale_step(MAX_RATIO.min(self.safety * best_ratio));
     }
@@ -473,16 +518,17 @@ impl Differences {
     /// Rescales rows `0..=order` from step `h` to `ratio*h`: SciPy's `change_D`,
     /// `D <- (R(ratio) U)^T D` with the matrices of Shampine & Reichelt.
     fn rescale(&mut self, order: usize, ratio: f64) {
-        let r = rescale_matrix(order, ratio);
-        let u = rescale_matrix(order, 1.0);
         let n = self.n;
-        for i in 0..=order {
-            let target = &mut self.scratch[i * n..(i + 1) * n];
+        if n == 0 {
+            return;
+        }
+        let weights = rescale_weights(order, ratio);
+        let targets = self.scratch.chunks_exact_mut(n).take(order + 1);
+        for (i, target) in targets.enumerate() {
             target.fill(0.0);
-            for j in 0..=order {
-                // (R U)[j][i]
-                let weight: f64 = (0..=order).map(|k| r[j][k] * u[k][i]).sum();
-                let source = &self.rows[j * n..(j + 1) * n];
+            let sources = self.rows.chunks_exact(n).take(order + 1);
+            for (weight_row, source) in weights.iter().zip(sources) {
+                let weight = weight_row[i];
                 for (t, &s) in target.iter_mut().zip(source) {
                     *t += weight * s;
                 }
@@ -510,17 +556,39 @@ impl Differences {
     }
 }
 
+type SmallMatrix = [[f64; MAX_ORDER + 1]; MAX_ORDER + 1];
+
 /// Shampine & Reichelt's matrix `R`, `(order+1)` square, for a step ratio `ratio`
-/// (SciPy's `compute_R`): `R[i][j] = prod_{m=1..i} (m - 1 - ratio*j) / m`.
-fn rescale_matrix(order: usize, ratio: f64) -> [[f64; MAX_ORDER + 1]; MAX_ORDER + 1] {
+/// (SciPy's `compute_R`): `R[i][j] = prod_{m=1..i} (m - 1 - ratio*j) / m`, with row 0
+/// all ones and column 0 zero below it.
+fn rescale_matrix(order: usize, ratio: f64) -> SmallMatrix {
     let mut r = [[0.0; MAX_ORDER + 1]; MAX_ORDER + 1];
     r[0][..=order].fill(1.0);
     for i in 1..=order {
-        for j in 1..=order {
-            r[i][j] = r[i - 1][j] * (i as f64 - 1.0 - ratio * j as f64) / i as f64;
+        let (above, below) = r.split_at_mut(i);
+        let previous = &above[i - 1];
+        let row = below[0].iter_mut().zip(previous).enumerate();
+        for (j, (value, &prev)) in row.take(order + 1).skip(1) {
+            *value = prev * (i as f64 - 1.0 - ratio * j as f64) / i as f64;
         }
     }
     r
+}
+
+/// `W = R(ratio) U` with `U = R(1)`; rescaling maps `D` to `W^T D`. (`U` is its own
+/// inverse, which is why the product changes the step of the differences.)
+fn rescale_weights(order: usize, ratio: f64) -> SmallMatrix {
+    let r = rescale_matrix(order, ratio);
+    let u = rescale_matrix(order, 1.0);
+    let mut w = [[0.0; MAX_ORDER + 1]; MAX_ORDER + 1];
+    for (w_row, r_row) in w.iter_mut().zip(&r).take(order + 1) {
+        for (&r_jk, u_row) in r_row.iter().zip(&u).take(order + 1) {
+            for (w_ji, &u_ki) in w_row.iter_mut().zip(u_row).take(order + 1) {
+                *w_ji += r_jk * u_ki;
+            }
+        }
+    }
+    w
 }
 
 /// The polynomial interpolating the last `order + 1` solution values (SciPy's
@@ -558,7 +626,8 @@ struct NewtonMatrix {
 
 impl NewtonMatrix {
     fn new(n: usize) -> Self {
-        let factor_req = lu_factor::lu_in_place_scratch::<usize, f64>(n, n, Par::Seq, Default::default());
+        let factor_req =
+            lu_factor::lu_in_place_scratch::<usize, f64>(n, n, Par::Seq, Default::default());
         let solve_req = lu_solve::solve_in_place_scratch::<usize, f64>(n, 1, Par::Seq);
         NewtonMatrix {
             jacobian: Mat::zeros(n, n),

@@ -75,8 +75,8 @@ pub fn dopri5<S: OdeSystem>(
     let mut w = Workspace::new(n);
     let mut t = options.t_start;
     w.x.copy_from_slice(x0);
-    let mut controller = Controller::new();
-    let mut h = start_or_restart(sys, t, options, &mut w, &mut stats, true)?;
+    let h_initial = start_or_restart(sys, t, options, &mut w, &mut stats, true)?;
+    let mut controller = Controller::new(h_initial, h_max);
     let mut monitor = Monitor::start(sys, options, x0, &mut record);
 
     while t < options.t_stop {
@@ -86,16 +86,8 @@ pub fn dopri5<S: OdeSystem>(
                 max_steps: options.max_steps,
             });
         }
-        let (h_used, t_new) = advance_one_step(
-            sys,
-            t,
-            &mut h,
-            options,
-            h_max,
-            &mut controller,
-            &mut w,
-            &mut stats,
-        )?;
+        let (h_used, t_new) =
+            advance_one_step(sys, t, options, &mut controller, &mut w, &mut stats)?;
         stats.steps += 1;
         w.prepare_dense_output(h_used);
 
@@ -117,8 +109,8 @@ pub fn dopri5<S: OdeSystem>(
             Some(t_event) => {
                 t = t_event;
                 w.x.copy_from_slice(&w.x_event);
-                controller = Controller::new();
-                h = start_or_restart(sys, t, options, &mut w, &mut stats, false)?;
+                let h_restart = start_or_restart(sys, t, options, &mut w, &mut stats, false)?;
+                controller = Controller::new(h_restart, h_max);
             }
             None => {
                 t = t_new;
@@ -169,8 +161,11 @@ fn start_or_restart<S: OdeSystem>(
     Ok(events::initial_step(sys, input, probe_x, probe_f, stats))
 }
 
-/// Hairer's PI controller state.
+/// Hairer's PI step-size controller.
 struct Controller {
+    /// Step to try next.
+    h: f64,
+    h_max: f64,
     /// Error of the last accepted step (bounded below), for the PI term.
     previous_error: f64,
     /// The last attempt was rejected: the next accepted step must not grow.
@@ -178,63 +173,70 @@ struct Controller {
 }
 
 impl Controller {
-    fn new() -> Self {
+    fn new(h: f64, h_max: f64) -> Self {
         Controller {
+            h,
+            h_max,
             previous_error: 1e-4,
             last_rejected: false,
         }
     }
 
-    /// Next step after a step of size `h` with error norm `error` (accepted when <= 1).
-    fn next_step(&mut self, h: f64, error: f64, h_max: f64) -> f64 {
+    /// Sets the next step after a step of size `h` with error norm `error` (accepted
+    /// when <= 1).
+    fn update(&mut self, h: f64, error: f64) {
         let integral = error.powf(EXPONENT);
         if error <= 1.0 {
             let divisor = (integral / self.previous_error.powf(BETA) / SAFETY)
                 .clamp(1.0 / MAX_RATIO, 1.0 / MIN_RATIO);
-            let mut h_new = (h / divisor).min(h_max);
+            self.h = (h / divisor).min(self.h_max);
             if self.last_rejected {
-                h_new = h_new.min(h);
+                self.h = self.h.min(h);
             }
             self.previous_error = error.max(1e-4);
             self.last_rejected = false;
-            h_new
         } else {
+            self.h = h / (integral / SAFETY).min(1.0 / MIN_RATIO);
             self.last_rejected = true;
-            h / (integral / SAFETY).min(1.0 / MIN_RATIO)
         }
+    }
+
+    /// Shrinks the step after a trial step produced non-finite values.
+    fn reject_non_finite(&mut self, h: f64) {
+        self.h = h * NON_FINITE_RATIO;
+        self.last_rejected = true;
     }
 }
 
 /// Attempts steps from `(t, w.x)` until one passes the error test; returns its size and
-/// end time and leaves the new state in `w.x_new`, the stages in `w.k` and the next step in `h`.
-#[allow(clippy::too_many_arguments)]
+/// end time, leaves the new state in `w.x_new`, the stages in `w.k` and the next step
+/// in the controller.
 fn advance_one_step<S: OdeSystem>(
     sys: &mut S,
     t: f64,
-    h: &mut f64,
     options: &SimOptions,
-    h_max: f64,
     controller: &mut Controller,
     w: &mut Workspace,
     stats: &mut Stats,
 ) -> Result<(f64, f64), SolveError> {
+    // Non-finite values of any trial of this step make that the reported cause if the
+    // step size collapses.
     let mut non_finite: Option<NonFiniteTrial> = None;
     loop {
-        *h = h.min(h_max);
-        if *h < events::min_step(t) {
-            return Err(events::step_too_small_error(sys, t, *h, non_finite));
+        let h = controller.h.min(controller.h_max);
+        if h < events::min_step(t) {
+            return Err(events::step_too_small_error(sys, t, h, non_finite));
         }
-        let (h_try, t_try) = events::step_towards_stop(t, *h, options.t_stop);
+        let (h_try, t_try) = events::step_towards_stop(t, h, options.t_stop);
         w.evaluate_stages(sys, t, h_try, stats);
         if let Some(trial) = w.first_non_finite(t, h_try) {
             non_finite = Some(trial);
             stats.rejected_steps += 1;
-            *h = h_try * NON_FINITE_RATIO;
-            controller.last_rejected = true;
+            controller.reject_non_finite(h_try);
             continue;
         }
         let error = w.error_norm(h_try, options.rtol, options.atol);
-        *h = controller.next_step(h_try, error, h_max);
+        controller.update(h_try, error);
         if error <= 1.0 {
             return Ok((h_try, t_try));
         }
@@ -279,16 +281,16 @@ impl Workspace {
         ];
         for (stage, (c, a)) in rows.iter().enumerate() {
             let (done, rest) = self.k.split_at_mut(stage + 1);
-            for i in 0..self.x.len() {
+            for (i, (stage_x, &x)) in self.x_stage.iter_mut().zip(&self.x).enumerate() {
                 let increment: f64 = a.iter().zip(done.iter()).map(|(aj, kj)| aj * kj[i]).sum();
-                self.x_stage[i] = self.x[i] + h * increment;
+                *stage_x = x + h * increment;
             }
             sys.rhs(t + c * h, &self.x_stage, &mut rest[0]);
         }
         let k = &self.k;
-        for i in 0..self.x.len() {
-            self.x_new[i] = self.x[i]
-                + h * (B1 * k[0][i] + B3 * k[2][i] + B4 * k[3][i] + B5 * k[4][i] + B6 * k[5][i]);
+        for (i, (x_new, &x)) in self.x_new.iter_mut().zip(&self.x).enumerate() {
+            *x_new =
+                x + h * (B1 * k[0][i] + B3 * k[2][i] + B4 * k[3][i] + B5 * k[4][i] + B6 * k[5][i]);
         }
         let (_, last) = self.k.split_at_mut(6);
         sys.rhs(t + h, &self.x_new, &mut last[0]);
@@ -304,7 +306,11 @@ impl Workspace {
                 value: values[index],
             })
         };
-        self.k[1..].iter().map(|k| found(k)).find_map(|trial| trial).or_else(|| found(&self.x_new))
+        self.k[1..]
+            .iter()
+            .map(|k| found(k))
+            .find_map(|trial| trial)
+            .or_else(|| found(&self.x_new))
     }
 
     /// RMS of the embedded error estimate relative to `atol + rtol * max(|x|, |x_new|)`.
@@ -312,7 +318,11 @@ impl Workspace {
         let k = &self.k;
         events::rms(self.x.len(), |i| {
             let error = h
-                * (E1 * k[0][i] + E3 * k[2][i] + E4 * k[3][i] + E5 * k[4][i] + E6 * k[5][i]
+                * (E1 * k[0][i]
+                    + E3 * k[2][i]
+                    + E4 * k[3][i]
+                    + E5 * k[4][i]
+                    + E6 * k[5][i]
                     + E7 * k[6][i]);
             error / (atol + rtol * self.x[i].abs().max(self.x_new[i].abs()))
         })
@@ -334,7 +344,11 @@ impl Workspace {
             r3[i] = euler_defect;
             r4[i] = change - h * k[6][i] - euler_defect;
             r5[i] = h
-                * (D1 * k[0][i] + D3 * k[2][i] + D4 * k[3][i] + D5 * k[4][i] + D6 * k[5][i]
+                * (D1 * k[0][i]
+                    + D3 * k[2][i]
+                    + D4 * k[3][i]
+                    + D5 * k[4][i]
+                    + D6 * k[5][i]
                     + D7 * k[6][i]);
         }
     }

@@ -67,7 +67,7 @@ pub(super) fn check_tolerances_and_steps(options: &SimOptions) -> Result<(), Sol
     }
     if let Some(h_max) = options.h_max {
         // Infinity is allowed: it means "no limit", like `None`.
-        if !(h_max > 0.0) {
+        if h_max.is_nan() || h_max <= 0.0 {
             return bad(format!("h_max must be positive, got {h_max}"));
         }
     }
@@ -116,12 +116,7 @@ pub(super) fn first_non_finite(values: &[f64]) -> Option<usize> {
 }
 
 /// The `NonFinite` error for state `i`.
-pub(super) fn non_finite_error<S: OdeSystem>(
-    sys: &S,
-    t: f64,
-    i: usize,
-    value: f64,
-) -> SolveError {
+pub(super) fn non_finite_error<S: OdeSystem>(sys: &S, t: f64, i: usize, value: f64) -> SolveError {
     SolveError::NonFinite {
         t,
         state: sys.state_name(i),

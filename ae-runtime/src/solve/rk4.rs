@@ -195,11 +195,8 @@ impl CubicHermite<'_> {
         let h10 = s * (1.0 - s) * (1.0 - s);
         let h01 = s * s * (3.0 - 2.0 * s);
         let h11 = s * s * (s - 1.0);
-        for i in 0..out.len() {
-            out[i] = h00 * self.x0[i]
-                + h * h10 * self.f0[i]
-                + h01 * self.x1[i]
-                + h * h11 * self.f1[i];
+        for (i, o) in out.iter_mut().enumerate() {
+            *o = h00 * self.x0[i] + h * h10 * self.f0[i] + h01 * self.x1[i] + h * h11 * self.f1[i];
         }
     }
 }

@@ -99,7 +99,9 @@ impl OdeSystem for Switch {
     }
     fn events(&mut self, t: f64, _x: &[f64], g: &mut [f64]) {
         // After the second switch there is nothing left to trigger.
-        g[0] = Switch::TIMES.get(self.phase).map_or(-1.0, |t_switch| t - t_switch);
+        g[0] = Switch::TIMES
+            .get(self.phase)
+            .map_or(-1.0, |t_switch| t - t_switch);
     }
     fn apply_events(&mut self, _t: f64, _x: &[f64], crossed: &[bool]) {
         if crossed[0] {
@@ -177,6 +179,10 @@ fn exponential_decay_matches_exp_for_all_methods() {
         let opts = options(method, 5.0, 0.1, rtol, 1e-12);
         let (summary, outputs) = run(&mut decay(), &[1.0], &opts).unwrap();
         let error = max_error(&outputs, |t| vec![(-t).exp()], 1e-3);
+        println!(
+            "decay {method:?}: max relative error {error:e}, {:?}",
+            summary.stats
+        );
         assert!(error < bound, "{method:?}: max relative error {error:e}");
         assert!((summary.final_state[0] - (-5.0f64).exp()).abs() < bound * 1e-2);
         assert_eq!(outputs.len(), 51, "{method:?}");
@@ -191,18 +197,22 @@ fn stiff_exact(t: f64) -> Vec<f64> {
 
 #[test]
 fn gear_solves_stiff_linear_system_in_few_steps() {
-    // Expected: the analytic solution above. Relative error floor 1e-3 of the solution
-    // scale, so the vanishing fast mode is judged absolutely.
+    // Expected: the analytic solution above. The error is taken relative to
+    // max(|x|, 1e-3): relative while the solution is above 1e-3 (through the fast
+    // transient and until t = 7.6), absolute (< 1e-9) in the long tail that shows off
+    // the stiffness, where x falls far below atol/rtol and relative error is meaningless.
     let gear_opts = options(Method::Gear, 100.0, 0.1, 1e-8, 1e-12);
     let (gear, outputs) = run(&mut stiff_pair(), &[2.0, 0.0], &gear_opts).unwrap();
     let error = max_error(&outputs, stiff_exact, 1e-3);
+    println!("stiff 2x2, Gear max error {error:e}");
     assert!(error < 1e-6, "Gear max relative error {error:e}");
-    let final_error = max_error(
-        &vec![(10.0, gear.final_state.clone())],
-        stiff_exact,
-        0.0,
+    let early: Record = outputs.iter().filter(|(t, _)| *t <= 5.0).cloned().collect();
+    let early_error = max_error(&early, stiff_exact, 0.0);
+    println!("stiff 2x2, Gear max relative error for t <= 5: {early_error:e}");
+    assert!(
+        early_error < 1e-6,
+        "Gear relative error for t <= 5: {early_error:e}"
     );
-    assert!(final_error < 1e-6, "Gear relative error at t = 10: {final_error:e}");
 
     let dopri_opts = SimOptions {
         method: Method::DormandPrince,
@@ -211,8 +221,9 @@ fn gear_solves_stiff_linear_system_in_few_steps() {
     let (dopri, _) = run(&mut stiff_pair(), &[2.0, 0.0], &dopri_opts).unwrap();
     println!("stiff 2x2, Gear:   {:?}", gear.stats);
     println!("stiff 2x2, DOPRI5: {:?}", dopri.stats);
-    // DOPRI5 is stability-limited to h < 3.3/1000 on [0, 10]: at least ~3000 steps.
-    assert!(dopri.stats.steps > 3000, "{:?}", dopri.stats);
+    // DOPRI5's stability region ends near h*lambda = -3.3: with lambda = -1000 it needs
+    // at least 100/0.0033 = 30000 steps whatever the tolerance.
+    assert!(dopri.stats.steps > 25_000, "{:?}", dopri.stats);
     assert!(
         gear.stats.steps * 10 < dopri.stats.steps,
         "Gear {} steps vs DOPRI5 {}",
@@ -226,11 +237,17 @@ fn harmonic_oscillator_over_ten_periods() {
     // Expected: x = cos t, v = -sin t; absolute error (solution amplitude 1).
     let t_stop = 20.0 * std::f64::consts::PI;
     let exact = |t: f64| vec![t.cos(), -t.sin()];
-    for (method, rtol, bound) in [(Method::DormandPrince, 1e-12, 1e-9), (Method::Gear, 1e-10, 1e-6)] {
+    for (method, rtol, bound) in [
+        (Method::DormandPrince, 1e-12, 1e-9),
+        (Method::Gear, 1e-10, 1e-6),
+    ] {
         let opts = options(method, t_stop, 0.1, rtol, rtol);
         let (summary, outputs) = run(&mut oscillator(), &[1.0, 0.0], &opts).unwrap();
         let error = max_error(&outputs, exact, 1.0);
-        println!("oscillator {method:?}: max error {error:e}, {:?}", summary.stats);
+        println!(
+            "oscillator {method:?}: max error {error:e}, {:?}",
+            summary.stats
+        );
         assert!(error < bound, "{method:?}: max error {error:e}");
     }
 }
@@ -255,20 +272,41 @@ fn gear_matches_robertson_reference_at_40() {
 fn switch_events_are_located_exactly_for_all_methods() {
     // Expected: events at 0.3 and 0.8 (g = t - t_switch), x(1) = 0.8 - 0.3 = 0.5; x is
     // 0 before 0.3 and t - 0.3 between the events.
-    for method in [Method::Gear, Method::DormandPrince, Method::Rk4 { step: 0.07 }] {
+    for method in [
+        Method::Gear,
+        Method::DormandPrince,
+        Method::Rk4 { step: 0.07 },
+    ] {
         let opts = options(method, 1.0, 0.1, 1e-8, 1e-10);
         let mut sys = Switch { phase: 0 };
         let (summary, outputs) = run(&mut sys, &[0.0], &opts).unwrap();
+        println!(
+            "switch {method:?}: events {:?}, x(1) - 0.5 = {:e}",
+            summary.events,
+            summary.final_state[0] - 0.5
+        );
         assert_eq!(summary.events.len(), 2, "{method:?}");
         assert_eq!(summary.stats.events, 2);
         for (event, expected) in summary.events.iter().zip(Switch::TIMES) {
             assert_eq!(event.index, 0);
-            assert!((event.t - expected).abs() < 1e-10, "{method:?}: event at {}", event.t);
+            assert!(
+                (event.t - expected).abs() < 1e-10,
+                "{method:?}: event at {}",
+                event.t
+            );
         }
-        assert!((summary.final_state[0] - 0.5).abs() < 1e-10, "{method:?}: {:?}", summary.final_state);
+        assert!(
+            (summary.final_state[0] - 0.5).abs() < 1e-10,
+            "{method:?}: {:?}",
+            summary.final_state
+        );
         let exact = |t: f64| (t.clamp(0.3, 0.8) - 0.3).max(0.0);
         for (t, x) in &outputs {
-            assert!((x[0] - exact(*t)).abs() < 1e-10, "{method:?}: x({t}) = {}", x[0]);
+            assert!(
+                (x[0] - exact(*t)).abs() < 1e-10,
+                "{method:?}: x({t}) = {}",
+                x[0]
+            );
         }
     }
 }
@@ -285,7 +323,11 @@ fn output_times_are_exact_multiples_plus_stop() {
         .take_while(|&t| t < t_stop)
         .collect();
     expected.push(t_stop);
-    for method in [Method::Gear, Method::DormandPrince, Method::Rk4 { step: 0.03 }] {
+    for method in [
+        Method::Gear,
+        Method::DormandPrince,
+        Method::Rk4 { step: 0.03 },
+    ] {
         let opts = SimOptions {
             t_start,
             ..options(method, t_stop, dt_out, 1e-6, 1e-8)
@@ -294,7 +336,10 @@ fn output_times_are_exact_multiples_plus_stop() {
         let times: Vec<f64> = outputs.iter().map(|(t, _)| *t).collect();
         assert_eq!(times, expected, "{method:?}");
         for (t, x) in &outputs {
-            assert!((x[0] - (t_start - t).exp()).abs() < 1e-5, "{method:?} at {t}");
+            assert!(
+                (x[0] - (t_start - t).exp()).abs() < 1e-5,
+                "{method:?} at {t}"
+            );
         }
     }
 }
@@ -318,7 +363,10 @@ fn blow_up_reports_the_non_finite_state() {
     for method in [Method::Gear, Method::DormandPrince] {
         let opts = options(method, 2.0, 0.1, 1e-6, 1e-8);
         let result = run(&mut BlowUp, &[1.0], &opts);
-        println!("x' = x^2 with {method:?}: {:?}", result.as_ref().map(|r| r.0.stats));
+        println!(
+            "x' = x^2 with {method:?}: {:?}",
+            result.as_ref().map(|r| r.0.stats)
+        );
         match result {
             Err(SolveError::StepSizeTooSmall { t, h }) => {
                 assert!((t - 1.0).abs() < 1e-3, "{method:?}: t = {t}");
@@ -352,7 +400,11 @@ fn non_finite_derivative_is_reported_by_all_methods() {
     // Expected: the derivative is NaN for t > 1, so no method gets past t = 1; the
     // adaptive ones retry shorter steps until the step-size floor, then report the
     // state whose derivative was NaN.
-    for method in [Method::Gear, Method::DormandPrince, Method::Rk4 { step: 0.03 }] {
+    for method in [
+        Method::Gear,
+        Method::DormandPrince,
+        Method::Rk4 { step: 0.03 },
+    ] {
         let opts = options(method, 2.0, 0.1, 1e-6, 1e-8);
         let result = run(&mut RootOfRemainingTime, &[0.0], &opts);
         println!("x' = sqrt(1 - t) with {method:?}: {result:?}");
@@ -370,16 +422,55 @@ fn non_finite_derivative_is_reported_by_all_methods() {
 #[test]
 fn bad_options_are_rejected_with_the_option_named() {
     let cases: [(SimOptions, &str); 6] = [
-        (SimOptions { t_stop: -1.0, ..SimOptions::default() }, "t_stop"),
-        (SimOptions { dt_out: 0.0, ..SimOptions::default() }, "dt_out"),
-        (SimOptions { rtol: -1e-6, ..SimOptions::default() }, "rtol"),
-        (SimOptions { atol: f64::NAN, ..SimOptions::default() }, "atol"),
-        (SimOptions { h_max: Some(0.0), ..SimOptions::default() }, "h_max"),
-        (SimOptions { h_initial: Some(-1.0), ..SimOptions::default() }, "h_initial"),
+        (
+            SimOptions {
+                t_stop: -1.0,
+                ..SimOptions::default()
+            },
+            "t_stop",
+        ),
+        (
+            SimOptions {
+                dt_out: 0.0,
+                ..SimOptions::default()
+            },
+            "dt_out",
+        ),
+        (
+            SimOptions {
+                rtol: -1e-6,
+                ..SimOptions::default()
+            },
+            "rtol",
+        ),
+        (
+            SimOptions {
+                atol: f64::NAN,
+                ..SimOptions::default()
+            },
+            "atol",
+        ),
+        (
+            SimOptions {
+                h_max: Some(0.0),
+                ..SimOptions::default()
+            },
+            "h_max",
+        ),
+        (
+            SimOptions {
+                h_initial: Some(-1.0),
+                ..SimOptions::default()
+            },
+            "h_initial",
+        ),
     ];
     for (opts, name) in cases {
         for method in [Method::Gear, Method::DormandPrince] {
-            let opts = SimOptions { method, ..opts.clone() };
+            let opts = SimOptions {
+                method,
+                ..opts.clone()
+            };
             match run(&mut decay(), &[1.0], &opts) {
                 Err(SolveError::BadOptions(message)) => {
                     assert!(message.contains(name), "{message}")
@@ -393,7 +484,12 @@ fn bad_options_are_rejected_with_the_option_named() {
         let result = rk4(&mut decay(), &[1.0], &opts, step, |_, _, _| {});
         assert!(matches!(result, Err(SolveError::BadOptions(m)) if m.contains("step")));
     }
-    let result = bdf(&mut decay(), &[1.0, 2.0], &SimOptions::default(), |_, _, _| {});
+    let result = bdf(
+        &mut decay(),
+        &[1.0, 2.0],
+        &SimOptions::default(),
+        |_, _, _| {},
+    );
     assert!(matches!(result, Err(SolveError::BadOptions(m)) if m.contains("x0")));
 }
 
@@ -404,7 +500,10 @@ fn too_many_steps_is_reported() {
         ..options(Method::DormandPrince, 10.0, 0.1, 1e-8, 1e-10)
     };
     let result = dopri5(&mut decay(), &[1.0], &opts, |_, _, _| {});
-    assert!(matches!(result, Err(SolveError::TooManySteps { max_steps: 5, .. })));
+    assert!(matches!(
+        result,
+        Err(SolveError::TooManySteps { max_steps: 5, .. })
+    ));
 }
 
 #[test]
@@ -413,4 +512,171 @@ fn zero_length_run_records_start_once() {
     let (summary, outputs) = run(&mut decay(), &[1.0], &opts).unwrap();
     assert_eq!(outputs, vec![(0.0, vec![1.0])]);
     assert_eq!(summary.stats.steps, 0);
+}
+
+/// Van der Pol's oscillator `x'' = mu ((1 - x^2) x' - x)`, stiff for large `mu`.
+struct VanDerPol {
+    mu: f64,
+}
+
+impl OdeSystem for VanDerPol {
+    fn len(&self) -> usize {
+        2
+    }
+    fn rhs(&mut self, _t: f64, y: &[f64], dy: &mut [f64]) {
+        dy[0] = y[1];
+        dy[1] = self.mu * ((1.0 - y[0] * y[0]) * y[1] - y[0]);
+    }
+    fn jacobian(&mut self, _t: f64, y: &[f64], mut jac: MatMut<'_, f64>) {
+        jac[(0, 0)] = 0.0;
+        jac[(0, 1)] = 1.0;
+        jac[(1, 0)] = self.mu * (-2.0 * y[0] * y[1] - 1.0);
+        jac[(1, 1)] = self.mu * (1.0 - y[0] * y[0]);
+    }
+}
+
+#[test]
+fn gear_agrees_with_dopri5_on_van_der_pol() {
+    // Expected: DOPRI5 at rtol 1e-12, an independent method, as the reference over about
+    // six relaxation periods of about 1.6 each; the solution has a sharp jump every half
+    // period, so the comparison covers step rejections, order changes and Jacobian
+    // reuse along with the smooth phases. The bound is from a tolerance study: the
+    // largest difference is 1.7e-3, 3.7e-4, 3.8e-5, 3.3e-6, 6.1e-7 at rtol 1e-6 ... 1e-10
+    // (global error proportional to the tolerance, as it should be), so at rtol 1e-8
+    // it must stay below 1e-4.
+    let t_stop = 10.0;
+    let mu = 100.0;
+    let reference_opts = options(Method::DormandPrince, t_stop, 0.25, 1e-12, 1e-12);
+    let (_, reference) = run(&mut VanDerPol { mu }, &[2.0, 0.0], &reference_opts).unwrap();
+    let gear_opts = options(Method::Gear, t_stop, 0.25, 1e-8, 1e-10);
+    let (gear, outputs) = run(&mut VanDerPol { mu }, &[2.0, 0.0], &gear_opts).unwrap();
+    let worst = reference
+        .iter()
+        .zip(&outputs)
+        .map(|((_, a), (_, b))| (a[0] - b[0]).abs())
+        .fold(0.0, f64::max);
+    println!(
+        "Van der Pol, Gear: max |x - x_ref| = {worst:e}, {:?}",
+        gear.stats
+    );
+    assert!(worst < 1e-4, "max |x - x_ref| = {worst:e}");
+    assert!(gear.stats.rejected_steps > 0 && gear.stats.newton_failures > 0);
+}
+
+/// `dx/dt = x` until `x` reaches 2 (at `t = ln 2`), then `dx/dt = -x`:
+/// `x(1) = 2 exp(ln 2 - 1) = 4/e`.
+struct GrowThenDecay {
+    decaying: bool,
+}
+
+impl GrowThenDecay {
+    fn rate(&self) -> f64 {
+        if self.decaying {
+            -1.0
+        } else {
+            1.0
+        }
+    }
+}
+
+impl OdeSystem for GrowThenDecay {
+    fn len(&self) -> usize {
+        1
+    }
+    fn rhs(&mut self, _t: f64, x: &[f64], dx: &mut [f64]) {
+        dx[0] = self.rate() * x[0];
+    }
+    fn jacobian(&mut self, _t: f64, _x: &[f64], mut jac: MatMut<'_, f64>) {
+        jac[(0, 0)] = self.rate();
+    }
+    fn n_events(&self) -> usize {
+        1
+    }
+    fn events(&mut self, _t: f64, x: &[f64], g: &mut [f64]) {
+        g[0] = if self.decaying { -1.0 } else { x[0] - 2.0 };
+    }
+    fn apply_events(&mut self, _t: f64, _x: &[f64], crossed: &[bool]) {
+        self.decaying |= crossed[0];
+    }
+}
+
+#[test]
+fn state_event_is_located_on_the_dense_output() {
+    // Expected: the event at t = ln 2 and x(1) = 4/e (analytic). The event time is only
+    // as exact as the interpolated state, so the bound is about the tolerance.
+    let ln2 = std::f64::consts::LN_2;
+    for method in [
+        Method::Gear,
+        Method::DormandPrince,
+        Method::Rk4 { step: 0.01 },
+    ] {
+        let opts = options(method, 1.0, 0.1, 1e-9, 1e-12);
+        let mut sys = GrowThenDecay { decaying: false };
+        let (summary, _) = run(&mut sys, &[1.0], &opts).unwrap();
+        assert_eq!(summary.events.len(), 1, "{method:?}");
+        let event = summary.events[0];
+        println!(
+            "state event {method:?}: t - ln 2 = {:e}, x(1) - 4/e = {:e}",
+            event.t - ln2,
+            summary.final_state[0] - 4.0 / std::f64::consts::E
+        );
+        assert!(
+            (event.t - ln2).abs() < 1e-7,
+            "{method:?}: event at {}",
+            event.t
+        );
+        let x1 = summary.final_state[0];
+        let expected = 4.0 / std::f64::consts::E;
+        assert!(
+            (x1 - expected).abs() / expected < 1e-6,
+            "{method:?}: x(1) = {x1}"
+        );
+    }
+}
+
+#[test]
+fn simultaneous_crossings_are_reported_together() {
+    // Expected: two functions crossing at the same time t = 0.3 give one event (one
+    // apply_events call) with both flagged.
+    struct Twin {
+        applied: Vec<Vec<bool>>,
+    }
+    impl OdeSystem for Twin {
+        fn len(&self) -> usize {
+            1
+        }
+        fn rhs(&mut self, _t: f64, _x: &[f64], dx: &mut [f64]) {
+            dx[0] = 1.0;
+        }
+        fn jacobian(&mut self, _t: f64, _x: &[f64], mut jac: MatMut<'_, f64>) {
+            jac[(0, 0)] = 0.0;
+        }
+        fn n_events(&self) -> usize {
+            2
+        }
+        fn events(&mut self, t: f64, _x: &[f64], g: &mut [f64]) {
+            let fired = !self.applied.is_empty();
+            g[0] = if fired { 1.0 } else { t - 0.3 };
+            g[1] = if fired { -1.0 } else { 0.3 - t };
+        }
+        fn apply_events(&mut self, _t: f64, _x: &[f64], crossed: &[bool]) {
+            self.applied.push(crossed.to_vec());
+        }
+    }
+    for method in [
+        Method::Gear,
+        Method::DormandPrince,
+        Method::Rk4 { step: 0.1 },
+    ] {
+        let mut sys = Twin {
+            applied: Vec::new(),
+        };
+        let opts = options(method, 1.0, 0.1, 1e-6, 1e-8);
+        let (summary, _) = run(&mut sys, &[0.0], &opts).unwrap();
+        assert_eq!(sys.applied, vec![vec![true, true]], "{method:?}");
+        assert_eq!(summary.stats.events, 1);
+        let indices: Vec<usize> = summary.events.iter().map(|e| e.index).collect();
+        assert_eq!(indices, vec![0, 1]);
+        assert!((summary.events[0].t - 0.3).abs() < 1e-10);
+    }
 }

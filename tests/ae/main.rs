@@ -1,0 +1,9 @@
+//! Integration tests of ae, one crate of modules (one link step for all of them).
+//! Every test says where its expected numbers come from.
+
+mod appendix_c;
+mod compile_errors;
+mod components;
+mod demo1;
+mod dsl;
+mod model;

@@ -1,0 +1,256 @@
+//! Model assembly: wiring by name, evaluation order, the chain-rule Jacobian, and the
+//! errors a user meets when the wiring or the data is wrong.
+
+use ae::component;
+use ae::components::{Gust, LinearLongitudinal, Units};
+use ae::runtime::check::system_jacobian;
+use ae::runtime::io::parse_ax;
+use ae::runtime::{Method, ModelError, SimOptions};
+
+component! {
+    /// y = k u (direct feedthrough).
+    pub struct Gain {
+        parameters { /// gain
+            k: f64 [-] = 2.0, }
+        inputs { /// input
+            u: f64 [-] = 0.0, }
+        outputs { /// output
+            y: f64 [-], }
+        equations { y = k * u; }
+    }
+}
+
+component! {
+    /// First-order lag x' = (u - x)/tau, y = x (no feedthrough).
+    pub struct Lag {
+        parameters { /// time constant
+            tau: f64 [s] = 1.0, }
+        inputs { /// input
+            u: f64 [-] = 0.0, }
+        states { /// state
+            x: f64 [-] = 1.0, }
+        outputs { /// output
+            y: f64 [-], }
+        equations {
+            der(x) = (u - x) / tau;
+            y = x;
+        }
+    }
+}
+
+component! {
+    /// A nonlinear block with a vector input that must be connected.
+    pub struct Needy {
+        inputs { /// no default: must be connected
+            v: [f64; 3] [m/s], }
+        states { /// state
+            z: f64 [-] = 0.5, }
+        outputs { /// output
+            y: f64 [-], }
+        equations {
+            der(z) = -sin(z) * v[0] + v[2] * v[2];
+            y = z * v[1];
+        }
+    }
+}
+
+ae::model! {
+    /// Declared out of order: the first gain needs the last one's output.
+    struct Chain { g3: Gain, g2: Gain, g1: Gain, lag: Lag }
+    connect { lag.y => g1.u; g1.y => g2.u; g2.y => g3.u; }
+}
+
+ae::model! {
+    /// Plant -> controller -> plant: x' = (u - x)/tau with u = -k x.
+    struct Feedback { plant: Lag, controller: Gain }
+    connect { plant.y => controller.u; controller.y => plant.u; }
+}
+
+ae::model! {
+    struct Loop { a: Gain, b: Gain }
+    connect { a.y => b.u; b.y => a.u; }
+}
+
+ae::model! {
+    struct Unconnected { needy: Needy }
+    connect {}
+}
+
+ae::model! {
+    struct TwoGusts { ll: LinearLongitudinal, g1: Gust, g2: Gust }
+    connect { g1 => ll; g2 => ll; }
+}
+
+ae::model! {
+    struct NoCommonPorts { un: Units, ll: LinearLongitudinal }
+    connect { un => ll; }
+}
+
+ae::model! {
+    struct WrongSize { lag: Lag, needy: Needy }
+    connect { lag.y => needy.v; }
+}
+
+ae::model! {
+    struct UnknownPort { lag: Lag, gain: Gain }
+    connect { lag.z => gain.u; }
+}
+
+ae::model! {
+    struct UnknownInstance { lag: Lag }
+    connect { lag => nobody; }
+}
+
+ae::model! {
+    /// A gust into a nonlinear block, through a gain with feedthrough.
+    struct Mixed { gu: Gust, lag: Lag, gain: Gain, needy: Needy }
+    connect { gu.wm => needy.v; lag.y => gain.u; gain.y => lag.u; }
+}
+
+#[test]
+fn evaluation_order_follows_the_data_not_the_declaration() {
+    // y3 = k3 k2 k1 x with every k = 2 and x(0) = 1: 8 at t = 0.
+    let mut model = Chain::default().build().unwrap();
+    let x0 = model.initial_state().to_vec();
+    model.evaluate_outputs(0.0, &x0);
+    let sig = model.signal("g3.y").unwrap();
+    let mut out = Vec::new();
+    model.read(&[sig], &x0, &mut out);
+    assert_eq!(out, [8.0]);
+}
+
+#[test]
+fn a_feedback_loop_through_a_stateful_plant_simulates_exactly() {
+    // x' = (k x - x)/tau: x(t) = exp(-3 t) for k = -2, tau = 1.
+    let mut model = Feedback::default().build().unwrap();
+    model.set_parameter("controller", "k", &[-2.0]).unwrap();
+    let options = SimOptions {
+        t_stop: 2.0,
+        rtol: 1e-10,
+        atol: 1e-12,
+        method: Method::Gear,
+        ..SimOptions::default()
+    };
+    let run = model
+        .simulate(&options, &["plant.y", "controller.y"])
+        .unwrap();
+    for (t, row) in run.history.time.iter().zip(&run.history.rows) {
+        let exact = (-3.0 * t).exp();
+        assert!(
+            (row[0] - exact).abs() < 1e-8,
+            "t = {t}: {} vs {exact}",
+            row[0]
+        );
+        assert!((row[1] + 2.0 * exact).abs() < 2e-8);
+    }
+    // Linearisation through the loop: A = (k - 1)/tau exactly.
+    let x0 = model.initial_state().to_vec();
+    let lin = model.linearize(0.0, &x0, &[], &["controller.y"]).unwrap();
+    assert_eq!(lin.a[(0, 0)], -3.0);
+    assert_eq!(lin.c[(0, 0)], -2.0);
+}
+
+#[test]
+fn chain_rule_jacobian_matches_finite_differences() {
+    let mut model = Mixed::default().build().unwrap();
+    model.set_input("gu.axs", &[3.0]).unwrap();
+    model.set_input("gu.mag", &[4.0]).unwrap();
+    for t in [0.0, 0.3, 0.35, 2.0] {
+        let x = [0.7, -1.3, 0.4];
+        model.reset_switches();
+        model.initialize_switches(t, &x).unwrap();
+        let check = system_jacobian(&mut model, t, &x);
+        assert!(check.max_error < 1e-7, "t = {t}: {}", check.worst);
+    }
+}
+
+fn error_of<T: std::fmt::Debug>(result: Result<T, ModelError>) -> ModelError {
+    result.expect_err("the model must be refused")
+}
+
+#[test]
+fn wiring_mistakes_are_refused_with_names() {
+    let e = error_of(Loop::default().build());
+    assert!(matches!(e, ModelError::AlgebraicLoop { .. }));
+    let text = e.to_string();
+    assert!(
+        text.contains("a.y -> b.u") && text.contains("b.y -> a.u"),
+        "{text}"
+    );
+
+    let e = error_of(Unconnected::default().build());
+    assert_eq!(
+        e.to_string(),
+        "input needy.v has no default and is not connected"
+    );
+
+    let e = error_of(TwoGusts::default().build());
+    assert_eq!(
+        e.to_string(),
+        "input ll.wm has two sources: g1.wm and g2.wm"
+    );
+
+    let e = error_of(NoCommonPorts::default().build());
+    assert!(matches!(e, ModelError::NothingInCommon { .. }), "{e}");
+
+    let e = error_of(WrongSize::default().build());
+    assert_eq!(
+        e.to_string(),
+        "cannot connect lag.y (1 values) to needy.v (3 values)"
+    );
+
+    let e = error_of(UnknownPort::default().build());
+    assert_eq!(
+        e.to_string(),
+        "component `lag` (Lag) has no output named `z`"
+    );
+
+    let e = error_of(UnknownInstance::default().build());
+    assert_eq!(e.to_string(), "no component instance named `nobody`");
+}
+
+#[test]
+fn values_for_connected_or_unknown_names_are_refused() {
+    let mut model = Feedback::default().build().unwrap();
+    let e = model.set_input("plant.u", &[1.0]).unwrap_err();
+    assert_eq!(
+        e.to_string(),
+        "input plant.u is connected to controller.y; a value set for it would be ignored"
+    );
+    assert!(
+        model.set_input("controller.k", &[1.0]).is_err(),
+        "k is a parameter, not an input"
+    );
+    assert!(matches!(
+        model.set_parameter("controller", "k", &[f64::NAN]),
+        Err(ModelError::Parameter { .. })
+    ));
+    assert!(matches!(
+        model.set_initial("plant.x", &[1.0, 2.0]),
+        Err(ModelError::WrongLength { .. })
+    ));
+}
+
+#[test]
+fn aux_files_set_parameters_inputs_and_initial_conditions_by_easy5_name() {
+    let mut model = Feedback::default().build().unwrap();
+    let aux = parse_ax(
+        "PARAMETER VALUES,\nKCONTROLLER = 4.5,    TAUPLANT = 0.25\nXPLANT = 3\n",
+        "test.ax",
+    )
+    .unwrap();
+    model.apply_aux(&aux).unwrap();
+    assert_eq!(model.parameter("controller", "k").unwrap(), [4.5]);
+    assert_eq!(model.parameter("plant", "tau").unwrap(), [0.25]);
+    assert_eq!(model.initial_state(), [3.0]);
+
+    // An unknown name is an error naming the file, line and column, and nothing after
+    // it is applied silently.
+    let bad = parse_ax(
+        "PARAMETER VALUES,\nTAUPLANT = 0.5\nKKONTROLLER = 1\n",
+        "bad.ax",
+    )
+    .unwrap();
+    let e = model.apply_aux(&bad).unwrap_err().to_string();
+    assert!(e.contains("bad.ax:3:1: KKONTROLLER"), "{e}");
+}
