@@ -95,7 +95,7 @@ pub fn expand(component: &Component, mut lowered: Lowered) -> TokenStream {
         flat_defaults(Section::States),
         flat_defaults(Section::Switches),
     );
-    let type_name = key(&name);
+    let type_name = key(name);
     let code = component
         .code
         .as_ref()

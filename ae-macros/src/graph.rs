@@ -139,8 +139,8 @@ impl Graph {
     pub fn add(&mut self, a: Id, b: Id) -> Id {
         match (self.value_of(a), self.value_of(b)) {
             (Some(x), Some(y)) => self.constant(x + y),
-            (Some(x), _) if x == 0.0 => b,
-            (_, Some(y)) if y == 0.0 => a,
+            (Some(0.0), _) => b,
+            (_, Some(0.0)) => a,
             _ => match self.nodes[b] {
                 Node::Neg(nb) => self.sub(a, nb),
                 // canonical order, so that a + b and b + a are one node
@@ -152,8 +152,8 @@ impl Graph {
     pub fn sub(&mut self, a: Id, b: Id) -> Id {
         match (self.value_of(a), self.value_of(b)) {
             (Some(x), Some(y)) => self.constant(x - y),
-            (Some(x), _) if x == 0.0 => self.neg(b),
-            (_, Some(y)) if y == 0.0 => a,
+            (Some(0.0), _) => self.neg(b),
+            (_, Some(0.0)) => a,
             _ if a == b => self.constant(0.0),
             _ => self.intern(Node::Sub(a, b)),
         }
@@ -163,10 +163,10 @@ impl Graph {
         match (self.value_of(a), self.value_of(b)) {
             (Some(x), Some(y)) => self.constant(x * y),
             (Some(x), _) | (_, Some(x)) if x == 0.0 => self.constant(0.0),
-            (Some(x), _) if x == 1.0 => b,
-            (_, Some(y)) if y == 1.0 => a,
-            (Some(x), _) if x == -1.0 => self.neg(b),
-            (_, Some(y)) if y == -1.0 => self.neg(a),
+            (Some(1.0), _) => b,
+            (_, Some(1.0)) => a,
+            (Some(-1.0), _) => self.neg(b),
+            (_, Some(-1.0)) => self.neg(a),
             _ => self.intern(Node::Mul(a.min(b), a.max(b))),
         }
     }
@@ -174,8 +174,8 @@ impl Graph {
     pub fn div(&mut self, a: Id, b: Id) -> Id {
         match (self.value_of(a), self.value_of(b)) {
             (Some(x), Some(y)) if y != 0.0 => self.constant(x / y),
-            (Some(x), _) if x == 0.0 => self.constant(0.0),
-            (_, Some(y)) if y == 1.0 => a,
+            (Some(0.0), _) => self.constant(0.0),
+            (_, Some(1.0)) => a,
             _ => self.intern(Node::Div(a, b)),
         }
     }

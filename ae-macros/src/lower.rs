@@ -222,13 +222,13 @@ impl Lowering<'_> {
         match equation {
             Equation::Let { name, value } => {
                 if let Some(v) = self.expr(value) {
-                    if self.declared.contains_key(&key(&name)) {
+                    if self.declared.contains_key(&key(name)) {
                         self.error(
                             name.span(),
                             format!("`{name}` is declared above; a `let` needs a new name"),
                         );
                     }
-                    self.locals.insert(key(&name), v);
+                    self.locals.insert(key(name), v);
                 }
             }
             Equation::Output { name, value } => {
@@ -242,7 +242,7 @@ impl Lowering<'_> {
                 };
                 if let Some(v) = self.expr(value) {
                     if self.assign(name, value.span(), declared, &v, outputs) {
-                        self.locals.insert(key(&name), v);
+                        self.locals.insert(key(name), v);
                     }
                 }
             }
@@ -269,7 +269,7 @@ impl Lowering<'_> {
         what: &str,
         hint: &str,
     ) -> Option<Declared> {
-        match self.declared.get(&key(&name)) {
+        match self.declared.get(&key(name)) {
             Some(d) if d.section == section => Some(*d),
             Some(d) => {
                 let d = *d;
@@ -402,7 +402,7 @@ impl Lowering<'_> {
                     self.error(path.span(), "expected a name");
                     return None;
                 };
-                let name = key(&ident);
+                let name = key(ident);
                 if let Some(v) = self.locals.get(&name) {
                     return Some(v.clone());
                 }
@@ -736,7 +736,7 @@ impl Lowering<'_> {
     }
 
     fn call(&mut self, name: &Ident, args: &[&Expr]) -> Option<Value> {
-        let fname = key(&name);
+        let fname = key(name);
         let unary = match fname.as_str() {
             "sin" => Some(Func::Sin),
             "cos" => Some(Func::Cos),
@@ -942,7 +942,7 @@ impl Lowering<'_> {
             Expr::Path(p) => p
                 .path
                 .get_ident()
-                .and_then(|i| self.declared.get(&key(&i)).copied()),
+                .and_then(|i| self.declared.get(&key(i)).copied()),
             _ => None,
         };
         let Some(Declared {

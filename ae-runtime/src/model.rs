@@ -286,12 +286,10 @@ impl<C: Components> Model<C> {
                             if r == usize::MAX {
                                 continue;
                             }
-                            for entry in start[r]..start[r + 1] {
-                                contributions.push((
-                                    cols[entry],
-                                    (u_base + e) as u32,
-                                    entry as u32,
-                                ));
+                            for (offset, &column) in cols[start[r]..start[r + 1]].iter().enumerate()
+                            {
+                                let entry = (start[r] + offset) as u32;
+                                contributions.push((column, (u_base + e) as u32, entry));
                             }
                         }
                         (None, Some(column)) => {

@@ -59,17 +59,19 @@ impl<C: Components> Model<C> {
         let (mut names, mut units) = (Vec::new(), Vec::new());
         for name in record {
             let signal = self.signal(name)?;
-            let (indices, label, unit): (
-                &Vec<usize>,
-                fn(&Self, usize) -> String,
-                fn(&Self, usize) -> &'static str,
-            ) = match &signal {
-                Signal::Outputs(i) => (i, Self::output_label, Self::output_unit),
-                Signal::States(i) => (i, Self::state_label, Self::state_unit),
+            let labelled = match &signal {
+                Signal::Outputs(indices) => indices
+                    .iter()
+                    .map(|&i| (self.output_label(i), self.output_unit(i)))
+                    .collect::<Vec<_>>(),
+                Signal::States(indices) => indices
+                    .iter()
+                    .map(|&i| (self.state_label(i), self.state_unit(i)))
+                    .collect(),
             };
-            for &i in indices {
-                names.push(label(self, i));
-                units.push(unit(self, i).to_string());
+            for (label, unit) in labelled {
+                names.push(label);
+                units.push(unit.to_string());
             }
             signals.push(signal);
         }

@@ -24,7 +24,7 @@ pub struct Table1 {
 impl Table1 {
     /// `cols` is the number of columns including the independent variable.
     pub fn new(cols: usize, data: Vec<f64>) -> Result<Table1, TableError> {
-        if cols == 0 || data.len() % cols != 0 {
+        if cols == 0 || !data.len().is_multiple_of(cols) {
             return Err(TableError::Ragged {
                 len: data.len(),
                 cols,

@@ -12,10 +12,14 @@
 
 use std::f64::consts::PI;
 
-use ae::components::{Gust, LateralDerivatives, LinearLateral, LinearLongitudinal, LongitudinalDerivatives, Units};
+use ae::components::{
+    Gust, LateralDerivatives, LinearLateral, LinearLongitudinal, LongitudinalDerivatives, Units,
+};
 use ae::runtime::check::component_jacobian;
 use ae::runtime::io::{read_matrix_file, MatrixFile};
-use ae::runtime::{Component, ComponentMeta, JacobianBlocks, ParameterError, Port, SimOptions, TableError};
+use ae::runtime::{
+    Component, ComponentMeta, JacobianBlocks, ParameterError, Port, SimOptions, TableError,
+};
 
 const LO_TABLE: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/data/ae_derivatives_lo.V4x18");
 const LA_TABLE: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/data/ae_derivatives_la.V4x16");
@@ -33,7 +37,10 @@ struct Lcg(u64);
 impl Lcg {
     /// Uniform in [lo, hi).
     fn range(&mut self, lo: f64, hi: f64) -> f64 {
-        self.0 = self.0.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+        self.0 = self
+            .0
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
         let unit = (self.0 >> 11) as f64 / (1u64 << 53) as f64;
         lo + (hi - lo) * unit
     }
@@ -91,7 +98,10 @@ impl<C: Component> Outputs<C> {
     fn of(c: &C, t: f64, x: &[f64], s: &[f64], u: &[f64]) -> Self {
         let mut y = vec![0.0; C::META.ny()];
         c.outputs(t, x, s, u, &mut y);
-        Outputs { y, _component: std::marker::PhantomData }
+        Outputs {
+            y,
+            _component: std::marker::PhantomData,
+        }
     }
 
     fn get(&self, name: &str) -> &[f64] {
@@ -114,13 +124,19 @@ fn derivatives<C: Component>(c: &C, t: f64, x: &[f64], s: &[f64], u: &[f64]) -> 
 fn assert_close(label: &str, computed: &[f64], expected: &[f64], tol: f64) {
     assert_eq!(computed.len(), expected.len(), "{label}: lengths");
     for (k, (&a, &b)) in computed.iter().zip(expected).enumerate() {
-        assert!((a - b).abs() <= tol * b.abs().max(1.0), "{label}[{k}]: computed {a:e}, expected {b:e}");
+        assert!(
+            (a - b).abs() <= tol * b.abs().max(1.0),
+            "{label}[{k}]: computed {a:e}, expected {b:e}"
+        );
     }
 }
 
 fn assert_jacobian<C: Component>(label: &str, c: &C, t: f64, x: &[f64], s: &[f64], u: &[f64]) {
     let check = component_jacobian(c, t, x, s, u);
-    println!("{label}: max error {:.1e} over {} entries", check.max_error, check.entries);
+    println!(
+        "{label}: max error {:.1e} over {} entries",
+        check.max_error, check.entries
+    );
     assert!(
         check.max_error < JACOBIAN_TOLERANCE,
         "{label}: max error {:e} at {}",
@@ -142,7 +158,11 @@ struct ComputedMatrices<C>(C);
 impl<C: Component> ComputedMatrices<C> {
     fn zeroed(u: &[f64]) -> Vec<f64> {
         let mut u = u.to_vec();
-        for p in C::META.inputs.iter().filter(|p| p.name == "a" || p.name == "b") {
+        for p in C::META
+            .inputs
+            .iter()
+            .filter(|p| p.name == "a" || p.name == "b")
+        {
             u[p.offset..p.offset + p.len()].fill(0.0);
         }
         u
@@ -177,7 +197,9 @@ impl<C: Component> Component for ComputedMatrices<C> {
 
 /// `m x` for a row-major matrix of `x.len()` columns.
 fn mat_vec(m: &[f64], x: &[f64]) -> Vec<f64> {
-    m.chunks(x.len()).map(|row| row.iter().zip(x).map(|(a, b)| a * b).sum()).collect()
+    m.chunks(x.len())
+        .map(|row| row.iter().zip(x).map(|(a, b)| a * b).sum())
+        .collect()
 }
 
 /// `A (x + w) + B c`, the data sheets' equations of motion.
@@ -195,7 +217,8 @@ const LL_DERIVATIVES: [&str; 13] = [
     "cxu", "cxa", "mad", "zad", "czu", "cza", "czq", "cmu", "cma", "cmq", "xde", "zde", "mde",
 ];
 const LD_DERIVATIVES: [&str; 15] = [
-    "cyb", "cyp", "cyr", "yda", "ydr", "clb", "clp", "clr", "lda", "ldr", "cnb", "cnp", "cnr", "nda", "ndr",
+    "cyb", "cyp", "cyr", "yda", "ydr", "clb", "clp", "clr", "lda", "ldr", "cnb", "cnp", "cnr",
+    "nda", "ndr",
 ];
 
 /// An operating point: the component (parameters), states and inputs.
@@ -229,7 +252,12 @@ fn ll_point(rng: &mut Lcg) -> Point<LinearLongitudinal> {
     for name in LL_DERIVATIVES {
         set_input::<LinearLongitudinal>(&mut u, name, &[rng.range(-6.0, 6.0)]);
     }
-    let x = vec![rng.range(-10.0, 10.0), rng.range(-10.0, 10.0), rng.range(-0.2, 0.2), rng.range(-0.2, 0.2)];
+    let x = vec![
+        rng.range(-10.0, 10.0),
+        rng.range(-10.0, 10.0),
+        rng.range(-0.2, 0.2),
+        rng.range(-0.2, 0.2),
+    ];
     Point { c, x, u }
 }
 
@@ -255,7 +283,12 @@ fn ld_point(rng: &mut Lcg) -> Point<LinearLateral> {
     for name in LD_DERIVATIVES {
         set_input::<LinearLateral>(&mut u, name, &[rng.range(-1.0, 1.0)]);
     }
-    let x = vec![rng.range(-10.0, 10.0), rng.range(-0.2, 0.2), rng.range(-0.2, 0.2), rng.range(-0.3, 0.3)];
+    let x = vec![
+        rng.range(-10.0, 10.0),
+        rng.range(-0.2, 0.2),
+        rng.range(-0.2, 0.2),
+        rng.range(-0.3, 0.3),
+    ];
     Point { c, x, u }
 }
 
@@ -267,14 +300,36 @@ fn supply_matrices<C: Component>(point: &mut Point<C>, rng: &mut Lcg) {
 
 /// LL's A and B (row-major) from the data sheet (Etkin pp. 112, 118, 229).
 fn ll_matrices(p: &Point<LinearLongitudinal>) -> (Vec<f64>, Vec<f64>) {
-    let LinearLongitudinal { mas: m, u0, th0, g, s, cbr: c, iyy } = p.c;
+    let LinearLongitudinal {
+        mas: m,
+        u0,
+        th0,
+        g,
+        s,
+        cbr: c,
+        iyy,
+    } = p.c;
     let k = |name| scalar_input::<LinearLongitudinal>(&p.u, name);
     let qs = k("qbr") * s;
     // Dimensional derivatives
-    let (xu, zu, mu) = (qs / u0 * k("cxu"), qs / u0 * k("czu"), qs * c / u0 * k("cmu"));
-    let (xw, zw, mw) = (qs / u0 * k("cxa"), qs / u0 * k("cza"), qs * c / u0 * k("cma"));
-    let (zq, mq) = (0.5 * qs * c / u0 * k("czq"), 0.5 * qs * c * c / u0 * k("cmq"));
-    let (zwd, mwd) = (0.5 * qs * c / (u0 * u0) * k("zad"), 0.5 * qs * c * c / (u0 * u0) * k("mad"));
+    let (xu, zu, mu) = (
+        qs / u0 * k("cxu"),
+        qs / u0 * k("czu"),
+        qs * c / u0 * k("cmu"),
+    );
+    let (xw, zw, mw) = (
+        qs / u0 * k("cxa"),
+        qs / u0 * k("cza"),
+        qs * c / u0 * k("cma"),
+    );
+    let (zq, mq) = (
+        0.5 * qs * c / u0 * k("czq"),
+        0.5 * qs * c * c / u0 * k("cmq"),
+    );
+    let (zwd, mwd) = (
+        0.5 * qs * c / (u0 * u0) * k("zad"),
+        0.5 * qs * c * c / (u0 * u0) * k("mad"),
+    );
     let (xe, ze, me) = (qs * k("xde"), qs * k("zde"), qs * c * k("mde"));
     let (xp, zp, mp) = (k("xdp"), k("zdp"), k("mdp"));
     let mz = m - zwd;
@@ -298,13 +353,35 @@ fn ll_matrices(p: &Point<LinearLongitudinal>) -> (Vec<f64>, Vec<f64>) {
 
 /// LD's A and B (row-major) from the data sheet (Etkin pp. 113, 118, 244).
 fn ld_matrices(p: &Point<LinearLateral>) -> (Vec<f64>, Vec<f64>) {
-    let LinearLateral { mas: m, u0, th0, g, ixx, izz, izx, s, brf: b } = p.c;
+    let LinearLateral {
+        mas: m,
+        u0,
+        th0,
+        g,
+        ixx,
+        izz,
+        izx,
+        s,
+        brf: b,
+    } = p.c;
     let k = |name| scalar_input::<LinearLateral>(&p.u, name);
     let qs = k("qbr") * s;
     let rate = qs * b * b / (2.0 * u0);
-    let (yv, lv, nv) = (qs / u0 * k("cyb"), qs * b / u0 * k("clb"), qs * b / u0 * k("cnb"));
-    let (yp, lp, np) = (qs * b / (2.0 * u0) * k("cyp"), rate * k("clp"), rate * k("cnp"));
-    let (yr, lr, nr) = (qs * b / (2.0 * u0) * k("cyr"), rate * k("clr"), rate * k("cnr"));
+    let (yv, lv, nv) = (
+        qs / u0 * k("cyb"),
+        qs * b / u0 * k("clb"),
+        qs * b / u0 * k("cnb"),
+    );
+    let (yp, lp, np) = (
+        qs * b / (2.0 * u0) * k("cyp"),
+        rate * k("clp"),
+        rate * k("cnp"),
+    );
+    let (yr, lr, nr) = (
+        qs * b / (2.0 * u0) * k("cyr"),
+        rate * k("clr"),
+        rate * k("cnr"),
+    );
     let (ya, la, na) = (qs * k("yda"), qs * b * k("lda"), qs * b * k("nda"));
     let (yd, ld, nd) = (qs * k("ydr"), qs * b * k("ldr"), qs * b * k("ndr"));
     let det = ixx * izz - izx * izx;
@@ -339,17 +416,26 @@ fn ld_wind(u: &[f64]) -> Vec<f64> {
 }
 
 fn ll_rates(p: &Point<LinearLongitudinal>, a: &[f64], b: &[f64]) -> Vec<f64> {
-    let controls = [scalar_input::<LinearLongitudinal>(&p.u, "de"), scalar_input::<LinearLongitudinal>(&p.u, "dp")];
+    let controls = [
+        scalar_input::<LinearLongitudinal>(&p.u, "de"),
+        scalar_input::<LinearLongitudinal>(&p.u, "dp"),
+    ];
     linear_rates(a, b, &p.x, &ll_wind(&p.u), &controls)
 }
 
 fn ld_rates(p: &Point<LinearLateral>, a: &[f64], b: &[f64]) -> Vec<f64> {
-    let controls = [scalar_input::<LinearLateral>(&p.u, "da"), scalar_input::<LinearLateral>(&p.u, "dr")];
+    let controls = [
+        scalar_input::<LinearLateral>(&p.u, "da"),
+        scalar_input::<LinearLateral>(&p.u, "dr"),
+    ];
     linear_rates(a, b, &p.x, &ld_wind(&p.u), &controls)
 }
 
 fn supplied<C: Component>(p: &Point<C>) -> (Vec<f64>, Vec<f64>) {
-    (input::<C>(&p.u, "a").to_vec(), input::<C>(&p.u, "b").to_vec())
+    (
+        input::<C>(&p.u, "a").to_vec(),
+        input::<C>(&p.u, "b").to_vec(),
+    )
 }
 
 /// LL's outputs against their definitions (data sheet outputs; doc comment for `alp`
@@ -403,7 +489,14 @@ fn ll_jacobian_matches_central_differences() {
     let mut rng = Lcg(0x4c4c);
     for k in 0..4 {
         let mut p = ll_point(&mut rng);
-        assert_jacobian(&format!("LL computed #{k}"), &ComputedMatrices(p.c.clone()), 0.0, &p.x, &[], &p.u);
+        assert_jacobian(
+            &format!("LL computed #{k}"),
+            &ComputedMatrices(p.c.clone()),
+            0.0,
+            &p.x,
+            &[],
+            &p.u,
+        );
         supply_matrices(&mut p, &mut rng);
         assert_jacobian(&format!("LL supplied #{k}"), &p.c, 0.0, &p.x, &[], &p.u);
     }
@@ -414,7 +507,14 @@ fn ld_jacobian_matches_central_differences() {
     let mut rng = Lcg(0x4c44);
     for k in 0..4 {
         let mut p = ld_point(&mut rng);
-        assert_jacobian(&format!("LD computed #{k}"), &ComputedMatrices(p.c.clone()), 0.0, &p.x, &[], &p.u);
+        assert_jacobian(
+            &format!("LD computed #{k}"),
+            &ComputedMatrices(p.c.clone()),
+            0.0,
+            &p.x,
+            &[],
+            &p.u,
+        );
         supply_matrices(&mut p, &mut rng);
         assert_jacobian(&format!("LD supplied #{k}"), &p.c, 0.0, &p.x, &[], &p.u);
     }
@@ -429,7 +529,12 @@ fn ll_computes_its_matrices_from_the_derivatives() {
         let p = ll_point(&mut rng);
         let (a, b) = ll_matrices(&p);
         let expected = ll_rates(&p, &a, &b);
-        assert_close(&format!("LL computed #{k}"), &derivatives(&p.c, 0.0, &p.x, &[], &p.u), &expected, 1e-12);
+        assert_close(
+            &format!("LL computed #{k}"),
+            &derivatives(&p.c, 0.0, &p.x, &[], &p.u),
+            &expected,
+            1e-12,
+        );
         check_ll_outputs(&format!("LL computed #{k}"), &p, &expected);
     }
 }
@@ -441,7 +546,12 @@ fn ld_computes_its_matrices_from_the_derivatives() {
         let p = ld_point(&mut rng);
         let (a, b) = ld_matrices(&p);
         let expected = ld_rates(&p, &a, &b);
-        assert_close(&format!("LD computed #{k}"), &derivatives(&p.c, 0.0, &p.x, &[], &p.u), &expected, 1e-12);
+        assert_close(
+            &format!("LD computed #{k}"),
+            &derivatives(&p.c, 0.0, &p.x, &[], &p.u),
+            &expected,
+            1e-12,
+        );
         check_ld_outputs(&format!("LD computed #{k}"), &p, &expected);
     }
 }
@@ -449,7 +559,10 @@ fn ld_computes_its_matrices_from_the_derivatives() {
 /// The supplied-matrix cases: both full, only one element of A, only one of B.
 /// "If any element of `a` or `b` is non-zero, the supplied matrices are used" (both
 /// of them: an all-zero B then means no control power).
-fn supplied_cases<C: Component>(mut point: impl FnMut(&mut Lcg) -> Point<C>, seed: u64) -> Vec<(String, Point<C>)> {
+fn supplied_cases<C: Component>(
+    mut point: impl FnMut(&mut Lcg) -> Point<C>,
+    seed: u64,
+) -> Vec<(String, Point<C>)> {
     let mut rng = Lcg(seed);
     let mut cases = Vec::new();
     for k in 0..2 {
@@ -475,7 +588,12 @@ fn ll_uses_supplied_matrices() {
     for (label, p) in supplied_cases(ll_point, 21) {
         let (a, b) = supplied(&p);
         let expected = ll_rates(&p, &a, &b);
-        assert_close(&format!("LL {label}"), &derivatives(&p.c, 0.0, &p.x, &[], &p.u), &expected, 1e-12);
+        assert_close(
+            &format!("LL {label}"),
+            &derivatives(&p.c, 0.0, &p.x, &[], &p.u),
+            &expected,
+            1e-12,
+        );
         check_ll_outputs(&format!("LL {label}"), &p, &expected);
     }
 }
@@ -485,7 +603,12 @@ fn ld_uses_supplied_matrices() {
     for (label, p) in supplied_cases(ld_point, 22) {
         let (a, b) = supplied(&p);
         let expected = ld_rates(&p, &a, &b);
-        assert_close(&format!("LD {label}"), &derivatives(&p.c, 0.0, &p.x, &[], &p.u), &expected, 1e-12);
+        assert_close(
+            &format!("LD {label}"),
+            &derivatives(&p.c, 0.0, &p.x, &[], &p.u),
+            &expected,
+            1e-12,
+        );
         check_ld_outputs(&format!("LD {label}"), &p, &expected);
     }
 }
@@ -528,11 +651,12 @@ fn wind_enters_on_the_data_sheet_axes() {
 
 /// Column order of LO's COF (data sheet figure 78) and LA's (figure 15).
 const LO_COLUMNS: [&str; 18] = [
-    "m", "cxa", "xad", "cxu", "xde", "cza", "zad", "czu", "czq", "zde", "cma", "mad", "cmu", "cmq", "mde", "cxo", "czo",
-    "cmo",
+    "m", "cxa", "xad", "cxu", "xde", "cza", "zad", "czu", "czq", "zde", "cma", "mad", "cmu", "cmq",
+    "mde", "cxo", "czo", "cmo",
 ];
 const LA_COLUMNS: [&str; 16] = [
-    "m", "cyb", "cyp", "cyr", "yda", "ydr", "clb", "clp", "clr", "lda", "ldr", "cnb", "cnp", "cnr", "nda", "ndr",
+    "m", "cyb", "cyp", "cyr", "yda", "ydr", "clb", "clp", "clr", "lda", "ldr", "cnb", "cnp", "cnr",
+    "nda", "ndr",
 ];
 
 /// A derivative-table component with its table set, and the table.
@@ -544,13 +668,24 @@ fn table_component<C: Component + Default>(file: &str) -> (C, MatrixFile) {
 }
 
 /// The outputs at Mach `m`, each against `expected(column)`, by column name.
-fn check_lookup<C: Component>(label: &str, c: &C, columns: &[&str], m: f64, expected: impl Fn(usize) -> f64) {
+fn check_lookup<C: Component>(
+    label: &str,
+    c: &C,
+    columns: &[&str],
+    m: f64,
+    expected: impl Fn(usize) -> f64,
+) {
     let u = inputs::<C>(&[("m", &[m])]);
     let y = Outputs::of(c, 0.0, &[], &[], &u);
     // Every column but M is an output, and every output a column.
     assert_eq!(C::META.outputs.len(), columns.len() - 1, "{label}: outputs");
     for (col, name) in columns.iter().enumerate().skip(1) {
-        assert_close(&format!("{label} M = {m}: {name}"), y.get(name), &[expected(col)], 1e-12);
+        assert_close(
+            &format!("{label} M = {m}: {name}"),
+            y.get(name),
+            &[expected(col)],
+            1e-12,
+        );
     }
 }
 
@@ -565,11 +700,15 @@ fn check_table<C: Component + Default>(code: &str, file: &str, columns: &[&str])
     }
     for row in 0..last {
         let mid = 0.5 * (mach(row) + mach(row + 1));
-        check_lookup(code, &c, columns, mid, |col| 0.5 * (v(row, col) + v(row + 1, col)));
+        check_lookup(code, &c, columns, mid, |col| {
+            0.5 * (v(row, col) + v(row + 1, col))
+        });
     }
     // Beyond the ends the end segments continue.
     let extrapolate = |m: f64, r0: usize, r1: usize| {
-        move |col: usize| v(r0, col) + (v(r1, col) - v(r0, col)) / (mach(r1) - mach(r0)) * (m - mach(r0))
+        move |col: usize| {
+            v(r0, col) + (v(r1, col) - v(r0, col)) / (mach(r1) - mach(r0)) * (m - mach(r0))
+        }
     };
     for m in [1.0, 1.4] {
         check_lookup(code, &c, columns, m, extrapolate(m, last - 1, last));
@@ -620,12 +759,23 @@ fn check_non_monotone<C: Component + Default>(file: &str) {
     for (values, next) in [(&swapped, 0.5), (&repeated, 0.5)] {
         let error = c.set_parameter("cof", values).unwrap_err();
         match error {
-            ParameterError::Table { source: TableError::NotMonotone { row, next: n, .. }, .. } => {
+            ParameterError::Table {
+                source: TableError::NotMonotone { row, next: n, .. },
+                ..
+            } => {
                 assert_eq!((row, n), (3, next), "{}: {error}", C::META.code)
             }
             other => panic!("{}: expected a Table error, got {other:?}", C::META.code),
         }
     }
+    // Nor is a table that is not a whole number of rows.
+    let error = c
+        .set_parameter("cof", &t.values[..2 * cols - 1])
+        .unwrap_err();
+    assert!(
+        matches!(error, ParameterError::Table { source: TableError::Ragged { len, cols: c }, .. } if len == 2 * cols - 1 && c == cols),
+        "{error:?}"
+    );
     // The refused tables left the good one in place.
     assert_eq!(c.parameter("cof").unwrap(), t.values);
 }
@@ -659,7 +809,11 @@ fn derivative_table_jacobians_match_central_differences() {
     let varying = (1..lo_table.cols)
         .filter(|&col| lo_table.get(0, col) != lo_table.get(1, col))
         .count();
-    assert_eq!(component_jacobian(&lo, 0.0, &[], &[], &[0.35]).entries, varying, "LO");
+    assert_eq!(
+        component_jacobian(&lo, 0.0, &[], &[], &[0.35]).entries,
+        varying,
+        "LO"
+    );
 }
 
 // ---------------------------------------------------------------------------------
@@ -697,7 +851,10 @@ fn run_gust(set: &[(&str, &[f64])], options: &SimOptions) -> GustRun {
     }
     let sim = model.simulate(options, &["gu.wm", "gu.dp"]).unwrap();
     let h = &sim.history;
-    let column = |name: &str| h.column(name).unwrap_or_else(|| panic!("{name} not recorded: {:?}", h.names));
+    let column = |name: &str| {
+        h.column(name)
+            .unwrap_or_else(|| panic!("{name} not recorded: {:?}", h.names))
+    };
     GustRun {
         t: h.time.clone(),
         wm: [column("gu.wm(1)"), column("gu.wm(2)"), column("gu.wm(3)")],
@@ -707,32 +864,56 @@ fn run_gust(set: &[(&str, &[f64])], options: &SimOptions) -> GustRun {
 }
 
 fn eight_seconds() -> SimOptions {
-    SimOptions { t_stop: 8.0, dt_out: 0.1, ..SimOptions::default() }
+    SimOptions {
+        t_stop: 8.0,
+        dt_out: 0.1,
+        ..SimOptions::default()
+    }
 }
 
 /// Every axis at every output time against `expected(axis, t)` (axis 0..3).
 fn check_gust(label: &str, run: &GustRun, tol: f64, expected: impl Fn(usize, f64) -> f64) {
     assert_eq!(run.t.len(), 81, "{label}: 0..8 s every 0.1 s");
     for (k, &t) in run.t.iter().enumerate() {
-        assert!((t - 0.1 * k as f64).abs() < 1e-9, "{label}: output time {t}");
+        assert!(
+            (t - 0.1 * k as f64).abs() < 1e-9,
+            "{label}: output time {t}"
+        );
         for axis in 0..3 {
             let (value, want) = (run.wm[axis][k], expected(axis, t));
-            assert!((value - want).abs() <= tol, "{label}: wm({}) at t = {t}: {value}, expected {want}", axis + 1);
+            assert!(
+                (value - want).abs() <= tol,
+                "{label}: wm({}) at t = {t}: {value}, expected {want}",
+                axis + 1
+            );
         }
     }
 }
 
 fn assert_events(label: &str, run: &GustRun, expected: &[f64]) {
-    assert_eq!(run.events.len(), expected.len(), "{label}: events {:?}", run.events);
+    assert_eq!(
+        run.events.len(),
+        expected.len(),
+        "{label}: events {:?}",
+        run.events
+    );
     for (&t, &want) in run.events.iter().zip(expected) {
-        assert!((t - want).abs() < 1e-9, "{label}: event at {t}, expected {want}");
+        assert!(
+            (t - want).abs() < 1e-9,
+            "{label}: event at {t}, expected {want}"
+        );
     }
 }
 
 #[test]
 fn time_mode_gust_follows_one_minus_cosine() {
     // mag 10, tst 1, len 5 s, Z axis: on at 1 s, off at 6 s.
-    let set: [(&str, &[f64]); 4] = [("mag", &[10.0]), ("tst", &[1.0]), ("len", &[5.0]), ("axs", &[3.0])];
+    let set: [(&str, &[f64]); 4] = [
+        ("mag", &[10.0]),
+        ("tst", &[1.0]),
+        ("len", &[5.0]),
+        ("axs", &[3.0]),
+    ];
     let run = run_gust(&set, &eight_seconds());
     check_gust("time mode", &run, 1e-9, |axis, t| {
         if axis == 2 {
@@ -750,7 +931,12 @@ fn time_mode_gust_follows_one_minus_cosine() {
 fn gust_axis_selects_the_wind_component() {
     // AXS 1 = X, 2 = Y, 3 = Z (tutorial table 2-4).
     for axs in [1usize, 2, 3] {
-        let set: [(&str, &[f64]); 4] = [("mag", &[-3.0]), ("tst", &[0.5]), ("len", &[2.0]), ("axs", &[axs as f64])];
+        let set: [(&str, &[f64]); 4] = [
+            ("mag", &[-3.0]),
+            ("tst", &[0.5]),
+            ("len", &[2.0]),
+            ("axs", &[axs as f64]),
+        ];
         let run = run_gust(&set, &eight_seconds());
         check_gust(&format!("axs {axs}"), &run, 1e-9, |axis, t| {
             if axis + 1 == axs {
@@ -767,20 +953,38 @@ fn gust_axis_selects_the_wind_component() {
 fn gust_off_flag_gives_no_gust() {
     // FLG other than 1 is off: only the turbulence input passes.
     for flg in [0.0, 2.0] {
-        let set: [(&str, &[f64]); 5] =
-            [("flg", &[flg]), ("mag", &[10.0]), ("tst", &[1.0]), ("len", &[5.0]), ("wm_in", &[0.25, -0.5, 0.75])];
+        let set: [(&str, &[f64]); 5] = [
+            ("flg", &[flg]),
+            ("mag", &[10.0]),
+            ("tst", &[1.0]),
+            ("len", &[5.0]),
+            ("wm_in", &[0.25, -0.5, 0.75]),
+        ];
         let run = run_gust(&set, &eight_seconds());
-        check_gust(&format!("flg {flg}"), &run, 0.0, |axis, _| [0.25, -0.5, 0.75][axis]);
+        check_gust(&format!("flg {flg}"), &run, 0.0, |axis, _| {
+            [0.25, -0.5, 0.75][axis]
+        });
     }
 }
 
 #[test]
 fn gust_adds_to_the_turbulence_input() {
     let wm_in = [0.5, -1.5, 2.0];
-    let set: [(&str, &[f64]); 5] = [("mag", &[10.0]), ("tst", &[1.0]), ("len", &[5.0]), ("axs", &[3.0]), ("wm_in", &wm_in)];
+    let set: [(&str, &[f64]); 5] = [
+        ("mag", &[10.0]),
+        ("tst", &[1.0]),
+        ("len", &[5.0]),
+        ("axs", &[3.0]),
+        ("wm_in", &wm_in),
+    ];
     let run = run_gust(&set, &eight_seconds());
     check_gust("wm_in", &run, 1e-9, |axis, t| {
-        wm_in[axis] + if axis == 2 { one_minus_cosine(10.0, (t - 1.0) / 5.0) } else { 0.0 }
+        wm_in[axis]
+            + if axis == 2 {
+                one_minus_cosine(10.0, (t - 1.0) / 5.0)
+            } else {
+                0.0
+            }
     });
 }
 
@@ -788,9 +992,19 @@ fn gust_adds_to_the_turbulence_input() {
 fn distance_mode_gust_lasts_its_length_at_the_body_speed() {
     // MOD 0: LEN = 100 m at U = 50 m/s is a 2 s gust, here from 1 s to 3 s; the
     // penetration DP = 50 (t - 1) while it lasts, then stays at LEN.
-    let set: [(&str, &[f64]); 6] =
-        [("mod", &[0.0]), ("u", &[50.0, 0.0, 0.0]), ("len", &[100.0]), ("mag", &[10.0]), ("tst", &[1.0]), ("axs", &[3.0])];
-    let options = SimOptions { rtol: 1e-10, atol: 1e-10, ..eight_seconds() };
+    let set: [(&str, &[f64]); 6] = [
+        ("mod", &[0.0]),
+        ("u", &[50.0, 0.0, 0.0]),
+        ("len", &[100.0]),
+        ("mag", &[10.0]),
+        ("tst", &[1.0]),
+        ("axs", &[3.0]),
+    ];
+    let options = SimOptions {
+        rtol: 1e-10,
+        atol: 1e-10,
+        ..eight_seconds()
+    };
     let run = run_gust(&set, &options);
     assert_events("distance mode", &run, &[1.0, 3.0]);
     check_gust("distance mode", &run, 1e-6, |axis, t| {
@@ -802,18 +1016,35 @@ fn distance_mode_gust_lasts_its_length_at_the_body_speed() {
     });
     for (&t, &dp) in run.t.iter().zip(&run.dp) {
         let want = (50.0 * (t - 1.0)).clamp(0.0, 100.0);
-        assert!((dp - want).abs() < 1e-6, "DP at t = {t}: {dp}, expected {want}");
+        assert!(
+            (dp - want).abs() < 1e-6,
+            "DP at t = {t}: {dp}, expected {want}"
+        );
     }
 }
 
 #[test]
 fn gust_starting_at_time_zero_is_on_from_the_start() {
-    let set: [(&str, &[f64]); 4] = [("mag", &[4.0]), ("tst", &[0.0]), ("len", &[2.0]), ("axs", &[3.0])];
+    let set: [(&str, &[f64]); 4] = [
+        ("mag", &[4.0]),
+        ("tst", &[0.0]),
+        ("len", &[2.0]),
+        ("axs", &[3.0]),
+    ];
     let run = run_gust(&set, &eight_seconds());
-    check_gust("tst 0", &run, 1e-9, |axis, t| if axis == 2 { one_minus_cosine(4.0, t / 2.0) } else { 0.0 });
+    check_gust("tst 0", &run, 1e-9, |axis, t| {
+        if axis == 2 {
+            one_minus_cosine(4.0, t / 2.0)
+        } else {
+            0.0
+        }
+    });
     // The start is no crossing during the run: only the end at 2 s is.
     assert_events("tst 0", &run, &[2.0]);
-    assert!((run.wm[2][5] - 2.0).abs() < 1e-9, "quarter-way through: MAG/2");
+    assert!(
+        (run.wm[2][5] - 2.0).abs() < 1e-9,
+        "quarter-way through: MAG/2"
+    );
 }
 
 #[test]
@@ -835,16 +1066,36 @@ fn gust_jacobian_matches_central_differences() {
         for axs in [1.0, 2.0, 3.0] {
             let u = u_of(mode, axs);
             // (t, dp, sw): before, during (t and dp inside the gust) and after.
-            for (t, dp, sw) in [(0.7, 0.0, 0.0), (2.1, 47.0, 1.0), (3.3, 88.0, 1.0), (5.0, 120.0, 2.0)] {
-                assert_jacobian(&format!("GU {name} axs {axs} sw {sw} t {t}"), &g, t, &[dp], &[sw], &u);
+            for (t, dp, sw) in [
+                (0.7, 0.0, 0.0),
+                (2.1, 47.0, 1.0),
+                (3.3, 88.0, 1.0),
+                (5.0, 120.0, 2.0),
+            ] {
+                assert_jacobian(
+                    &format!("GU {name} axs {axs} sw {sw} t {t}"),
+                    &g,
+                    t,
+                    &[dp],
+                    &[sw],
+                    &u,
+                );
             }
         }
     }
     // During the gust the Jacobian is not trivially zero: wm(axs) depends on the
     // phase (time: tst and len; distance: dp and len), and der(dp) = u(1).
     let during = |mode| component_jacobian(&g, 2.1, &[47.0], &[1.0], &u_of(mode, 3.0)).entries;
-    assert_eq!(during(1.0), 6, "time mode: wm(k) by wm_in(k); wm(3) by mag, tst and len");
-    assert_eq!(during(0.0), 7, "distance mode: wm(k) by wm_in(k); wm(3) by mag, len and dp; der(dp) by u(1)");
+    assert_eq!(
+        during(1.0),
+        6,
+        "time mode: wm(k) by wm_in(k); wm(3) by mag, tst and len"
+    );
+    assert_eq!(
+        during(0.0),
+        7,
+        "distance mode: wm(k) by wm_in(k); wm(3) by mag, len and dp; der(dp) by u(1)"
+    );
 }
 
 // ---------------------------------------------------------------------------------
@@ -874,7 +1125,11 @@ fn units_give_conversion_factors_and_constants() {
         // Bate, Mueller & White: mu = 3.986012e5 km^3/s^2, r0 = 6378.145 km,
         // we = 7.292115856e-5 rad/s; in feet when U.S. units are selected
         // (mu = 1.4076468533e16 ft^3/s^2, r0 = 20925672.57 ft).
-        let (mu, r0) = if us { (3.986012e14 / FT.powi(3), 6378145.0 / FT) } else { (3.986012e14, 6378145.0) };
+        let (mu, r0) = if us {
+            (3.986012e14 / FT.powi(3), 6378145.0 / FT)
+        } else {
+            (3.986012e14, 6378145.0)
+        };
         assert!((y.scalar("kg") / mu - 1.0).abs() < 1e-15, "{}", label("kg"));
         assert!((y.scalar("r0") / r0 - 1.0).abs() < 1e-15, "{}", label("r0"));
         assert_eq!(y.scalar("we"), 7.292115856e-5, "{}", label("we"));

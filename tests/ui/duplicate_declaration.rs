@@ -1,12 +1,15 @@
-// The same name declared twice, in two sections.
+// The same name declared twice in one section.
 use ae::component;
 
 component! {
     pub struct DuplicateDeclaration {
-        parameters { x: f64 [m] = 1.0 }
+        parameters {
+            k: f64 [1/s] = 1.0,
+            k: f64 [1/s] = 2.0,
+        }
         states { x: f64 [m] = 0.0 }
         equations {
-            der(x) = -x;
+            der(x) = -k * x;
         }
     }
 }

@@ -6,13 +6,17 @@ component! {
         inputs { u: f64 [m] = 0.0 }
         states {
             x: f64 [m] = 0.0,
-            v: [f64; 3] [m/s] = 0.0,
+            v: f64 [m/s] = 0.0,
         }
-        outputs { y: f64 [m] }
+        outputs {
+            y: f64 [m],
+            z: f64 [m],
+        }
         equations {
-            der(x) = gain * x;
+            der(x) = u - x;
             der(u) = 0.0;
-            y = v;
+            y = x;
+            speed = 2.0 * x;
         }
     }
 }

@@ -1,0 +1,16 @@
+// Indexing a condition must not turn it into a number.
+use ae::component;
+
+component! {
+    pub struct ConditionIndexed {
+        states { x: f64 [-] = 0.0 }
+        outputs { y: f64 [-] }
+        equations {
+            der(x) = -x;
+            let c = x > 0.0;
+            y = c[0];
+        }
+    }
+}
+
+fn main() {}
