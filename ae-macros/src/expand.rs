@@ -394,18 +394,34 @@ fn node_name(id: Id) -> proc_macro2::Ident {
     format_ident!("__ae_n{}", id)
 }
 
-/// One `let` per live node of the roots, in topological order.
+/// One `let` per live node of the roots, in topological order. Lookups in one table
+/// at one argument share the search for the segment, emitted before the first.
 fn lets(graph: &Graph, params: &[&Item], roots: &[Id]) -> TokenStream {
+    let mut located = std::collections::HashSet::new();
     let statements = graph.cone(roots).into_iter().map(|id| {
         let name = node_name(id);
         let value = node_code(graph, params, id);
+        let segment = match graph.nodes[id] {
+            Node::Lookup { param, arg, .. } | Node::Slope { param, arg, .. }
+                if located.insert((param, arg)) =>
+            {
+                let field = &params[param].name;
+                let (seg, arg) = (segment_name(param, arg), node_name(arg));
+                quote!(let #seg = self.#field.locate(#arg);)
+            }
+            _ => quote!(),
+        };
         if graph.nodes[id].is_bool() {
-            quote!(let #name: bool = #value;)
+            quote!(#segment let #name: bool = #value;)
         } else {
-            quote!(let #name: f64 = #value;)
+            quote!(#segment let #name: f64 = #value;)
         }
     });
     quote!(#(#statements)*)
+}
+
+fn segment_name(param: usize, arg: Id) -> proc_macro2::Ident {
+    format_ident!("__ae_segment_{}_{}", param, arg)
 }
 
 /// The lets for all roots of all targets, then `target[k] = node` for each.
@@ -542,13 +558,13 @@ fn node_code(graph: &Graph, params: &[&Item], id: Id) -> TokenStream {
         }
         Node::Lookup { param, col, arg } => {
             let field = &params[param].name;
-            let arg = n(arg);
-            quote!(self.#field.value(#col, #arg))
+            let segment = segment_name(param, arg);
+            quote!(self.#field.value_at(#segment, #col))
         }
         Node::Slope { param, col, arg } => {
             let field = &params[param].name;
-            let arg = n(arg);
-            quote!(self.#field.slope(#col, #arg))
+            let segment = segment_name(param, arg);
+            quote!(self.#field.slope_at(#segment, #col))
         }
     }
 }

@@ -149,6 +149,9 @@ pub struct Model<C: Components> {
     rows: SparseRows,
     values: Vec<f64>,
     tape: Vec<ChainOp>,
+    /// The part of `tape` whose entries lie in state columns: all that integration
+    /// needs (an entry's column never changes along the chain rule).
+    state_tape: Vec<ChainOp>,
     row_of_output: Vec<usize>,
     nx: usize,
     ny: usize,
@@ -229,6 +232,7 @@ impl<C: Components> Model<C> {
             rows: SparseRows::default(),
             values: Vec::new(),
             tape: Vec::new(),
+            state_tape: Vec::new(),
             row_of_output: Vec::new(),
             nx: total.x,
             ny: total.y,
@@ -317,9 +321,14 @@ impl<C: Components> Model<C> {
                 }
             }
         }
-        self.rows = SparseRows { start, cols };
-        self.values = vec![0.0; self.rows.cols.len()];
+        self.values = vec![0.0; cols.len()];
+        self.state_tape = tape
+            .iter()
+            .copied()
+            .filter(|op| (cols[op.dst as usize] as usize) < self.nx)
+            .collect();
         self.tape = tape;
+        self.rows = SparseRows { start, cols };
         self.row_of_output = row_of_output;
     }
 
@@ -389,8 +398,8 @@ impl<C: Components> Model<C> {
     }
 
     /// The flattened Jacobian at `(t, x)`: every output row and state row over the
-    /// columns (states, then free inputs).
-    fn evaluate_jacobian(&mut self, t: f64, x: &[f64]) {
+    /// columns (states, then free inputs, unless `states_only`).
+    fn evaluate_jacobian(&mut self, t: f64, x: &[f64], states_only: bool) {
         self.evaluate_outputs(t, x);
         for k in 0..C::INSTANCES.len() {
             let meta = C::INSTANCES[k].meta;
@@ -410,7 +419,12 @@ impl<C: Components> Model<C> {
                 .jacobian(k, t, xk, &self.s[s], &self.u[u], blocks);
         }
         self.values.fill(0.0);
-        for op in &self.tape {
+        let tape = if states_only {
+            &self.state_tape
+        } else {
+            &self.tape
+        };
+        for op in tape {
             let local = self.local_jac[op.local as usize];
             let factor = if op.src == DIRECT {
                 1.0
@@ -680,7 +694,7 @@ impl<C: Components> Model<C> {
                 }
             }
         }
-        self.evaluate_jacobian(t, x);
+        self.evaluate_jacobian(t, x, false);
         let state_col: Vec<Option<usize>> = {
             let mut map = vec![None; self.nx];
             for (n, &i) in states.iter().enumerate() {
@@ -1129,7 +1143,7 @@ impl<C: Components> crate::ode::OdeSystem for Model<C> {
     }
 
     fn jacobian(&mut self, t: f64, x: &[f64], mut jac: faer::MatMut<'_, f64>) {
-        self.evaluate_jacobian(t, x);
+        self.evaluate_jacobian(t, x, true);
         jac.fill(0.0);
         for i in 0..self.nx {
             for e in self.rows.row(self.state_row(i)) {

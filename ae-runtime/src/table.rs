@@ -12,6 +12,14 @@ pub enum TableError {
     NotFinite { row: usize, col: usize, value: f64 },
 }
 
+/// Where a lookup falls in a [`Table1`]: the segment and the offset into it.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Segment {
+    row: usize,
+    dx: f64,
+    inv_width: f64,
+}
+
 /// Rows of `[x, y_1, ..., y_n]`, x strictly increasing (the LO/LA `COF` layout).
 ///
 /// One row (or none) means constant values (the data sheets' N = 0 or 1).
@@ -93,6 +101,40 @@ impl Table1 {
         row
     }
 
+    /// The segment in use at `x`, found once and shared by every column's lookup
+    /// (generated code looks up all the columns of a table at one argument).
+    pub fn locate(&self, x: f64) -> Segment {
+        if self.rows() < 2 {
+            return Segment {
+                row: 0,
+                dx: 0.0,
+                inv_width: 0.0,
+            };
+        }
+        let row = self.segment(x);
+        Segment {
+            row,
+            dx: x - self.x(row),
+            inv_width: 1.0 / (self.x(row + 1) - self.x(row)),
+        }
+    }
+
+    /// Column `col` at the point `at` was located for.
+    pub fn value_at(&self, at: Segment, col: usize) -> f64 {
+        if self.rows() < 2 {
+            return self.data.get(col).copied().unwrap_or(0.0);
+        }
+        self.y(at.row, col) + self.slope_at(at, col) * at.dx
+    }
+
+    /// d column `col` / dx at the point `at` was located for.
+    pub fn slope_at(&self, at: Segment, col: usize) -> f64 {
+        if self.rows() < 2 {
+            return 0.0;
+        }
+        (self.y(at.row + 1, col) - self.y(at.row, col)) * at.inv_width
+    }
+
     /// Dependent variable `col` (1-based as in the data sheets: column 1 is x) at `x`.
     pub fn value(&self, col: usize, x: f64) -> f64 {
         if self.rows() < 2 {
@@ -133,6 +175,9 @@ mod tests {
         assert!((t.value(1, -1.0) - -1.0).abs() < 1e-15);
         assert!((t.value(1, 4.0) - 15.0).abs() < 1e-15);
         assert_eq!(t.slope(1, 0.5), 2.0);
+        let at = t.locate(2.0);
+        assert!((t.value_at(at, 1) - 7.0).abs() < 1e-15);
+        assert_eq!(t.slope_at(at, 1), 4.0);
         assert_eq!(t.slope(1, 5.0), 4.0);
     }
 

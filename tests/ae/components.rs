@@ -1000,14 +1000,9 @@ fn distance_mode_gust_lasts_its_length_at_the_body_speed() {
         ("tst", &[1.0]),
         ("axs", &[3.0]),
     ];
-    let options = SimOptions {
-        rtol: 1e-10,
-        atol: 1e-10,
-        ..eight_seconds()
-    };
-    let run = run_gust(&set, &options);
+    let run = run_gust(&set, &eight_seconds());
     assert_events("distance mode", &run, &[1.0, 3.0]);
-    check_gust("distance mode", &run, 1e-6, |axis, t| {
+    check_gust("distance mode", &run, 1e-9, |axis, t| {
         if axis == 2 {
             one_minus_cosine(10.0, 50.0 * (t - 1.0) / 100.0)
         } else {
@@ -1017,10 +1012,31 @@ fn distance_mode_gust_lasts_its_length_at_the_body_speed() {
     for (&t, &dp) in run.t.iter().zip(&run.dp) {
         let want = (50.0 * (t - 1.0)).clamp(0.0, 100.0);
         assert!(
-            (dp - want).abs() < 1e-6,
+            (dp - want).abs() < 1e-9,
             "DP at t = {t}: {dp}, expected {want}"
         );
     }
+}
+
+#[test]
+fn default_gust_is_the_data_sheet_figure() {
+    // Figure 10: a half-second gust beginning at 0.1 s (magnitude 1 m/s, axis 1 = X).
+    let options = SimOptions {
+        t_stop: 1.0,
+        dt_out: 0.05,
+        ..SimOptions::default()
+    };
+    let run = run_gust(&[], &options);
+    assert_events("default", &run, &[0.1, 0.6]);
+    for (k, &t) in run.t.iter().enumerate() {
+        let want = [one_minus_cosine(1.0, (t - 0.1) / 0.5), 0.0, 0.0];
+        let got = [run.wm[0][k], run.wm[1][k], run.wm[2][k]];
+        assert_close(&format!("default gust at t = {t}"), &got, &want, 1e-9);
+    }
+    assert!(
+        (run.wm[0][7] - 1.0).abs() < 1e-9,
+        "peak of 1 m/s at t = 0.35 s"
+    );
 }
 
 #[test]

@@ -1,1 +1,1224 @@
-//! (being written)
+//! The `component!` DSL: every function and construct of the equation language, on
+//! small components defined here. Expected values are the same formulas written by
+//! hand in Rust (plain arithmetic, no macro); Jacobians are checked against central
+//! finite differences (`ae::runtime::check::component_jacobian`); sparsity patterns,
+//! metadata and parameter access against what the declarations say.
+
+use ae::component;
+use ae::runtime::check::component_jacobian;
+use ae::runtime::{Component, ComponentMeta, JacobianBlocks, ParameterError, Port, TableError};
+
+// ---------------------------------------------------------------------------------
+// Helpers
+// ---------------------------------------------------------------------------------
+
+/// Relative agreement to 1e-12 (exact equality covers zeros).
+fn assert_close(actual: &[f64], expected: &[f64], what: &str) {
+    assert_eq!(actual.len(), expected.len(), "{what}: length");
+    for (k, (&a, &e)) in actual.iter().zip(expected).enumerate() {
+        let ok = a == e || (a - e).abs() <= 1e-12 * e.abs();
+        assert!(
+            ok,
+            "{what}[{k}]: generated {a:e}, by hand {e:e} (relative {:e})",
+            ((a - e) / e).abs()
+        );
+    }
+}
+
+/// Outputs, starting from NaN so that an element the code does not write is caught.
+fn outputs_of<C: Component>(c: &C, t: f64, x: &[f64], s: &[f64], u: &[f64]) -> Vec<f64> {
+    let mut y = vec![f64::NAN; C::META.ny()];
+    c.outputs(t, x, s, u, &mut y);
+    y
+}
+
+fn derivatives_of<C: Component>(c: &C, t: f64, x: &[f64], s: &[f64], u: &[f64]) -> Vec<f64> {
+    let mut dx = vec![f64::NAN; C::META.nx()];
+    c.derivatives(t, x, s, u, &mut dx);
+    dx
+}
+
+fn crossings_of<C: Component>(c: &C, t: f64, x: &[f64], s: &[f64], u: &[f64]) -> Vec<f64> {
+    let mut z = vec![f64::NAN; C::META.ns()];
+    c.zero_crossings(t, x, s, u, &mut z);
+    z
+}
+
+/// The four Jacobian blocks' values, in the order of the META patterns.
+fn jacobian_of<C: Component>(c: &C, t: f64, x: &[f64], s: &[f64], u: &[f64]) -> [Vec<f64>; 4] {
+    let m = C::META;
+    let mut v = [
+        vec![f64::NAN; m.dfdx.len()],
+        vec![f64::NAN; m.dfdu.len()],
+        vec![f64::NAN; m.dydx.len()],
+        vec![f64::NAN; m.dydu.len()],
+    ];
+    let [fx, fu, yx, yu] = &mut v;
+    c.jacobian(
+        t,
+        x,
+        s,
+        u,
+        JacobianBlocks {
+            dfdx: fx,
+            dfdu: fu,
+            dydx: yx,
+            dydu: yu,
+        },
+    );
+    v
+}
+
+/// Generated Jacobian against central differences: < 1e-6 relative to max(1, |entry|).
+fn assert_jacobian<C: Component>(c: &C, t: f64, x: &[f64], s: &[f64], u: &[f64]) -> usize {
+    let check = component_jacobian(c, t, x, s, u);
+    assert!(
+        check.max_error < 1e-6,
+        "{} at t={t}, x={x:?}, s={s:?}, u={u:?}: {check:?}",
+        C::META.type_name
+    );
+    check.entries
+}
+
+fn port<'a>(ports: &'a [Port], name: &str) -> &'a Port {
+    ports
+        .iter()
+        .find(|p| p.name == name)
+        .unwrap_or_else(|| panic!("no port `{name}`"))
+}
+
+// ---------------------------------------------------------------------------------
+// Scalar functions, method-call syntax, raw identifiers, PI and time
+// ---------------------------------------------------------------------------------
+
+component! {
+    /// Every scalar function, called both ways.
+    struct Scalars {
+        parameters {
+            /// A gain whose name is a keyword
+            r#mod: f64 [-] = 1.5,
+            /// Decay rate
+            k: f64 [1/s] = 0.25,
+        }
+        inputs {
+            a: f64 [-] = 0.3,
+            b: f64 [-] = 0.6,
+        }
+        states {
+            x: f64 [m] = 0.5,
+            y: f64 [m] = -0.5,
+        }
+        outputs {
+            trig: f64 [-],
+            inverse: f64 [rad],
+            expo: f64 [-],
+            powers: f64 [-],
+            binary: f64 [-],
+            methods: f64 [-],
+            timed: f64 [-],
+            r#fn: f64 [-],
+        }
+        equations {
+            trig = sin(x) * cos(y) + tan(0.5 * a);
+            inverse = asin(0.5 * a) + acos(0.4 * b) + atan(x * y);
+            expo = exp(-k * x) + ln(1.0 + y * y) + sqrt(1.0 + x * x) + abs(x - y);
+            powers = powi(x, -2) + powi(y, 3) + powf(1.0 + a * a, x) + powf(b, 2.5) + powi(a - y, -1);
+            binary = atan2(y, x) + hypot(x, b) + min(x, y) + max(a, y);
+            methods = x.sin() + y.cos().powi(2) + x.atan2(y) + b.powf(y) + x.hypot(y)
+                + x.min(a) + y.max(b) + x.abs().sqrt() + (1.0 + a).ln() + (0.1 * y).exp()
+                + a.asin() + b.acos() + x.tan() + y.atan() + x.powi(-3);
+            timed = r#mod * sin(2.0 * PI * t) + t * t;
+            r#fn = timed * x;
+            der(x) = -k * x + r#mod * a;
+            der(y) = x - y * b + t;
+        }
+    }
+}
+
+/// (x, y) states, (a, b) inputs, t: both signs of x, y and of x - y, a - y.
+const SCALAR_POINTS: [(f64, f64, f64, f64, f64); 5] = [
+    (0.7, -1.3, 0.3, 0.6, 0.0),
+    (-0.4, 0.9, -0.8, 0.2, 0.37),
+    (1.9, 0.35, 0.55, 0.95, 1.25),
+    (-1.2, -0.6, 0.05, 0.45, 2.6),
+    (0.25, 1.7, -0.35, 0.8, -0.9),
+];
+
+fn scalars_by_hand(c: &Scalars, t: f64, x: f64, y: f64, a: f64, b: f64) -> (Vec<f64>, Vec<f64>) {
+    let (m, k) = (c.r#mod, c.k);
+    let timed = m * (2.0 * std::f64::consts::PI * t).sin() + t * t;
+    let outputs = vec![
+        x.sin() * y.cos() + (0.5 * a).tan(),
+        (0.5 * a).asin() + (0.4 * b).acos() + (x * y).atan(),
+        (-k * x).exp() + (1.0 + y * y).ln() + (1.0 + x * x).sqrt() + (x - y).abs(),
+        x.powi(-2) + y.powi(3) + (1.0 + a * a).powf(x) + b.powf(2.5) + 1.0 / (a - y),
+        y.atan2(x) + x.hypot(b) + x.min(y) + a.max(y),
+        x.sin()
+            + y.cos().powi(2)
+            + x.atan2(y)
+            + b.powf(y)
+            + x.hypot(y)
+            + x.min(a)
+            + y.max(b)
+            + x.abs().sqrt()
+            + (1.0 + a).ln()
+            + (0.1 * y).exp()
+            + a.asin()
+            + b.acos()
+            + x.tan()
+            + y.atan()
+            + x.powi(-3),
+        timed,
+        timed * x,
+    ];
+    let derivatives = vec![-k * x + m * a, x - y * b + t];
+    (outputs, derivatives)
+}
+
+#[test]
+fn scalar_functions_match_hand_written_formulas() {
+    let mut c = Scalars::default();
+    for (x, y, a, b, t) in SCALAR_POINTS {
+        let (out, der) = scalars_by_hand(&c, t, x, y, a, b);
+        assert_close(
+            &outputs_of(&c, t, &[x, y], &[], &[a, b]),
+            &out,
+            "Scalars outputs",
+        );
+        assert_close(
+            &derivatives_of(&c, t, &[x, y], &[], &[a, b]),
+            &der,
+            "Scalars derivatives",
+        );
+    }
+    // parameters are read at run time
+    c.set_parameter("mod", &[-0.75]).unwrap();
+    c.set_parameter("K", &[2.0]).unwrap();
+    let (x, y, a, b, t) = SCALAR_POINTS[2];
+    let (out, der) = scalars_by_hand(&c, t, x, y, a, b);
+    assert_close(
+        &outputs_of(&c, t, &[x, y], &[], &[a, b]),
+        &out,
+        "Scalars outputs",
+    );
+    assert_close(
+        &derivatives_of(&c, t, &[x, y], &[], &[a, b]),
+        &der,
+        "Scalars derivatives",
+    );
+}
+
+#[test]
+fn scalar_functions_jacobian_matches_finite_differences() {
+    let c = Scalars::default();
+    for (x, y, a, b, t) in SCALAR_POINTS {
+        let entries = assert_jacobian(&c, t, &[x, y], &[], &[a, b]);
+        assert!(entries >= 20, "{entries} non-zero entries compared");
+    }
+    // Exact partials of one output, by hand: powers = x^-2 + y^3 + (1+a^2)^x + b^2.5 + (a-y)^-1
+    let (x, y, a, b, t) = SCALAR_POINTS[0];
+    let m = Scalars::META;
+    let [_, _, yx, yu] = jacobian_of(&c, t, &[x, y], &[], &[a, b]);
+    let entry = |pattern: &[(u32, u32)], values: &[f64], i: u32, j: u32| {
+        pattern
+            .iter()
+            .position(|&p| p == (i, j))
+            .map(|k| values[k])
+            .unwrap()
+    };
+    let base = 1.0 + a * a;
+    let expected = [
+        (3, 0, -2.0 * x.powi(-3) + base.powf(x) * base.ln()),
+        (3, 1, 3.0 * y * y + (a - y).powi(-2)),
+    ];
+    for (i, j, e) in expected {
+        assert_close(&[entry(m.dydx, &yx, i, j)], &[e], "d powers / dx");
+    }
+    let expected = [
+        (3, 0, base.powf(x) * x * 2.0 * a / base - (a - y).powi(-2)),
+        (3, 1, 2.5 * b.powf(1.5)),
+    ];
+    for (i, j, e) in expected {
+        assert_close(&[entry(m.dydu, &yu, i, j)], &[e], "d powers / du");
+    }
+    // `timed` depends on t only: no entry at all in its row
+    assert!(
+        !m.dydx.iter().chain(m.dydu).any(|&(i, _)| i == 6),
+        "timed has no state or input dependence"
+    );
+    // r#fn = timed * x depends on x only
+    assert_eq!(
+        m.dydx.iter().filter(|p| p.0 == 7).collect::<Vec<_>>(),
+        [&(7, 0)]
+    );
+}
+
+// ---------------------------------------------------------------------------------
+// Conditionals on states and inputs, comparisons, && || !
+// ---------------------------------------------------------------------------------
+
+component! {
+    struct Conditional {
+        inputs {
+            u: f64 [-] = 0.0,
+            v: f64 [-] = 0.0,
+        }
+        states {
+            x: f64 [-] = 0.0,
+            z: f64 [-] = 0.0,
+        }
+        outputs {
+            select: f64 [-],
+            logic: f64 [-],
+            chain: f64 [-],
+            nested: [f64; 2] [-],
+        }
+        equations {
+            let positive = x > 0.0;
+            select = if positive { x * u } else { -x * x };
+            logic = if positive && u >= v || !(z < 0.0) { 1.0 + u * z } else { 2.0 * v };
+            chain = if u <= -1.0 { x } else if u == 0.5 { 2.0 * z } else if u != 1.0 { z * z } else { 0.0 };
+            nested = if z > v { [x, z * u] } else { [u, if x < z { v } else { x * v }] };
+            der(x) = if u > v { u - x } else { v * v - x };
+            der(z) = if z > 0.0 && x < 1.0 { -z } else { x * z };
+        }
+    }
+}
+
+fn conditional_by_hand(x: f64, z: f64, u: f64, v: f64) -> (Vec<f64>, Vec<f64>) {
+    let positive = x > 0.0;
+    let select = if positive { x * u } else { -x * x };
+    let logic = if positive && u >= v || !(z < 0.0) {
+        1.0 + u * z
+    } else {
+        2.0 * v
+    };
+    let chain = if u <= -1.0 {
+        x
+    } else if u == 0.5 {
+        2.0 * z
+    } else if u != 1.0 {
+        z * z
+    } else {
+        0.0
+    };
+    let nested = if z > v {
+        [x, z * u]
+    } else {
+        [u, if x < z { v } else { x * v }]
+    };
+    let dx = if u > v { u - x } else { v * v - x };
+    let dz = if z > 0.0 && x < 1.0 { -z } else { x * z };
+    (
+        vec![select, logic, chain, nested[0], nested[1]],
+        vec![dx, dz],
+    )
+}
+
+/// (x, z, u, v): every branch of every condition is taken at least once.
+const CONDITIONAL_POINTS: [(f64, f64, f64, f64); 8] = [
+    (0.5, 0.3, 0.2, -0.4),
+    (-0.5, -0.3, -0.2, 0.4),
+    (1.5, -0.7, -1.5, 0.1),
+    (-2.0, 0.8, 0.5, 1.3),
+    (0.3, -0.2, 1.0, 0.6),
+    (-0.1, -0.9, 0.7, -1.2),
+    (2.2, 1.1, 0.5, -0.3),
+    (-1.4, 0.6, -1.0, 0.9),
+];
+
+#[test]
+fn conditionals_match_hand_written_formulas() {
+    let c = Conditional::default();
+    for (x, z, u, v) in CONDITIONAL_POINTS {
+        let (out, der) = conditional_by_hand(x, z, u, v);
+        assert_close(
+            &outputs_of(&c, 0.0, &[x, z], &[], &[u, v]),
+            &out,
+            "Conditional outputs",
+        );
+        assert_close(
+            &derivatives_of(&c, 0.0, &[x, z], &[], &[u, v]),
+            &der,
+            "Conditional derivatives",
+        );
+    }
+}
+
+#[test]
+fn conditionals_jacobian_matches_finite_differences() {
+    let c = Conditional::default();
+    // Points away from the switching surfaces (no equality condition is exactly met,
+    // since a finite difference straddles it).
+    let points = [
+        (0.5, 0.3, 0.2, -0.4),
+        (-0.5, -0.3, -0.2, 0.4),
+        (1.5, -0.7, -1.5, 0.1),
+        (-2.0, 0.8, 0.3, 1.3),
+        (-0.1, -0.9, 0.7, -1.2),
+        (2.2, 1.1, 0.6, -0.3),
+    ];
+    for (x, z, u, v) in points {
+        assert_jacobian(&c, 0.0, &[x, z], &[], &[u, v]);
+    }
+    // One exact value per branch of der(x): d/du is 1 when u > v, 0 otherwise; d/dv
+    // is 0 or 2v.
+    let m = Conditional::META;
+    for (u, v, ddu, ddv) in [(0.4, 0.1, 1.0, 0.0), (-0.4, 0.3, 0.0, 0.6)] {
+        let [_, fu, _, _] = jacobian_of(&c, 0.0, &[0.2, 0.1], &[], &[u, v]);
+        let at = |j| {
+            m.dfdu
+                .iter()
+                .position(|&p| p == (0, j))
+                .map(|k| fu[k])
+                .unwrap()
+        };
+        assert_eq!((at(0), at(1)), (ddu, ddv));
+    }
+}
+
+// ---------------------------------------------------------------------------------
+// Vectors, 3x3 matrices, products, transpose, cross, dot, norm, qmul, sum, indexing
+// ---------------------------------------------------------------------------------
+
+component! {
+    /// A rigid body's rotation: Euler's equations, the quaternion and the direction
+    /// cosine matrix kinematics, and a few derived quantities.
+    struct Rigid {
+        parameters {
+            /// Inertia matrix
+            j: [[f64; 3]; 3] [kg*m^2] = [[2.0, 0.1, -0.2], [0.1, 3.0, 0.3], [-0.2, 0.3, 4.0]],
+            /// A matrix standing in for the inverse inertia
+            jinv: [[f64; 3]; 3] [1/(kg*m^2)] = [[0.5, -0.02, 0.03], [-0.01, 0.34, -0.025], [0.02, -0.03, 0.25]],
+            /// Position of a point in the body
+            r: [f64; 3] [m] = [0.1, -0.2, 0.3],
+        }
+        inputs {
+            torque: [f64; 3] [N*m] = 0.0,
+            qr: [f64; 4] [-] = [1.0, 0.0, 0.0, 0.0],
+        }
+        states {
+            w: [f64; 3] [rad/s] = 0.0,
+            q: [f64; 4] [-] = [1.0, 0.0, 0.0, 0.0],
+            c: [[f64; 3]; 3] [-] = [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]],
+        }
+        outputs {
+            h: [f64; 3] [kg*m^2/s],
+            energy: f64 [J],
+            speed: f64 [m/s],
+            jjt: [[f64; 3]; 3] [-],
+            qe: [f64; 4] [-],
+            ctc: [[f64; 3]; 3] [-],
+            total: f64 [-],
+            proj: f64 [m/s],
+            alt: f64 [-],
+            outer: [[f64; 3]; 3] [-],
+        }
+        equations {
+            let h_body = j * w;
+            h = h_body;
+            energy = 0.5 * dot(w, h_body);
+            speed = norm(cross(w, r));
+            jjt = j * transpose(j);
+            qe = qmul(q, qr);
+            ctc = transpose(c) * c;
+            total = sum(c) + j[1][2] + w[0] + sum(r) + c[2][0] * torque[1];
+            proj = transpose(r) * w;
+            alt = w.norm() + w.dot(r) + w.cross(r)[2] + c.transpose()[0][1] + h[2] / 2.0;
+            outer = w * transpose(r) - c / 4.0;
+            let skew = [[0.0, -w[2], w[1]], [w[2], 0.0, -w[0]], [-w[1], w[0], 0.0]];
+            der(w) = jinv * (torque - cross(w, h_body));
+            der(q) = 0.5 * qmul(q, [0.0, w[0], w[1], w[2]]);
+            der(c) = c * skew;
+        }
+    }
+}
+
+type M3 = [[f64; 3]; 3];
+type V3 = [f64; 3];
+
+fn matvec(m: &M3, v: &V3) -> V3 {
+    [0, 1, 2].map(|i| m[i][0] * v[0] + m[i][1] * v[1] + m[i][2] * v[2])
+}
+
+fn matmul(a: &M3, b: &M3) -> M3 {
+    [0, 1, 2].map(|i| [0, 1, 2].map(|j| a[i][0] * b[0][j] + a[i][1] * b[1][j] + a[i][2] * b[2][j]))
+}
+
+fn transpose(m: &M3) -> M3 {
+    [0, 1, 2].map(|i| [0, 1, 2].map(|j| m[j][i]))
+}
+
+fn cross(a: &V3, b: &V3) -> V3 {
+    [
+        a[1] * b[2] - a[2] * b[1],
+        a[2] * b[0] - a[0] * b[2],
+        a[0] * b[1] - a[1] * b[0],
+    ]
+}
+
+fn dot(a: &V3, b: &V3) -> f64 {
+    a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
+}
+
+/// Hamilton product of scalar-first quaternions.
+fn qmul(p: &[f64; 4], q: &[f64; 4]) -> [f64; 4] {
+    [
+        p[0] * q[0] - p[1] * q[1] - p[2] * q[2] - p[3] * q[3],
+        p[0] * q[1] + p[1] * q[0] + p[2] * q[3] - p[3] * q[2],
+        p[0] * q[2] - p[1] * q[3] + p[2] * q[0] + p[3] * q[1],
+        p[0] * q[3] + p[1] * q[2] - p[2] * q[1] + p[3] * q[0],
+    ]
+}
+
+fn flat(m: &M3) -> Vec<f64> {
+    m.iter().flatten().copied().collect()
+}
+
+struct RigidPoint {
+    w: V3,
+    q: [f64; 4],
+    c: M3,
+    torque: V3,
+    qr: [f64; 4],
+}
+
+impl RigidPoint {
+    fn x(&self) -> Vec<f64> {
+        [&self.w[..], &self.q[..], &flat(&self.c)[..]].concat()
+    }
+    fn u(&self) -> Vec<f64> {
+        [&self.torque[..], &self.qr[..]].concat()
+    }
+}
+
+fn rigid_points() -> Vec<RigidPoint> {
+    vec![
+        RigidPoint {
+            w: [0.3, -0.2, 0.5],
+            q: [0.9, 0.1, -0.3, 0.2],
+            c: [[0.8, -0.3, 0.5], [0.4, 0.9, -0.1], [-0.45, 0.2, 0.85]],
+            torque: [1.0, -2.0, 0.5],
+            qr: [0.7, -0.1, 0.6, 0.35],
+        },
+        RigidPoint {
+            w: [-1.1, 0.7, 0.25],
+            q: [0.5, -0.5, 0.5, 0.5],
+            c: [[1.2, 0.1, -0.7], [-0.3, 0.6, 0.9], [0.25, -1.4, 0.4]],
+            torque: [0.0, 0.3, -1.7],
+            qr: [-0.2, 0.9, 0.3, -0.25],
+        },
+        RigidPoint {
+            w: [2.0, 1.5, -0.8],
+            q: [0.1, 0.8, 0.55, -0.2],
+            c: [[-0.6, 0.75, 0.3], [0.55, 0.2, -0.95], [0.7, 0.65, 0.15]],
+            torque: [-3.0, 0.2, 0.9],
+            qr: [0.3, 0.3, -0.8, 0.4],
+        },
+    ]
+}
+
+fn rigid_by_hand(p: &Rigid, at: &RigidPoint) -> (Vec<f64>, Vec<f64>) {
+    let (j, jinv, r) = (&p.j, &p.jinv, &p.r);
+    let (w, q, c, torque, qr) = (&at.w, &at.q, &at.c, &at.torque, &at.qr);
+    let h = matvec(j, w);
+    let wr = cross(w, r);
+    let speed = (wr[0] * wr[0] + wr[1] * wr[1] + wr[2] * wr[2]).sqrt();
+    let total =
+        flat(c).iter().sum::<f64>() + j[1][2] + w[0] + (r[0] + r[1] + r[2]) + c[2][0] * torque[1];
+    let norm_w = (w[0] * w[0] + w[1] * w[1] + w[2] * w[2]).sqrt();
+    let alt = norm_w + dot(w, r) + wr[2] + c[1][0] + h[2] / 2.0;
+    let outer: M3 = [0, 1, 2].map(|i| [0, 1, 2].map(|k| w[i] * r[k] - c[i][k] / 4.0));
+    let mut outputs = h.to_vec();
+    outputs.push(0.5 * dot(w, &h));
+    outputs.push(speed);
+    outputs.extend(flat(&matmul(j, &transpose(j))));
+    outputs.extend(qmul(q, qr));
+    outputs.extend(flat(&matmul(&transpose(c), c)));
+    outputs.push(total);
+    outputs.push(dot(r, w));
+    outputs.push(alt);
+    outputs.extend(flat(&outer));
+
+    let gyro = cross(w, &h);
+    let wdot = matvec(
+        jinv,
+        &[
+            torque[0] - gyro[0],
+            torque[1] - gyro[1],
+            torque[2] - gyro[2],
+        ],
+    );
+    let qdot = qmul(q, &[0.0, w[0], w[1], w[2]]).map(|v| 0.5 * v);
+    let skew = [[0.0, -w[2], w[1]], [w[2], 0.0, -w[0]], [-w[1], w[0], 0.0]];
+    let cdot = matmul(c, &skew);
+    let derivatives = [&wdot[..], &qdot[..], &flat(&cdot)[..]].concat();
+    (outputs, derivatives)
+}
+
+#[test]
+fn vectors_and_matrices_match_hand_written_formulas() {
+    let mut p = Rigid::default();
+    assert_eq!(
+        (Rigid::META.nx(), Rigid::META.nu(), Rigid::META.ny()),
+        (16, 7, 34)
+    );
+    for at in rigid_points() {
+        let (out, der) = rigid_by_hand(&p, &at);
+        assert_close(
+            &outputs_of(&p, 0.0, &at.x(), &[], &at.u()),
+            &out,
+            "Rigid outputs",
+        );
+        assert_close(
+            &derivatives_of(&p, 0.0, &at.x(), &[], &at.u()),
+            &der,
+            "Rigid derivatives",
+        );
+    }
+    // with other parameter values, set by name
+    p.set_parameter("J", &[1.0, 0.2, 0.3, 0.4, 5.0, 0.6, 0.7, 0.8, 9.0])
+        .unwrap();
+    p.set_parameter("r", &[-1.0, 0.5, 2.0]).unwrap();
+    let at = &rigid_points()[1];
+    let (out, der) = rigid_by_hand(&p, at);
+    assert_close(
+        &outputs_of(&p, 0.0, &at.x(), &[], &at.u()),
+        &out,
+        "Rigid outputs",
+    );
+    assert_close(
+        &derivatives_of(&p, 0.0, &at.x(), &[], &at.u()),
+        &der,
+        "Rigid derivatives",
+    );
+}
+
+#[test]
+fn quaternion_product_is_hamilton_scalar_first() {
+    // i j = k, j i = -k, i i = -1, and the identity: read through the `qe` output.
+    let p = Rigid::default();
+    let qe = |q: [f64; 4], qr: [f64; 4]| {
+        let mut x = vec![0.0; 16];
+        x[3..7].copy_from_slice(&q);
+        let u = [&[0.0; 3][..], &qr[..]].concat();
+        outputs_of(&p, 0.0, &x, &[], &u)[14..18].to_vec()
+    };
+    let (one, i, j, k) = (
+        [1.0, 0.0, 0.0, 0.0],
+        [0.0, 1.0, 0.0, 0.0],
+        [0.0, 0.0, 1.0, 0.0],
+        [0.0, 0.0, 0.0, 1.0],
+    );
+    assert_eq!(qe(i, j), k);
+    assert_eq!(qe(j, i), [0.0, 0.0, 0.0, -1.0]);
+    assert_eq!(qe(j, k), i);
+    assert_eq!(qe(k, i), j);
+    assert_eq!(qe(i, i), [-1.0, 0.0, 0.0, 0.0]);
+    assert_eq!(qe(one, [0.3, -0.4, 0.5, 0.6]), [0.3, -0.4, 0.5, 0.6]);
+}
+
+#[test]
+fn vectors_and_matrices_jacobian_matches_finite_differences() {
+    let p = Rigid::default();
+    for at in rigid_points() {
+        let entries = assert_jacobian(&p, 0.0, &at.x(), &[], &at.u());
+        assert!(entries > 100, "{entries} non-zero entries compared");
+    }
+    // der(c) = c * skew(w): row i of c mixes only row i of c, so d der(c)[i][k] / d c[m][n]
+    // is structurally zero for m != i.
+    let m = Rigid::META;
+    for &(row, col) in m.dfdx {
+        if (7..16).contains(&row) && (7..16).contains(&col) {
+            assert_eq!(
+                (row - 7) / 3,
+                (col - 7) / 3,
+                "der(c) row {row} depends on c element {col}"
+            );
+        }
+    }
+    // der(q) does not depend on the dcm and der(w) not on q or c.
+    assert!(!m.dfdx.iter().any(|&(i, j)| (3..7).contains(&i) && j >= 7));
+    assert!(!m.dfdx.iter().any(|&(i, j)| i < 3 && j >= 3));
+}
+
+// ---------------------------------------------------------------------------------
+// Table<3> lookup
+// ---------------------------------------------------------------------------------
+
+component! {
+    struct Tabled {
+        parameters {
+            /// x, y1, y2
+            cof: Table<3> [-] = [[0.0, 1.0, 2.0], [1.0, 3.0, 0.0], [3.0, 11.0, 1.0]],
+            gain: [f64; 2] [-] = [1.0, -2.0],
+        }
+        inputs {
+            alpha: f64 [rad] = 0.0,
+        }
+        states {
+            x: f64 [-] = 0.5,
+        }
+        outputs {
+            c: [f64; 2] [-],
+            s: f64 [-],
+        }
+        equations {
+            let arg = x + alpha * alpha;
+            c = lookup(cof, arg);
+            s = dot(gain, cof.lookup(2.0 * x));
+            der(x) = -x + lookup(cof, alpha)[1] * x;
+        }
+    }
+}
+
+/// The default table by hand: y1 = 1 + 2x below 1, 3 + 4(x - 1) above;
+/// y2 = 2 - 2x below 1, 0.5(x - 1) above (the end segments extrapolate).
+fn cof_by_hand(x: f64) -> [f64; 2] {
+    if x < 1.0 {
+        [1.0 + 2.0 * x, 2.0 - 2.0 * x]
+    } else {
+        [3.0 + 4.0 * (x - 1.0), 0.5 * (x - 1.0)]
+    }
+}
+
+const TABLE_POINTS: [(f64, f64); 6] = [
+    (0.3, 0.2),
+    (1.7, -0.9),
+    (-0.5, 1.3),
+    (4.2, 0.4),
+    (0.05, -2.1),
+    (2.6, 0.7),
+];
+
+#[test]
+fn table_lookup_matches_hand_written_interpolation() {
+    let c = Tabled::default();
+    for (x, alpha) in TABLE_POINTS {
+        let y = cof_by_hand(x + alpha * alpha);
+        let s = 1.0 * cof_by_hand(2.0 * x)[0] - 2.0 * cof_by_hand(2.0 * x)[1];
+        assert_close(
+            &outputs_of(&c, 0.0, &[x], &[], &[alpha]),
+            &[y[0], y[1], s],
+            "Tabled outputs",
+        );
+        let dx = -x + cof_by_hand(alpha)[1] * x;
+        assert_close(
+            &derivatives_of(&c, 0.0, &[x], &[], &[alpha]),
+            &[dx],
+            "Tabled derivative",
+        );
+        assert_jacobian(&c, 0.0, &[x], &[], &[alpha]);
+    }
+    // The slope of the segment in use, exactly: d c / d x at x = 0.3 (segment 1) and 1.7.
+    let m = Tabled::META;
+    assert_eq!(m.dydx, &[(0, 0), (1, 0), (2, 0)]);
+    assert_eq!(m.dydu, &[(0, 0), (1, 0)]);
+    let [_, _, yx, _] = jacobian_of(&c, 0.0, &[0.3], &[], &[0.0]);
+    assert_eq!(&yx[..2], &[2.0, -2.0]);
+    let [_, _, yx, _] = jacobian_of(&c, 0.0, &[1.7], &[], &[0.0]);
+    assert_eq!(&yx[..2], &[4.0, 0.5]);
+}
+
+// ---------------------------------------------------------------------------------
+// Sparsity patterns and shared subexpressions
+// ---------------------------------------------------------------------------------
+
+component! {
+    struct Sparse {
+        inputs {
+            u: [f64; 2] [-] = 0.0,
+        }
+        states {
+            x: [f64; 3] [-] = 0.0,
+        }
+        outputs {
+            sq: f64 [-],
+            gone: f64 [-],
+            fed: [f64; 2] [-],
+            same: f64 [-],
+        }
+        equations {
+            der(x) = [x[0] * u[1], sin(x[2]) - u[0], 3.0];
+            sq = x[1] * x[1] + x[1] * x[1];
+            gone = x[0] * u[0] - u[0] * x[0] + u[1];
+            fed = [u[0], 2.0 * x[2]];
+            same = if x[0] > 0.0 { x[1] } else { x[1] };
+        }
+    }
+}
+
+#[test]
+fn sparsity_patterns_are_exact() {
+    let m = Sparse::META;
+    // f0 = x0 u1 depends on x0 and u1 only; f1 = sin(x2) - u0; f2 is constant.
+    assert_eq!(m.dfdx, &[(0, 0), (1, 2)]);
+    assert_eq!(m.dfdu, &[(0, 1), (1, 0)]);
+    // sq = x1 x1 + x1 x1: one entry; gone = x0 u0 - u0 x0 + u1: the products are one
+    // node, so they cancel structurally and only u1 remains; `same` has equal branches.
+    assert_eq!(m.dydx, &[(0, 1), (3, 2), (4, 1)]);
+    assert_eq!(m.dydu, &[(1, 1), (2, 0)]);
+    assert!(m.feeds_through(2, 0) && m.feeds_through(1, 1));
+    assert!(!m.feeds_through(1, 0) && !m.feeds_through(0, 0));
+
+    let c = Sparse;
+    let (x, u) = ([0.4, -1.5, 0.8], [2.0, -0.7]);
+    let [fx, fu, yx, yu] = jacobian_of(&c, 0.0, &x, &[], &u);
+    assert_eq!(fx, [u[1], x[2].cos()]);
+    assert_eq!(fu, [x[0], -1.0]);
+    assert_eq!(yx, [4.0 * x[1], 2.0, 1.0]);
+    assert_eq!(yu, [1.0, 1.0]);
+    assert_close(
+        &outputs_of(&c, 0.0, &x, &[], &u),
+        &[4.0 * x[1] * x[1], u[1], u[0], 2.0 * x[2], x[1]],
+        "Sparse outputs",
+    );
+    assert_close(
+        &derivatives_of(&c, 0.0, &x, &[], &u),
+        &[x[0] * u[1], x[2].sin() - u[0], 3.0],
+        "Sparse derivatives",
+    );
+    assert_jacobian(&c, 0.0, &x, &[], &u);
+}
+
+// ---------------------------------------------------------------------------------
+// Parameters by name
+// ---------------------------------------------------------------------------------
+
+#[test]
+fn parameters_round_trip_by_name() {
+    // scalar (a raw identifier: `r#mod` is `mod`), case-insensitive
+    let mut s = Scalars::default();
+    assert_eq!(s.parameter("mod"), Some(vec![1.5]));
+    s.set_parameter("MOD", &[-2.5]).unwrap();
+    assert_eq!(s.r#mod, -2.5);
+    assert_eq!(s.parameter("Mod"), Some(vec![-2.5]));
+
+    // vector and matrix (row-major)
+    let mut p = Rigid::default();
+    p.set_parameter("R", &[4.0, 5.0, 6.0]).unwrap();
+    assert_eq!(p.r, [4.0, 5.0, 6.0]);
+    assert_eq!(p.parameter("r"), Some(vec![4.0, 5.0, 6.0]));
+    let values: Vec<f64> = (1..=9).map(f64::from).collect();
+    p.set_parameter("jInv", &values).unwrap();
+    assert_eq!(p.jinv, [[1.0, 2.0, 3.0], [4.0, 5.0, 6.0], [7.0, 8.0, 9.0]]);
+    assert_eq!(p.parameter("JINV"), Some(values));
+    assert_eq!(
+        Rigid::default().parameter("j"),
+        Some(vec![2.0, 0.1, -0.2, 0.1, 3.0, 0.3, -0.2, 0.3, 4.0])
+    );
+
+    // table: rows of (x, y1, y2), and the lookup uses the new table
+    let mut c = Tabled::default();
+    assert_eq!(
+        c.parameter("cof"),
+        Some(vec![0.0, 1.0, 2.0, 1.0, 3.0, 0.0, 3.0, 11.0, 1.0])
+    );
+    let table = vec![0.0, 0.0, 0.0, 2.0, 4.0, 6.0];
+    c.set_parameter("COF", &table).unwrap();
+    assert_eq!(c.parameter("Cof"), Some(table));
+    assert_eq!(c.cof.rows(), 2);
+    assert_eq!(outputs_of(&c, 0.0, &[0.5], &[], &[0.5])[..2], [1.5, 2.25]);
+}
+
+#[test]
+fn parameter_errors() {
+    let mut p = Rigid::default();
+    let before = p.clone();
+    assert_eq!(
+        p.set_parameter("inertia", &[1.0]),
+        Err(ParameterError::Unknown {
+            component: "Rigid",
+            name: "inertia".to_string()
+        })
+    );
+    assert_eq!(p.parameter("inertia"), None);
+    assert_eq!(
+        p.set_parameter("R", &[1.0, 2.0]),
+        Err(ParameterError::WrongLength {
+            component: "Rigid",
+            name: "R".to_string(),
+            expected: 3,
+            given: 2
+        })
+    );
+    assert_eq!(
+        p.set_parameter("j", &[1.0; 10]),
+        Err(ParameterError::WrongLength {
+            component: "Rigid",
+            name: "j".to_string(),
+            expected: 9,
+            given: 10
+        })
+    );
+    let mut bad = [1.0; 9];
+    bad[4] = f64::NAN;
+    match p.set_parameter("j", &bad) {
+        Err(ParameterError::NotFinite {
+            component: "Rigid",
+            name,
+            index: 4,
+            value,
+        }) => {
+            assert_eq!(name, "j");
+            assert!(value.is_nan());
+        }
+        other => panic!("expected NotFinite, got {other:?}"),
+    }
+    assert_eq!(
+        p.set_parameter("r", &[0.0, f64::INFINITY, 1.0]),
+        Err(ParameterError::NotFinite {
+            component: "Rigid",
+            name: "r".to_string(),
+            index: 1,
+            value: f64::INFINITY
+        })
+    );
+    assert_eq!(
+        p, before,
+        "a refused value leaves the parameters as they were"
+    );
+
+    let mut c = Tabled::default();
+    let before = c.clone();
+    assert_eq!(
+        c.set_parameter("cof", &[0.0, 1.0, 2.0, 0.0, 3.0, 4.0]),
+        Err(ParameterError::Table {
+            component: "Tabled",
+            name: "cof".to_string(),
+            source: TableError::NotMonotone {
+                row: 2,
+                prev: 0.0,
+                next: 0.0
+            },
+        })
+    );
+    assert!(matches!(
+        c.set_parameter("cof", &[0.0, 1.0, 2.0, 1.0]),
+        Err(ParameterError::Table {
+            source: TableError::Ragged { len: 4, cols: 3 },
+            ..
+        })
+    ));
+    assert_eq!(c, before);
+    // a scalar through the struct's parameter list, wrong length
+    assert!(matches!(
+        Scalars::default().set_parameter("k", &[]),
+        Err(ParameterError::WrongLength {
+            expected: 1,
+            given: 0,
+            ..
+        })
+    ));
+}
+
+component! {
+    #[allow(non_snake_case)]
+    struct Upper {
+        parameters {
+            /// A coefficient spelled as in the data sheet
+            Cl0: f64 [-] = 0.1,
+        }
+        outputs {
+            cl: f64 [-],
+        }
+        equations {
+            cl = 2.0 * Cl0;
+        }
+    }
+}
+
+#[test]
+#[ignore = "component! bug: set_parameter/parameter lower-case the name they are given but \
+            compare it with the name as declared, so a parameter declared with capitals \
+            (`Cl0`) is `Unknown` under every spelling"]
+fn parameter_declared_with_capitals_is_found_case_insensitively() {
+    let mut c = Upper::default();
+    assert_eq!(Upper::META.parameters[0].name, "Cl0");
+    assert_eq!(c.parameter("Cl0"), Some(vec![0.1]));
+    assert_eq!(c.set_parameter("CL0", &[0.3]), Ok(()));
+    assert_eq!(c.parameter("cl0"), Some(vec![0.3]));
+    assert_eq!(outputs_of(&c, 0.0, &[], &[], &[]), [0.6]);
+}
+
+// ---------------------------------------------------------------------------------
+// Metadata
+// ---------------------------------------------------------------------------------
+
+component! {
+    /// A component whose declarations exercise the metadata.
+    pub struct Described {
+        code "DS";
+        parameters {
+            /// Mass of the body
+            mas: f64 [kg] = 2.0,
+            /// A table
+            /// on two lines
+            tab: Table<2> [-] = [[0.0, 0.0], [1.0, 1.0]],
+            m: [[f64; 2]; 3] [m/s^2] = [[1.0, 2.0], [3.0, 4.0], [5.0, 6.0]],
+        }
+        inputs {
+            /// Acceleration
+            acc: f64 [m/s^2] = 9.8,
+            /// Wind (a scalar default is broadcast)
+            wind: [f64; 3] [m/s] = 1.5,
+            /// Required: no default
+            force: [f64; 2] [N],
+            gains: [f64; 2] [-] = [0.5, -0.5],
+            r#in: f64 [kg*m^2/s] = -1.0,
+        }
+        states {
+            /// Position
+            pos: [f64; 2] [m] = [1.0, 2.0],
+            /// Distance flown, frozen in linear analysis
+            #[frozen]
+            dist: f64 [m] = 0.25,
+            r#type: f64 [N/m^2] = -3.0,
+        }
+        switches {
+            mode: f64 [-] = 1.0,
+        }
+        outputs {
+            /// Power
+            pw: f64 [kg*m^2/s^3],
+            mat: [[f64; 2]; 2] [-],
+            r#fn: f64 [1/s],
+        }
+        equations {
+            let f = force[0] * pos[0] + force[1] * pos[1];
+            pw = f * mode + acc * mas + lookup(tab, dist) + sum(m) + dot(gains, pos) + sum(wind);
+            mat = [[pos[0], pos[1]], [dist, mode]];
+            r#fn = r#type * r#in;
+            der(pos) = [wind[0], force[1] / mas];
+            der(dist) = r#in;
+            der(r#type) = -r#type;
+        }
+    }
+}
+
+fn expect_port(
+    p: &Port,
+    name: &str,
+    (rows, cols, offset): (usize, usize, usize),
+    unit: &str,
+    doc: &str,
+) {
+    assert_eq!(
+        (p.name, p.rows, p.cols, p.offset, p.unit, p.doc),
+        (name, rows, cols, offset, unit, doc),
+        "port {name}"
+    );
+}
+
+#[test]
+fn metadata_describes_the_declaration() {
+    let m: ComponentMeta = Described::META;
+    assert_eq!((m.type_name, m.code), ("Described", "DS"));
+    assert_eq!((m.nx(), m.nu(), m.ns(), m.ny()), (4, 9, 1, 6));
+
+    let p = m.parameters;
+    assert_eq!(
+        p.iter().map(|p| p.name).collect::<Vec<_>>(),
+        ["mas", "tab", "m"]
+    );
+    expect_port(&p[0], "mas", (1, 1, 0), "kg", "Mass of the body");
+    expect_port(&p[1], "tab", (0, 2, 1), "-", "A table on two lines");
+    expect_port(&p[2], "m", (3, 2, 1), "m/s^2", "");
+
+    let i = m.inputs;
+    assert_eq!(
+        i.iter().map(|p| p.name).collect::<Vec<_>>(),
+        ["acc", "wind", "force", "gains", "in"]
+    );
+    expect_port(&i[0], "acc", (1, 1, 0), "m/s^2", "Acceleration");
+    expect_port(
+        &i[1],
+        "wind",
+        (3, 1, 1),
+        "m/s",
+        "Wind (a scalar default is broadcast)",
+    );
+    expect_port(&i[2], "force", (2, 1, 4), "N", "Required: no default");
+    expect_port(&i[3], "gains", (2, 1, 6), "-", "");
+    expect_port(&i[4], "in", (1, 1, 8), "kg*m^2/s", "");
+    assert_eq!(
+        i.iter().map(|p| p.required).collect::<Vec<_>>(),
+        [false, false, true, false, false]
+    );
+    assert_eq!(
+        m.input_defaults,
+        &[9.8, 1.5, 1.5, 1.5, 0.0, 0.0, 0.5, -0.5, -1.0]
+    );
+
+    let s = m.states;
+    expect_port(&s[0], "pos", (2, 1, 0), "m", "Position");
+    expect_port(
+        &s[1],
+        "dist",
+        (1, 1, 2),
+        "m",
+        "Distance flown, frozen in linear analysis",
+    );
+    expect_port(&s[2], "type", (1, 1, 3), "N/m^2", "");
+    assert_eq!(
+        s.iter().map(|p| p.frozen).collect::<Vec<_>>(),
+        [false, true, false]
+    );
+    assert_eq!(m.state_initial, &[1.0, 2.0, 0.25, -3.0]);
+    // only inputs are ever required, only states frozen
+    assert!(m
+        .parameters
+        .iter()
+        .chain(m.states)
+        .chain(m.outputs)
+        .all(|p| !p.required));
+    assert!(m
+        .parameters
+        .iter()
+        .chain(m.inputs)
+        .chain(m.outputs)
+        .all(|p| !p.frozen));
+
+    expect_port(&m.switches[0], "mode", (1, 1, 0), "-", "");
+    assert_eq!(m.switch_initial, &[1.0]);
+
+    let o = m.outputs;
+    expect_port(&o[0], "pw", (1, 1, 0), "kg*m^2/s^3", "Power");
+    expect_port(&o[1], "mat", (2, 2, 1), "-", "");
+    expect_port(&o[2], "fn", (1, 1, 5), "1/s", "");
+
+    // element names and flat-index lookup
+    assert_eq!(port(i, "wind").element_name(2), "wind(3)");
+    assert_eq!(port(p, "m").element_name(3), "m(2,2)");
+    assert_eq!(port(i, "acc").element_name(0), "acc");
+    let (found, k) = ComponentMeta::locate(m.inputs, 5).unwrap();
+    assert_eq!((found.name, k), ("force", 1));
+    assert!(ComponentMeta::locate(m.inputs, 9).is_none());
+
+    // the parameter struct's defaults
+    let d = Described::default();
+    assert_eq!(d.mas, 2.0);
+    assert_eq!(d.m, [[1.0, 2.0], [3.0, 4.0], [5.0, 6.0]]);
+    assert_eq!(d.tab.data(), &[0.0, 0.0, 1.0, 1.0]);
+    assert_eq!(d.parameter("M"), Some(vec![1.0, 2.0, 3.0, 4.0, 5.0, 6.0]));
+}
+
+#[test]
+fn described_evaluates_and_differentiates() {
+    let c = Described::default();
+    let (x, s) = ([0.7, -1.2, 0.4, 2.5], [3.0]);
+    let u = [9.0, 1.0, 2.0, 3.0, -4.0, 5.0, 0.25, -0.75, 0.6];
+    let f = u[4] * x[0] + u[5] * x[1];
+    let pw =
+        f * s[0] + u[0] * 2.0 + x[2] + 21.0 + (u[6] * x[0] + u[7] * x[1]) + (u[1] + u[2] + u[3]);
+    assert_close(
+        &outputs_of(&c, 0.0, &x, &s, &u),
+        &[pw, x[0], x[1], x[2], s[0], x[3] * u[8]],
+        "Described outputs",
+    );
+    assert_close(
+        &derivatives_of(&c, 0.0, &x, &s, &u),
+        &[u[1], u[5] / 2.0, u[8], -x[3]],
+        "Described derivatives",
+    );
+    assert_jacobian(&c, 0.0, &x, &s, &u);
+    // the model's defaults are what the generated code starts from
+    let m = Described::META;
+    let mut force = m.input_defaults.to_vec();
+    force[4..6].copy_from_slice(&[1.0, 1.0]);
+    let y = outputs_of(&c, 0.0, m.state_initial, m.switch_initial, &force);
+    assert_close(
+        &y[..1],
+        &[(1.0 + 2.0) * 1.0 + 9.8 * 2.0 + 0.25 + 21.0 + (0.5 - 1.0) + 4.5],
+        "pw at the defaults",
+    );
+}
+
+// ---------------------------------------------------------------------------------
+// Switch states
+// ---------------------------------------------------------------------------------
+
+component! {
+    /// Bounces between -lim and lim; counts half-limit passages and 5 s periods.
+    struct Bouncer {
+        parameters {
+            lim: f64 [m] = 1.0,
+        }
+        inputs {
+            speed: f64 [m/s] = 1.0,
+        }
+        states {
+            x: f64 [m] = 0.0,
+        }
+        switches {
+            /// Direction of travel
+            dir: f64 [-] = 1.0,
+            count: [f64; 2] [-] = [0.0, 5.0],
+        }
+        outputs {
+            y: f64 [m],
+        }
+        equations {
+            der(x) = dir * speed;
+            y = x * dir + count[0];
+            crossing(dir) = if dir > 0.0 { x - lim } else { -lim - x };
+            update(dir) = -dir;
+            crossing(count) = [x - 0.5 * lim, t - count[1]];
+            update(count) = [count[0] + 1.0, count[1] + 5.0 + lim * t];
+        }
+    }
+}
+
+#[test]
+fn switch_states_cross_and_update() {
+    let mut c = Bouncer::default();
+    let m = Bouncer::META;
+    assert_eq!(m.ns(), 3);
+    assert_eq!(m.switch_initial, &[1.0, 0.0, 5.0]);
+    assert_eq!(
+        m.switches
+            .iter()
+            .map(|p| (p.name, p.offset, p.rows))
+            .collect::<Vec<_>>(),
+        [("dir", 0, 1), ("count", 1, 2)]
+    );
+    assert_eq!(m.switches[0].doc, "Direction of travel");
+
+    let (t, x, u) = (0.3, [0.8], [2.0]);
+    let s = [1.0, 3.0, 5.0];
+    assert_close(
+        &crossings_of(&c, t, &x, &s, &u),
+        &[0.8 - 1.0, 0.8 - 0.5, 0.3 - 5.0],
+        "crossings",
+    );
+    let updates: Vec<f64> = (0..3).map(|k| c.switch_update(k, t, &x, &s, &u)).collect();
+    assert_close(&updates, &[-1.0, 4.0, 5.0 + 5.0 + 0.3], "updates");
+    assert!(
+        c.switch_update(3, t, &x, &s, &u).is_nan(),
+        "no fourth switch"
+    );
+    assert_close(&derivatives_of(&c, t, &x, &s, &u), &[2.0], "moving forward");
+    assert_close(&outputs_of(&c, t, &x, &s, &u), &[0.8 + 3.0], "y");
+
+    // the other way: the switch value selects the other branch
+    let (t, x) = (7.5, [-0.4]);
+    let s = [-1.0, 4.0, 10.0];
+    c.set_parameter("lim", &[2.0]).unwrap();
+    assert_close(
+        &crossings_of(&c, t, &x, &s, &u),
+        &[-2.0 + 0.4, -0.4 - 1.0, 7.5 - 10.0],
+        "crossings",
+    );
+    let updates: Vec<f64> = (0..3).map(|k| c.switch_update(k, t, &x, &s, &u)).collect();
+    assert_close(&updates, &[1.0, 5.0, 10.0 + 5.0 + 2.0 * 7.5], "updates");
+    assert_close(&derivatives_of(&c, t, &x, &s, &u), &[-2.0], "moving back");
+    assert_close(&outputs_of(&c, t, &x, &s, &u), &[0.4 + 4.0], "y");
+
+    // switch states are not Jacobian variables: der(x) = dir * speed has no x entry
+    assert_eq!(m.dfdx, &[] as &[(u32, u32)]);
+    assert_eq!(m.dfdu, &[(0, 0)]);
+    assert_eq!(m.dydx, &[(0, 0)]);
+    let [_, fu, yx, _] = jacobian_of(&c, t, &x, &s, &u);
+    assert_eq!((fu[0], yx[0]), (-1.0, -1.0));
+    assert_jacobian(&c, t, &x, &s, &u);
+}

@@ -2,7 +2,7 @@
 use ae::component;
 
 component! {
-    pub struct DuplicateDeclaration {
+    pub struct DuplicateInSection {
         parameters {
             k: f64 [1/s] = 1.0,
             k: f64 [1/s] = 2.0,
