@@ -222,6 +222,7 @@ fn parse_item(input: ParseStream, section: Section) -> syn::Result<Item> {
 
 fn parse_shape(input: ParseStream, section: Section) -> syn::Result<Shape> {
     if input.peek(syn::token::Bracket) {
+        let span = input.span();
         let inner;
         bracketed!(inner in input);
         let element = parse_shape(&inner, section)?;
@@ -235,7 +236,7 @@ fn parse_shape(input: ParseStream, section: Section) -> syn::Result<Shape> {
                 cols: rows,
             }),
             _ => Err(syn::Error::new(
-                input.span(),
+                span,
                 "only `f64`, `[f64; N]` and `[[f64; C]; R]` are supported",
             )),
         };

@@ -73,6 +73,8 @@ struct Lowering<'a> {
     errors: Vec<syn::Error>,
     declared: HashMap<String, Declared>,
     locals: HashMap<String, Value>,
+    /// Locals whose definition had an error: their uses are not reported again.
+    poisoned: std::collections::HashSet<String>,
 }
 
 pub fn lower(component: &Component) -> Result<Lowered, Vec<syn::Error>> {
@@ -82,6 +84,7 @@ pub fn lower(component: &Component) -> Result<Lowered, Vec<syn::Error>> {
         errors: component.parse_errors.clone(),
         declared: HashMap::new(),
         locals: HashMap::new(),
+        poisoned: Default::default(),
     };
     lowering.declare_all();
     let sizes = |section| -> usize { component.items(section).map(|i| i.shape.len()).sum() };
@@ -221,14 +224,21 @@ impl Lowering<'_> {
     ) {
         match equation {
             Equation::Let { name, value } => {
-                if let Some(v) = self.expr(value) {
-                    if self.declared.contains_key(&key(name)) {
-                        self.error(
-                            name.span(),
-                            format!("`{name}` is declared above; a `let` needs a new name"),
-                        );
+                if self.declared.contains_key(&key(name)) {
+                    self.error(
+                        name.span(),
+                        format!("`{name}` is declared above; a `let` needs a new name"),
+                    );
+                }
+                match self.expr(value) {
+                    Some(v) => {
+                        self.poisoned.remove(&key(name));
+                        self.locals.insert(key(name), v);
                     }
-                    self.locals.insert(key(name), v);
+                    None => {
+                        self.locals.remove(&key(name));
+                        self.poisoned.insert(key(name));
+                    }
                 }
             }
             Equation::Output { name, value } => {
@@ -240,10 +250,13 @@ impl Lowering<'_> {
                 ) else {
                     return;
                 };
-                if let Some(v) = self.expr(value) {
-                    if self.assign(name, value.span(), declared, &v, outputs) {
-                        self.locals.insert(key(name), v);
+                match self.expr(value) {
+                    Some(v) => {
+                        if self.assign(name, value.span(), declared, &v, outputs) {
+                            self.locals.insert(key(name), v);
+                        }
                     }
+                    None => self.attempted(declared, outputs),
                 }
             }
             Equation::Special { kind, arg, value } => {
@@ -255,8 +268,11 @@ impl Lowering<'_> {
                 let Some(declared) = self.lookup_declared(arg, section, what, "") else {
                     return;
                 };
-                if let Some(v) = self.expr(value) {
-                    self.assign(arg, value.span(), declared, &v, table);
+                match self.expr(value) {
+                    Some(v) => {
+                        self.assign(arg, value.span(), declared, &v, table);
+                    }
+                    None => self.attempted(declared, table),
                 }
             }
         }
@@ -329,6 +345,19 @@ impl Lowering<'_> {
             slots[declared.offset + k] = Some(id);
         }
         true
+    }
+
+    /// An equation was written but its right side had errors (already reported):
+    /// fill its slots so that it is not reported as missing too.
+    fn attempted(&mut self, declared: Declared, slots: &mut [Option<Id>]) {
+        let zero = self.graph.constant(0.0);
+        for slot in slots
+            .iter_mut()
+            .skip(declared.offset)
+            .take(declared.shape.len())
+        {
+            slot.get_or_insert(zero);
+        }
     }
 
     fn require_all(&mut self, section: Section, slots: &[Option<Id>], form: &str, why: &str) {
@@ -405,6 +434,9 @@ impl Lowering<'_> {
                 let name = key(ident);
                 if let Some(v) = self.locals.get(&name) {
                     return Some(v.clone());
+                }
+                if self.poisoned.contains(&name) {
+                    return None;
                 }
                 if let Some(&declared) = self.declared.get(&name) {
                     return self.leaf_value(declared, ident.span(), &name);
@@ -643,6 +675,10 @@ impl Lowering<'_> {
 
     fn index(&mut self, index: &syn::ExprIndex) -> Option<Value> {
         let base = self.expr(&index.expr)?;
+        if base.boolean {
+            self.error(index.expr.span(), "a condition cannot be indexed");
+            return None;
+        }
         let k = match &*index.index {
             Expr::Lit(syn::ExprLit {
                 lit: Lit::Int(i), ..
@@ -786,6 +822,10 @@ impl Lowering<'_> {
         }
         if fname == "powi" {
             let base = self.expr(args[0])?;
+            if base.boolean {
+                self.error(args[0].span(), "`powi` needs a number, found a condition");
+                return None;
+            }
             let n = match args[1] {
                 Expr::Lit(syn::ExprLit {
                     lit: Lit::Int(i), ..

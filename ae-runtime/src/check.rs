@@ -19,6 +19,19 @@ fn step(v: f64) -> f64 {
     1e-6 * v.abs().max(1.0)
 }
 
+/// Central difference of `f` with respect to element `j` of `v`.
+fn central_difference(v: &[f64], j: usize, mut f: impl FnMut(&[f64]) -> Vec<f64>) -> Vec<f64> {
+    let h = step(v[j]);
+    let (mut plus, mut minus) = (v.to_vec(), v.to_vec());
+    plus[j] += h;
+    minus[j] -= h;
+    let (up, down) = (f(&plus), f(&minus));
+    up.iter()
+        .zip(&down)
+        .map(|(a, b)| (a - b) / (2.0 * h))
+        .collect()
+}
+
 fn dense(pattern: &[(u32, u32)], values: &[f64], rows: usize, cols: usize) -> Vec<f64> {
     let mut m = vec![0.0; rows * cols];
     for (&(i, j), &v) in pattern.iter().zip(values) {
@@ -66,11 +79,13 @@ pub fn component_jacobian<C: Component>(
         dense(m.dydx, &values[2], ny, nx),
         dense(m.dydu, &values[3], ny, nu),
     ];
+    // Derivatives then outputs, in one vector.
     let eval = |x: &[f64], u: &[f64]| {
-        let (mut f, mut y) = (vec![0.0; nx], vec![0.0; ny]);
-        c.derivatives(t, x, s, u, &mut f);
-        c.outputs(t, x, s, u, &mut y);
-        (f, y)
+        let mut fy = vec![0.0; nx + ny];
+        let (f, y) = fy.split_at_mut(nx);
+        c.derivatives(t, x, s, u, f);
+        c.outputs(t, x, s, u, y);
+        fy
     };
     let mut check = JacobianCheck {
         max_error: 0.0,
@@ -95,42 +110,14 @@ pub fn component_jacobian<C: Component>(
             }
         };
     for j in 0..nx {
-        let h = step(x[j]);
-        let (mut xp, mut xm) = (x.to_vec(), x.to_vec());
-        xp[j] += h;
-        xm[j] -= h;
-        let ((fp, yp), (fm, ym)) = (eval(&xp, u), eval(&xm, u));
-        let df: Vec<f64> = fp
-            .iter()
-            .zip(&fm)
-            .map(|(a, b)| (a - b) / (2.0 * h))
-            .collect();
-        let dy: Vec<f64> = yp
-            .iter()
-            .zip(&ym)
-            .map(|(a, b)| (a - b) / (2.0 * h))
-            .collect();
-        compare(0, "df/dx", nx, nx, j, &df);
-        compare(2, "dy/dx", ny, nx, j, &dy);
+        let d = central_difference(x, j, |x| eval(x, u));
+        compare(0, "df/dx", nx, nx, j, &d[..nx]);
+        compare(2, "dy/dx", ny, nx, j, &d[nx..]);
     }
     for j in 0..nu {
-        let h = step(u[j]);
-        let (mut up, mut um) = (u.to_vec(), u.to_vec());
-        up[j] += h;
-        um[j] -= h;
-        let ((fp, yp), (fm, ym)) = (eval(x, &up), eval(x, &um));
-        let df: Vec<f64> = fp
-            .iter()
-            .zip(&fm)
-            .map(|(a, b)| (a - b) / (2.0 * h))
-            .collect();
-        let dy: Vec<f64> = yp
-            .iter()
-            .zip(&ym)
-            .map(|(a, b)| (a - b) / (2.0 * h))
-            .collect();
-        compare(1, "df/du", nx, nu, j, &df);
-        compare(3, "dy/du", ny, nu, j, &dy);
+        let d = central_difference(u, j, |u| eval(x, u));
+        compare(1, "df/du", nx, nu, j, &d[..nx]);
+        compare(3, "dy/du", ny, nu, j, &d[nx..]);
     }
     check
 }
@@ -145,16 +132,13 @@ pub fn system_jacobian<S: OdeSystem>(sys: &mut S, t: f64, x: &[f64]) -> Jacobian
         worst: String::new(),
         entries: 0,
     };
-    let (mut fp, mut fm) = (vec![0.0; n], vec![0.0; n]);
     for j in 0..n {
-        let h = step(x[j]);
-        let (mut xp, mut xm) = (x.to_vec(), x.to_vec());
-        xp[j] += h;
-        xm[j] -= h;
-        sys.rhs(t, &xp, &mut fp);
-        sys.rhs(t, &xm, &mut fm);
-        for i in 0..n {
-            let fd = (fp[i] - fm[i]) / (2.0 * h);
+        let fd = central_difference(x, j, |x| {
+            let mut f = vec![0.0; n];
+            sys.rhs(t, x, &mut f);
+            f
+        });
+        for (i, &fd) in fd.iter().enumerate() {
             let a = jac[(i, j)];
             if a != 0.0 {
                 check.entries += 1;

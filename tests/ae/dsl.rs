@@ -285,6 +285,8 @@ component! {
     }
 }
 
+// `!(z < 0.0)` as in the component, on purpose.
+#[allow(clippy::neg_cmp_op_on_partial_ord)]
 fn conditional_by_hand(x: f64, z: f64, u: f64, v: f64) -> (Vec<f64>, Vec<f64>) {
     let positive = x > 0.0;
     let select = if positive { x * u } else { -x * x };
@@ -561,7 +563,7 @@ fn vectors_and_matrices_match_hand_written_formulas() {
     let mut p = Rigid::default();
     assert_eq!(
         (Rigid::META.nx(), Rigid::META.nu(), Rigid::META.ny()),
-        (16, 7, 34)
+        (16, 7, 39)
     );
     for at in rigid_points() {
         let (out, der) = rigid_by_hand(&p, &at);
@@ -761,24 +763,30 @@ fn sparsity_patterns_are_exact() {
     assert!(m.feeds_through(2, 0) && m.feeds_through(1, 1));
     assert!(!m.feeds_through(1, 0) && !m.feeds_through(0, 0));
 
-    let c = Sparse;
-    let (x, u) = ([0.4, -1.5, 0.8], [2.0, -0.7]);
-    let [fx, fu, yx, yu] = jacobian_of(&c, 0.0, &x, &[], &u);
-    assert_eq!(fx, [u[1], x[2].cos()]);
-    assert_eq!(fu, [x[0], -1.0]);
-    assert_eq!(yx, [4.0 * x[1], 2.0, 1.0]);
-    assert_eq!(yu, [1.0, 1.0]);
-    assert_close(
-        &outputs_of(&c, 0.0, &x, &[], &u),
-        &[4.0 * x[1] * x[1], u[1], u[0], 2.0 * x[2], x[1]],
-        "Sparse outputs",
-    );
-    assert_close(
-        &derivatives_of(&c, 0.0, &x, &[], &u),
-        &[x[0] * u[1], x[2].sin() - u[0], 3.0],
-        "Sparse derivatives",
-    );
-    assert_jacobian(&c, 0.0, &x, &[], &u);
+    let c = Sparse::default();
+    let points = [
+        ([0.4, -1.5, 0.8], [2.0, -0.7]),
+        ([-1.1, 0.3, -2.4], [-0.5, 1.9]),
+        ([2.5, 0.9, 0.1], [0.25, 0.0]),
+    ];
+    for (x, u) in points {
+        let [fx, fu, yx, yu] = jacobian_of(&c, 0.0, &x, &[], &u);
+        assert_eq!(fx, [u[1], x[2].cos()]);
+        assert_eq!(fu, [x[0], -1.0]);
+        assert_eq!(yx, [4.0 * x[1], 2.0, 1.0]);
+        assert_eq!(yu, [1.0, 1.0]);
+        assert_close(
+            &outputs_of(&c, 0.0, &x, &[], &u),
+            &[2.0 * x[1] * x[1], u[1], u[0], 2.0 * x[2], x[1]],
+            "Sparse outputs",
+        );
+        assert_close(
+            &derivatives_of(&c, 0.0, &x, &[], &u),
+            &[x[0] * u[1], x[2].sin() - u[0], 3.0],
+            "Sparse derivatives",
+        );
+        assert_jacobian(&c, 0.0, &x, &[], &u);
+    }
 }
 
 // ---------------------------------------------------------------------------------
@@ -992,6 +1000,8 @@ component! {
             der(pos) = [wind[0], force[1] / mas];
             der(dist) = r#in;
             der(r#type) = -r#type;
+            crossing(mode) = pos[0] - 10.0;
+            update(mode) = -mode;
         }
     }
 }
@@ -1106,22 +1116,49 @@ fn metadata_describes_the_declaration() {
 #[test]
 fn described_evaluates_and_differentiates() {
     let c = Described::default();
-    let (x, s) = ([0.7, -1.2, 0.4, 2.5], [3.0]);
-    let u = [9.0, 1.0, 2.0, 3.0, -4.0, 5.0, 0.25, -0.75, 0.6];
-    let f = u[4] * x[0] + u[5] * x[1];
-    let pw =
-        f * s[0] + u[0] * 2.0 + x[2] + 21.0 + (u[6] * x[0] + u[7] * x[1]) + (u[1] + u[2] + u[3]);
-    assert_close(
-        &outputs_of(&c, 0.0, &x, &s, &u),
-        &[pw, x[0], x[1], x[2], s[0], x[3] * u[8]],
-        "Described outputs",
-    );
-    assert_close(
-        &derivatives_of(&c, 0.0, &x, &s, &u),
-        &[u[1], u[5] / 2.0, u[8], -x[3]],
-        "Described derivatives",
-    );
-    assert_jacobian(&c, 0.0, &x, &s, &u);
+    let points = [
+        (
+            [0.7, -1.2, 0.4, 2.5],
+            [3.0],
+            [9.0, 1.0, 2.0, 3.0, -4.0, 5.0, 0.25, -0.75, 0.6],
+        ),
+        (
+            [-2.0, 0.5, 1.7, -0.3],
+            [-1.0],
+            [1.5, -0.5, 0.0, 2.5, 0.8, -1.1, 2.0, 0.4, -3.0],
+        ),
+        (
+            [0.1, 3.2, -0.6, 1.1],
+            [0.5],
+            [-9.8, 2.2, 1.0, -1.0, 3.0, 0.7, -0.2, 1.3, 0.05],
+        ),
+    ];
+    for (x, s, u) in points {
+        let f = u[4] * x[0] + u[5] * x[1];
+        let pw = f * s[0]
+            + u[0] * 2.0
+            + x[2]
+            + 21.0
+            + (u[6] * x[0] + u[7] * x[1])
+            + (u[1] + u[2] + u[3]);
+        assert_close(
+            &outputs_of(&c, 0.0, &x, &s, &u),
+            &[pw, x[0], x[1], x[2], s[0], x[3] * u[8]],
+            "Described outputs",
+        );
+        assert_close(
+            &derivatives_of(&c, 0.0, &x, &s, &u),
+            &[u[1], u[5] / 2.0, u[8], -x[3]],
+            "Described derivatives",
+        );
+        assert_close(
+            &crossings_of(&c, 0.0, &x, &s, &u),
+            &[x[0] - 10.0],
+            "Described crossing",
+        );
+        assert_eq!(c.switch_update(0, 0.0, &x, &s, &u), -s[0]);
+        assert_jacobian(&c, 0.0, &x, &s, &u);
+    }
     // the model's defaults are what the generated code starts from
     let m = Described::META;
     let mut force = m.input_defaults.to_vec();
@@ -1220,5 +1257,11 @@ fn switch_states_cross_and_update() {
     assert_eq!(m.dydx, &[(0, 0)]);
     let [_, fu, yx, _] = jacobian_of(&c, t, &x, &s, &u);
     assert_eq!((fu[0], yx[0]), (-1.0, -1.0));
-    assert_jacobian(&c, t, &x, &s, &u);
+    for (t, x, s, u) in [
+        (t, x, s, u),
+        (0.3, [0.8], [1.0, 3.0, 5.0], [2.0]),
+        (12.0, [-3.5], [-1.0, 0.0, 15.0], [-0.6]),
+    ] {
+        assert_jacobian(&c, t, &x, &s, &u);
+    }
 }

@@ -1390,14 +1390,6 @@ COFLA, R(3,1) = .8
         assert_eq!(got, expected);
     }
 
-    /// A tiny xorshift generator, so the test needs no extra crate.
-    fn xorshift(state: &mut u64) -> u64 {
-        *state ^= *state << 13;
-        *state ^= *state >> 7;
-        *state ^= *state << 17;
-        *state
-    }
-
     #[test]
     fn never_panics() {
         // Every truncation of a valid file.
@@ -1406,19 +1398,10 @@ COFLA, R(3,1) = .8
         }
         // Random byte strings biased towards the format's own characters.
         const ALPHABET: &[u8] = b"*,= \t\n\r().+-0123456789eEdDRCrcABQ_PARAMETER VALUES";
-        let mut state = 0x9e37_79b9_7f4a_7c15_u64;
+        let mut rng =
+            <rand::rngs::StdRng as rand::SeedableRng>::seed_from_u64(0x9e37_79b9_7f4a_7c15);
         for _ in 0..20_000 {
-            let len = (xorshift(&mut state) % 80) as usize;
-            let bytes: Vec<u8> = (0..len)
-                .map(|_| {
-                    let r = xorshift(&mut state);
-                    if r & 7 == 0 {
-                        (r >> 8) as u8
-                    } else {
-                        ALPHABET[(r >> 8) as usize % ALPHABET.len()]
-                    }
-                })
-                .collect();
+            let bytes = crate::io::random_text(&mut rng, ALPHABET, 80);
             let _ = decode(&bytes, "r.ax");
             let text = String::from_utf8_lossy(&bytes);
             let _ = parse_ax(&text, "r.ax");
@@ -1434,8 +1417,8 @@ COFLA, R(3,1) = .8
         let base = FIGURE5.as_bytes();
         for _ in 0..5_000 {
             let mut bytes = base.to_vec();
-            let at = xorshift(&mut state) as usize % bytes.len();
-            bytes[at] = ALPHABET[xorshift(&mut state) as usize % ALPHABET.len()];
+            let at = rand::Rng::random_range(&mut rng, 0..bytes.len());
+            bytes[at] = ALPHABET[rand::Rng::random_range(&mut rng, 0..ALPHABET.len())];
             let _ = parse_ax(&String::from_utf8_lossy(&bytes), "m.ax");
         }
     }

@@ -571,13 +571,6 @@ mod tests {
         }
     }
 
-    fn xorshift(state: &mut u64) -> u64 {
-        *state ^= *state << 13;
-        *state ^= *state >> 7;
-        *state ^= *state << 17;
-        *state
-    }
-
     #[test]
     fn never_panics() {
         let valid = "* c\nROWS=2 COLS=3\n1, 2, 3\n4 5 6\n";
@@ -587,19 +580,10 @@ mod tests {
         }
         const ALPHABET: &[u8] = b"*#,= \t\n\r.+-0123456789eEdDROWSCLrowscl";
         let names = ["r.V2x3", "r", "r.V0x1", "r.Vx", "r.V3X2"];
-        let mut state = 0x2545_f491_4f6c_dd1d_u64;
+        let mut rng =
+            <rand::rngs::StdRng as rand::SeedableRng>::seed_from_u64(0x2545_f491_4f6c_dd1d);
         for n in 0..20_000 {
-            let len = (xorshift(&mut state) % 60) as usize;
-            let bytes: Vec<u8> = (0..len)
-                .map(|_| {
-                    let r = xorshift(&mut state);
-                    if r & 7 == 0 {
-                        (r >> 8) as u8
-                    } else {
-                        ALPHABET[(r >> 8) as usize % ALPHABET.len()]
-                    }
-                })
-                .collect();
+            let bytes = crate::io::random_text(&mut rng, ALPHABET, 60);
             let text = String::from_utf8_lossy(&bytes);
             if let Ok(m) = parse_matrix_file(&text, names[n % names.len()]) {
                 assert_eq!(m.values.len(), m.rows * m.cols);

@@ -16,3 +16,19 @@ pub mod matrix_file;
 
 pub use ax::{parse_ax, read_ax, Assignment, AuxError, AuxErrorKind, AuxFile, Found, Order};
 pub use matrix_file::{dimensions_from_name, parse_matrix_file, read_matrix_file, MatrixFile};
+
+/// Random text for the no-panic tests of the readers: mostly characters of the
+/// format's own alphabet, one byte in eight arbitrary.
+#[cfg(test)]
+pub(crate) fn random_text(rng: &mut impl rand::Rng, alphabet: &[u8], max_len: usize) -> Vec<u8> {
+    let len = rng.random_range(0..max_len);
+    (0..len)
+        .map(|_| {
+            if rng.random_ratio(1, 8) {
+                rng.random()
+            } else {
+                alphabet[rng.random_range(0..alphabet.len())]
+            }
+        })
+        .collect()
+}

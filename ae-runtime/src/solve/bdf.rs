@@ -59,9 +59,7 @@ pub fn bdf<S: OdeSystem>(
     options: &SimOptions,
     mut record: impl FnMut(&mut S, f64, &[f64]),
 ) -> Result<RunSummary, SolveError> {
-    events::check_span_and_output(options)?;
-    events::check_tolerances_and_steps(options)?;
-    events::check_initial_state(sys, options.t_start, x0)?;
+    events::check_adaptive_start(sys, options, x0)?;
 
     let mut stats = Stats::default();
     let mut gear = Bdf::new(x0.len(), options);
@@ -339,6 +337,14 @@ impl Bdf {
             let outcome = self.newton_iterations(sys, t_new, c, stats);
             if let Corrector::Failed(_) = outcome {
                 stats.newton_failures += 1;
+                // Factors of an older `c` are the cheaper suspect: refactor with the
+                // current one before paying for a new Jacobian (on a linear model the
+                // Jacobian is never out of date).
+                if self.newton.c_factored != Some(c) {
+                    self.newton.factor(c);
+                    stats.factorizations += 1;
+                    continue;
+                }
                 if !self.jacobian_fresh {
                     let y_predict = std::mem::take(&mut self.y_predict);
                     self.evaluate_jacobian(sys, t_new, &y_predict, stats);

@@ -65,9 +65,7 @@ pub fn dopri5<S: OdeSystem>(
     options: &SimOptions,
     mut record: impl FnMut(&mut S, f64, &[f64]),
 ) -> Result<RunSummary, SolveError> {
-    events::check_span_and_output(options)?;
-    events::check_tolerances_and_steps(options)?;
-    events::check_initial_state(sys, options.t_start, x0)?;
+    events::check_adaptive_start(sys, options, x0)?;
 
     let n = x0.len();
     let h_max = options.h_max.unwrap_or(f64::INFINITY);

@@ -26,6 +26,17 @@ const STOP_OUTPUT_MERGE: f64 = 1e-10;
 const STRETCH_TO_STOP: f64 = 1.01;
 
 /// Checks the options every method uses: the time span and the output increment.
+/// Everything an adaptive method checks before its first step.
+pub(super) fn check_adaptive_start<S: OdeSystem>(
+    sys: &S,
+    options: &SimOptions,
+    x0: &[f64],
+) -> Result<(), SolveError> {
+    check_span_and_output(options)?;
+    check_tolerances_and_steps(options)?;
+    check_initial_state(sys, options.t_start, x0)
+}
+
 pub(super) fn check_span_and_output(options: &SimOptions) -> Result<(), SolveError> {
     let bad = |message: String| Err(SolveError::BadOptions(message));
     if !options.t_start.is_finite() {
