@@ -49,13 +49,15 @@ pub enum Shape {
     /// A runtime-sized table (rows) with a fixed number of columns, the first being
     /// the independent variable (parameters only).
     Table { cols: usize },
+    /// A runtime-sized 2-D grid with a fixed number of functions (parameters only).
+    Table2 { functions: usize },
 }
 
 impl Shape {
     pub fn len(self) -> usize {
         match self {
             Shape::Real { rows, cols } => rows * cols,
-            Shape::Table { .. } => 0,
+            Shape::Table { .. } | Shape::Table2 { .. } => 0,
         }
     }
 }
@@ -183,11 +185,13 @@ fn parse_item(input: ParseStream, section: Section) -> syn::Result<Item> {
             "only doc comments and `#[frozen]` (on states) are allowed here",
         ));
     }
-    if frozen && section != Section::States {
-        return Err(syn::Error::new(
-            input.span(),
-            "`#[frozen]` applies to states only",
-        ));
+    if let Some(attr) = attrs.iter().find(|a| a.path().is_ident("frozen")) {
+        if section != Section::States {
+            return Err(syn::Error::new_spanned(
+                attr,
+                "`#[frozen]` applies to states only",
+            ));
+        }
     }
     let name: Ident = input.parse()?;
     input.parse::<Token![:]>()?;
@@ -252,14 +256,22 @@ fn parse_shape(input: ParseStream, section: Section) -> syn::Result<Shape> {
                 cols: cols.base10_parse()?,
             })
         }
-        "Table" => Err(syn::Error::new(
+        "Table2" if section == Section::Parameters => {
+            input.parse::<Token![<]>()?;
+            let functions: syn::LitInt = input.parse()?;
+            input.parse::<Token![>]>()?;
+            Ok(Shape::Table2 {
+                functions: functions.base10_parse()?,
+            })
+        }
+        "Table" | "Table2" => Err(syn::Error::new(
             ty.span(),
-            "a `Table<C>` can only be declared under `parameters`",
+            "a table can only be declared under `parameters`",
         )),
         other => Err(syn::Error::new(
             ty.span(),
             format!(
-                "unknown type `{other}`: expected `f64`, `[f64; N]`, `[[f64; C]; R]` or `Table<C>`"
+                "unknown type `{other}`: expected `f64`, `[f64; N]`, `[[f64; C]; R]`, `Table<C>` or `Table2<N>`"
             ),
         )),
     }

@@ -179,13 +179,19 @@ pub fn parameter_struct(component: &Component) -> TokenStream {
     let vis = &component.vis;
     let attrs = &component.attrs;
     let tables = doc_tables(component);
-    let fields = component.items(Section::Parameters).map(|item| {
+    // One field per name, even when a name is (wrongly) declared twice.
+    let mut seen = std::collections::HashSet::new();
+    let params: Vec<&Item> = component
+        .items(Section::Parameters)
+        .filter(|item| seen.insert(key(&item.name)))
+        .collect();
+    let fields = params.iter().map(|item| {
         let field = &item.name;
         let ty = rust_type(item.shape);
         let doc = item_doc(item);
         quote!(#[doc = #doc] pub #field: #ty,)
     });
-    let defaults = component.items(Section::Parameters).map(|item| {
+    let defaults = params.iter().map(|item| {
         let field = &item.name;
         let value = default_expr(item);
         quote!(#field: #value,)
@@ -216,6 +222,7 @@ fn rust_type(shape: Shape) -> TokenStream {
         Shape::Real { rows, cols: 1 } => quote!([f64; #rows]),
         Shape::Real { rows, cols } => quote!([[f64; #cols]; #rows]),
         Shape::Table { .. } => quote!(#rt::Table1),
+        Shape::Table2 { .. } => quote!(#rt::Table2),
     }
 }
 
@@ -243,6 +250,7 @@ fn default_expr(item: &Item) -> TokenStream {
             });
             quote!([#(#rows),*])
         }
+        Shape::Table2 { functions } => quote!(#rt::Table2::zeros(#functions)),
         Shape::Table { cols } => {
             if item.default.is_none() {
                 return quote!(#rt::Table1::zeros(#cols));
@@ -269,6 +277,7 @@ fn ports(component: &Component, section: Section) -> TokenStream {
             let (rows, cols) = match item.shape {
                 Shape::Real { rows, cols } => (rows, cols),
                 Shape::Table { cols } => (0, cols),
+                Shape::Table2 { functions } => (0, functions),
             };
             let unit = &item.unit;
             let doc = item.docs.join(" ");
@@ -306,6 +315,7 @@ fn doc_tables(component: &Component) -> String {
                 Shape::Real { rows, cols: 1 } => rows.to_string(),
                 Shape::Real { rows, cols } => format!("{rows}x{cols}"),
                 Shape::Table { cols } => format!("Nx{cols}"),
+                Shape::Table2 { functions } => format!("N1xN2, {functions} functions"),
             };
             let default = match &item.default {
                 Some(d) => match default_values(item, d) {
@@ -332,11 +342,19 @@ fn doc_tables(component: &Component) -> String {
 fn set_arm(item: &Item, type_name: &str) -> TokenStream {
     let rt = runtime();
     let field = &item.name;
-    let key = key(&item.name);
+    let key = key(&item.name).to_ascii_lowercase();
     match item.shape {
         Shape::Table { cols } => quote! {
             #key => {
                 self.#field = #rt::Table1::new(#cols, values.to_vec()).map_err(|source| {
+                    #rt::ParameterError::Table { component: #type_name, name: name.to_string(), source }
+                })?;
+                ::core::result::Result::Ok(())
+            }
+        },
+        Shape::Table2 { functions } => quote! {
+            #key => {
+                self.#field = #rt::Table2::from_flat(#functions, values).map_err(|source| {
                     #rt::ParameterError::Table { component: #type_name, name: name.to_string(), source }
                 })?;
                 ::core::result::Result::Ok(())
@@ -366,9 +384,10 @@ fn set_arm(item: &Item, type_name: &str) -> TokenStream {
 
 fn get_arm(item: &Item) -> TokenStream {
     let field = &item.name;
-    let key = key(&item.name);
+    let key = key(&item.name).to_ascii_lowercase();
     let value = match item.shape {
         Shape::Table { .. } => quote!(self.#field.data().to_vec()),
+        Shape::Table2 { .. } => quote!(self.#field.to_flat()),
         Shape::Real { rows: 1, cols: 1 } => quote!(::std::vec![self.#field]),
         Shape::Real { cols: 1, .. } => quote!(self.#field.to_vec()),
         Shape::Real { .. } => quote!(self.#field.iter().flatten().copied().collect()),
@@ -403,11 +422,18 @@ fn lets(graph: &Graph, params: &[&Item], roots: &[Id]) -> TokenStream {
         let value = node_code(graph, params, id);
         let segment = match graph.nodes[id] {
             Node::Lookup { param, arg, .. } | Node::Slope { param, arg, .. }
-                if located.insert((param, arg)) =>
+                if located.insert((param, arg, arg)) =>
             {
                 let field = &params[param].name;
-                let (seg, arg) = (segment_name(param, arg), node_name(arg));
+                let (seg, arg) = (segment_name(param, arg, arg), node_name(arg));
                 quote!(let #seg = self.#field.locate(#arg);)
+            }
+            Node::Lookup2 { param, a1, a2, .. } | Node::Slope2 { param, a1, a2, .. }
+                if located.insert((param, a1, a2)) =>
+            {
+                let field = &params[param].name;
+                let (seg, a1, a2) = (segment_name(param, a1, a2), node_name(a1), node_name(a2));
+                quote!(let #seg = self.#field.locate(#a1, #a2);)
             }
             _ => quote!(),
         };
@@ -420,8 +446,8 @@ fn lets(graph: &Graph, params: &[&Item], roots: &[Id]) -> TokenStream {
     quote!(#(#statements)*)
 }
 
-fn segment_name(param: usize, arg: Id) -> proc_macro2::Ident {
-    format_ident!("__ae_segment_{}_{}", param, arg)
+fn segment_name(param: usize, a1: Id, a2: Id) -> proc_macro2::Ident {
+    format_ident!("__ae_segment_{}_{}_{}", param, a1, a2)
 }
 
 /// The lets for all roots of all targets, then `target[k] = node` for each.
@@ -475,7 +501,7 @@ fn node_code(graph: &Graph, params: &[&Item], id: Id) -> TokenStream {
                         let (r, c) = (element / cols, element % cols);
                         quote!(self.#field[#r][#c])
                     }
-                    Shape::Table { .. } => quote!(f64::NAN),
+                    Shape::Table { .. } | Shape::Table2 { .. } => quote!(f64::NAN),
                 }
             }
         },
@@ -558,13 +584,33 @@ fn node_code(graph: &Graph, params: &[&Item], id: Id) -> TokenStream {
         }
         Node::Lookup { param, col, arg } => {
             let field = &params[param].name;
-            let segment = segment_name(param, arg);
+            let segment = segment_name(param, arg, arg);
             quote!(self.#field.value_at(#segment, #col))
         }
         Node::Slope { param, col, arg } => {
             let field = &params[param].name;
-            let segment = segment_name(param, arg);
+            let segment = segment_name(param, arg, arg);
             quote!(self.#field.slope_at(#segment, #col))
+        }
+        Node::Lookup2 { param, col, a1, a2 } => {
+            let field = &params[param].name;
+            let segment = segment_name(param, a1, a2);
+            quote!(self.#field.value_at(#segment, #col))
+        }
+        Node::Slope2 {
+            param,
+            col,
+            a1,
+            a2,
+            wrt,
+        } => {
+            let field = &params[param].name;
+            let segment = segment_name(param, a1, a2);
+            if wrt == 1 {
+                quote!(self.#field.slope1_at(#segment, #col))
+            } else {
+                quote!(self.#field.slope2_at(#segment, #col))
+            }
         }
     }
 }

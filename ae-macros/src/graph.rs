@@ -86,6 +86,21 @@ pub enum Node {
         col: usize,
         arg: Id,
     },
+    /// Function `col` of 2-D table parameter `param` at `(a1, a2)`, and its slope
+    /// with respect to the first (`wrt` 1) or second (`wrt` 2) argument.
+    Lookup2 {
+        param: usize,
+        col: usize,
+        a1: Id,
+        a2: Id,
+    },
+    Slope2 {
+        param: usize,
+        col: usize,
+        a1: Id,
+        a2: Id,
+        wrt: u8,
+    },
 }
 
 impl Node {
@@ -241,6 +256,10 @@ impl Graph {
         self.intern(Node::Lookup { param, col, arg })
     }
 
+    pub fn lookup2(&mut self, param: usize, col: usize, a1: Id, a2: Id) -> Id {
+        self.intern(Node::Lookup2 { param, col, a1, a2 })
+    }
+
     /// d node / d leaf, memoised; `Const(0)` where structurally zero.
     pub fn derivative(&mut self, id: Id, var: Leaf) -> Id {
         if let Some(&d) = self.derivatives.get(&(id, var)) {
@@ -321,6 +340,27 @@ impl Graph {
             }
             // Piecewise linear: the slope is constant on each segment.
             Node::Slope { .. } => zero,
+            Node::Lookup2 { param, col, a1, a2 } => {
+                let (d1, d2) = (self.derivative(a1, var), self.derivative(a2, var));
+                let mut total = zero;
+                for (wrt, d) in [(1, d1), (2, d2)] {
+                    if !self.is(d, 0.0) {
+                        let slope = self.intern(Node::Slope2 {
+                            param,
+                            col,
+                            a1,
+                            a2,
+                            wrt,
+                        });
+                        let term = self.mul(slope, d);
+                        total = self.add(total, term);
+                    }
+                }
+                total
+            }
+            // Jacobians differentiate once, so a slope is never differentiated; the
+            // bilinear cross term would belong here if that changed.
+            Node::Slope2 { .. } => zero,
         }
     }
 
@@ -422,6 +462,7 @@ impl Graph {
             Node::Const(_) | Node::Leaf(_) => vec![],
             Node::Neg(a) | Node::Call(_, a) | Node::Powi(a, _) | Node::Not(a) => vec![a],
             Node::Lookup { arg, .. } | Node::Slope { arg, .. } => vec![arg],
+            Node::Lookup2 { a1, a2, .. } | Node::Slope2 { a1, a2, .. } => vec![a1, a2],
             Node::Add(a, b)
             | Node::Sub(a, b)
             | Node::Mul(a, b)
@@ -470,7 +511,10 @@ impl Graph {
                     self.eval(d, leaf)
                 }
             }
-            Node::Lookup { .. } | Node::Slope { .. } => f64::NAN,
+            Node::Lookup { .. }
+            | Node::Slope { .. }
+            | Node::Lookup2 { .. }
+            | Node::Slope2 { .. } => f64::NAN,
         }
     }
 }

@@ -75,6 +75,8 @@ struct Lowering<'a> {
     locals: HashMap<String, Value>,
     /// Locals whose definition had an error: their uses are not reported again.
     poisoned: std::collections::HashSet<String>,
+    /// Names declared twice (reported once): no further errors about them.
+    duplicates: std::collections::HashSet<String>,
 }
 
 pub fn lower(component: &Component) -> Result<Lowered, Vec<syn::Error>> {
@@ -85,6 +87,7 @@ pub fn lower(component: &Component) -> Result<Lowered, Vec<syn::Error>> {
         declared: HashMap::new(),
         locals: HashMap::new(),
         poisoned: Default::default(),
+        duplicates: Default::default(),
     };
     lowering.declare_all();
     let sizes = |section| -> usize { component.items(section).map(|i| i.shape.len()).sum() };
@@ -165,6 +168,7 @@ impl Lowering<'_> {
                         format!("`{name}` first declared here"),
                     ));
                     self.errors.push(error);
+                    self.duplicates.insert(name);
                     continue;
                 } else {
                     first.insert(name.clone(), item.name.span());
@@ -224,7 +228,12 @@ impl Lowering<'_> {
     ) {
         match equation {
             Equation::Let { name, value } => {
-                if self.declared.contains_key(&key(name)) {
+                if key(name) == "t" {
+                    self.error(
+                        name.span(),
+                        "`t` is the simulation time; a `let` needs another name",
+                    );
+                } else if self.declared.contains_key(&key(name)) {
                     self.error(
                         name.span(),
                         format!("`{name}` is declared above; a `let` needs a new name"),
@@ -285,6 +294,9 @@ impl Lowering<'_> {
         what: &str,
         hint: &str,
     ) -> Option<Declared> {
+        if self.duplicates.contains(&key(name)) {
+            return None;
+        }
         match self.declared.get(&key(name)) {
             Some(d) if d.section == section => Some(*d),
             Some(d) => {
@@ -324,6 +336,7 @@ impl Lowering<'_> {
                 span,
                 "expected a number, found a condition; use `if cond { a } else { b }`",
             );
+            self.attempted(declared, slots);
             return false;
         }
         if (value.rows, value.cols) != (rows, cols) {
@@ -335,6 +348,7 @@ impl Lowering<'_> {
                     value.shape()
                 ),
             );
+            self.attempted(declared, slots);
             return false;
         }
         if slots[declared.offset].is_some() {
@@ -363,6 +377,9 @@ impl Lowering<'_> {
     fn require_all(&mut self, section: Section, slots: &[Option<Id>], form: &str, why: &str) {
         let component = self.component;
         for item in component.items(section) {
+            if self.duplicates.contains(&key(&item.name)) {
+                continue;
+            }
             let offset = self.declared[&key(&item.name)].offset;
             if item.shape.len() > 0 && slots[offset].is_none() {
                 let equation = form.replace("{}", &key(&item.name));
@@ -799,12 +816,13 @@ impl Lowering<'_> {
             "norm" | "sum" | "transpose" => 1,
             _ if binary.is_some() => 2,
             "powi" | "dot" | "cross" | "qmul" | "lookup" => 2,
+            "lookup2" => 3,
             _ => {
                 self.error(
                     name.span(),
                     format!(
                         "unknown function `{fname}`: available are sin cos tan asin acos atan atan2 sqrt exp \
-                         ln abs powi powf hypot min max dot cross norm sum transpose qmul lookup"
+                         ln abs powi powf hypot min max dot cross norm sum transpose qmul lookup lookup2"
                     ),
                 );
                 return None;
@@ -817,7 +835,7 @@ impl Lowering<'_> {
             );
             return None;
         }
-        if fname == "lookup" {
+        if fname == "lookup" || fname == "lookup2" {
             return self.lookup(name, args);
         }
         if fname == "powi" {
@@ -976,8 +994,10 @@ impl Lowering<'_> {
         }
     }
 
-    /// `lookup(table, x)`: every dependent column of a table at `x`, as a vector.
+    /// `lookup(table, x)` on a `Table<C>`, `lookup2(table, x1, x2)` on a `Table2<N>`:
+    /// every function of the table at the point, as a vector.
     fn lookup(&mut self, name: &Ident, args: &[&Expr]) -> Option<Value> {
+        let two = key(name) == "lookup2";
         let table = match args[0] {
             Expr::Path(p) => p
                 .path
@@ -985,34 +1005,60 @@ impl Lowering<'_> {
                 .and_then(|i| self.declared.get(&key(i)).copied()),
             _ => None,
         };
-        let Some(Declared {
-            shape: Shape::Table { cols },
-            offset,
-            ..
-        }) = table
-        else {
-            self.error(
-                args[0].span(),
-                "the first argument of `lookup` must be a `Table<C>` parameter",
-            );
-            return None;
+        let (offset, functions) = match (table, two) {
+            (
+                Some(Declared {
+                    shape: Shape::Table { cols },
+                    offset,
+                    ..
+                }),
+                false,
+            ) => (offset, cols - 1),
+            (
+                Some(Declared {
+                    shape: Shape::Table2 { functions },
+                    offset,
+                    ..
+                }),
+                true,
+            ) => (offset, functions),
+            _ => {
+                let expected = if two {
+                    "`lookup2` must be a `Table2<N>`"
+                } else {
+                    "`lookup` must be a `Table<C>`"
+                };
+                self.error(
+                    args[0].span(),
+                    format!("the first argument of {expected} parameter"),
+                );
+                return None;
+            }
         };
-        let x = self.expr(args[1])?;
-        if !x.is_scalar() || x.boolean {
-            self.error(
-                name.span(),
-                format!(
-                    "`lookup` needs a scalar independent variable, found {}",
-                    x.shape()
-                ),
-            );
-            return None;
+        let mut points = Vec::new();
+        for arg in &args[1..] {
+            let v = self.expr(arg)?;
+            if !v.is_scalar() || v.boolean {
+                self.error(
+                    arg.span(),
+                    format!(
+                        "`{name}` needs scalar independent variables, found {}",
+                        v.shape()
+                    ),
+                );
+                return None;
+            }
+            points.push(v.ids[0]);
         }
-        let ids = (1..cols)
-            .map(|col| self.graph.lookup(offset, col, x.ids[0]))
+        let ids = (1..=functions)
+            .map(|col| match points[..] {
+                [x] => self.graph.lookup(offset, col, x),
+                [x1, x2] => self.graph.lookup2(offset, col, x1, x2),
+                _ => unreachable!("arity checked by the caller"),
+            })
             .collect();
         Some(Value {
-            rows: cols - 1,
+            rows: functions,
             cols: 1,
             ids,
             boolean: false,
@@ -1038,6 +1084,12 @@ pub fn default_values(item: &Item, default: &Expr) -> syn::Result<Vec<f64>> {
                 return Ok(vec![values[0]; rows * cols]);
             }
             rows * cols
+        }
+        Shape::Table2 { .. } => {
+            return Err(syn::Error::new_spanned(
+                default,
+                "a `Table2<N>` takes its data at run time (`set_parameter` or an `.ax` file), not a default",
+            ))
         }
         Shape::Table { cols } => {
             if values.len() % cols != 0 || values.is_empty() {

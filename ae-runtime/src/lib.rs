@@ -17,7 +17,7 @@ pub use model::{Components, Link, Model, ModelError, Signal};
 pub use ode::OdeSystem;
 pub use simulation::{Simulation, SimulationError};
 pub use solve::{simulate, Method, SimOptions, SolveError, Stats};
-pub use table::{Segment, Table1, TableError};
+pub use table::{Segment, Segment2, Table1, Table2, TableError};
 
 /// Re-exported for the code `component!` generates.
 #[doc(hidden)]

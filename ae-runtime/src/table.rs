@@ -10,6 +10,10 @@ pub enum TableError {
     NotMonotone { row: usize, prev: f64, next: f64 },
     #[error("table value at row {row}, column {col} is not finite ({value})")]
     NotFinite { row: usize, col: usize, value: f64 },
+    #[error("value {index} of a 2-D table is a grid size, a positive whole number, not {value}")]
+    BadGridSize { index: usize, value: f64 },
+    #[error("a 2-D table of this grid needs {expected} values, {given} were given")]
+    WrongLength { expected: usize, given: usize },
 }
 
 /// Where a lookup falls in a [`Table1`]: the segment and the offset into it.
@@ -90,33 +94,10 @@ impl Table1 {
         self.data[row * self.cols + col]
     }
 
-    /// The segment `[row, row + 1]` used at `x`: the one containing it, or the end
-    /// segment beyond the table (linear extrapolation).
-    fn segment(&self, x: f64) -> usize {
-        let rows = self.rows();
-        let mut row = 0;
-        while row + 2 < rows && x >= self.x(row + 1) {
-            row += 1;
-        }
-        row
-    }
-
     /// The segment in use at `x`, found once and shared by every column's lookup
     /// (generated code looks up all the columns of a table at one argument).
     pub fn locate(&self, x: f64) -> Segment {
-        if self.rows() < 2 {
-            return Segment {
-                row: 0,
-                dx: 0.0,
-                inv_width: 0.0,
-            };
-        }
-        let row = self.segment(x);
-        Segment {
-            row,
-            dx: x - self.x(row),
-            inv_width: 1.0 / (self.x(row + 1) - self.x(row)),
-        }
+        locate_on(self.rows(), |row| self.x(row), x)
     }
 
     /// Column `col` at the point `at` was located for.
@@ -137,23 +118,12 @@ impl Table1 {
 
     /// Dependent variable `col` (1-based as in the data sheets: column 1 is x) at `x`.
     pub fn value(&self, col: usize, x: f64) -> f64 {
-        if self.rows() < 2 {
-            return self.data.get(col).copied().unwrap_or(0.0);
-        }
-        let row = self.segment(x);
-        self.y(row, col) + self.slope_of(row, col) * (x - self.x(row))
+        self.value_at(self.locate(x), col)
     }
 
     /// d value / dx: the slope of the segment in use (zero for a constant table).
     pub fn slope(&self, col: usize, x: f64) -> f64 {
-        if self.rows() < 2 {
-            return 0.0;
-        }
-        self.slope_of(self.segment(x), col)
-    }
-
-    fn slope_of(&self, row: usize, col: usize) -> f64 {
-        (self.y(row + 1, col) - self.y(row, col)) / (self.x(row + 1) - self.x(row))
+        self.slope_at(self.locate(x), col)
     }
 }
 
@@ -206,5 +176,221 @@ mod tests {
             Table1::new(2, vec![0.0, f64::NAN]),
             Err(TableError::NotFinite { row: 1, col: 2, .. })
         ));
+    }
+}
+
+/// Where a lookup falls in a [`Table2`]: a segment on each independent variable.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Segment2 {
+    first: Segment,
+    second: Segment,
+}
+
+/// Several functions of the same two independent variables (EASY5's EZAE0TB2),
+/// bilinear between grid points and linearly extrapolated beyond the grid.
+///
+/// Flat layout, as given to `set_parameter` or an `.ax` file:
+/// `[n1, n2, x1 (n1 values), x2 (n2 values), f1 (n1 x n2, row i = x1[i]), f2, ...]`.
+/// A grid of one point in a direction is constant in that direction.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Table2 {
+    functions: usize,
+    x1: Vec<f64>,
+    x2: Vec<f64>,
+    values: Vec<f64>,
+}
+
+impl Table2 {
+    /// A 1 x 1 grid of zeros: every function is 0.
+    pub fn zeros(functions: usize) -> Table2 {
+        Table2 {
+            functions,
+            x1: vec![0.0],
+            x2: vec![0.0],
+            values: vec![0.0; functions],
+        }
+    }
+
+    /// Read the flat layout (see the type's documentation) for `functions` functions.
+    pub fn from_flat(functions: usize, flat: &[f64]) -> Result<Table2, TableError> {
+        let size = |k: usize| -> Result<usize, TableError> {
+            let v = flat.get(k).copied().unwrap_or(0.0);
+            if v >= 1.0 && v.fract() == 0.0 && v < 1e9 {
+                Ok(v as usize)
+            } else {
+                Err(TableError::BadGridSize {
+                    index: k + 1,
+                    value: v,
+                })
+            }
+        };
+        let (n1, n2) = (size(0)?, size(1)?);
+        let expected = 2 + n1 + n2 + functions * n1 * n2;
+        if flat.len() != expected {
+            return Err(TableError::WrongLength {
+                expected,
+                given: flat.len(),
+            });
+        }
+        if let Some(k) = flat.iter().position(|v| !v.is_finite()) {
+            return Err(TableError::NotFinite {
+                row: k + 1,
+                col: 1,
+                value: flat[k],
+            });
+        }
+        let x1 = flat[2..2 + n1].to_vec();
+        let x2 = flat[2 + n1..2 + n1 + n2].to_vec();
+        for axis in [&x1, &x2] {
+            if let Some(i) = axis.windows(2).position(|w| w[1] <= w[0]) {
+                return Err(TableError::NotMonotone {
+                    row: i + 2,
+                    prev: axis[i],
+                    next: axis[i + 1],
+                });
+            }
+        }
+        Ok(Table2 {
+            functions,
+            x1,
+            x2,
+            values: flat[2 + n1 + n2..].to_vec(),
+        })
+    }
+
+    /// The flat layout of this table.
+    pub fn to_flat(&self) -> Vec<f64> {
+        let mut flat = vec![self.x1.len() as f64, self.x2.len() as f64];
+        flat.extend(&self.x1);
+        flat.extend(&self.x2);
+        flat.extend(&self.values);
+        flat
+    }
+
+    /// The grid cell in use at `(x1, x2)`, shared by every function's lookup.
+    pub fn locate(&self, x1: f64, x2: f64) -> Segment2 {
+        Segment2 {
+            first: locate_on(self.x1.len(), |i| self.x1[i], x1),
+            second: locate_on(self.x2.len(), |i| self.x2[i], x2),
+        }
+    }
+
+    fn at(&self, function: usize, i: usize, j: usize) -> f64 {
+        let (n1, n2) = (self.x1.len(), self.x2.len());
+        let (i, j) = (i.min(n1 - 1), j.min(n2 - 1));
+        self.values[(function * n1 + i) * n2 + j]
+    }
+
+    /// The four corner values of the cell, (i, j), (i+1, j), (i, j+1), (i+1, j+1).
+    fn corners(&self, at: Segment2, function: usize) -> [f64; 4] {
+        let (i, j) = (at.first.row, at.second.row);
+        [
+            self.at(function, i, j),
+            self.at(function, i + 1, j),
+            self.at(function, i, j + 1),
+            self.at(function, i + 1, j + 1),
+        ]
+    }
+
+    /// Function `function` (1-based, as the columns of [`Table1`]) at the located point.
+    pub fn value_at(&self, at: Segment2, function: usize) -> f64 {
+        let [f00, f10, f01, f11] = self.corners(at, function - 1);
+        let (s, r) = (
+            at.first.dx * at.first.inv_width,
+            at.second.dx * at.second.inv_width,
+        );
+        f00 + (f10 - f00) * s + (f01 - f00) * r + (f11 - f10 - f01 + f00) * s * r
+    }
+
+    /// d function / d x1 at the located point.
+    pub fn slope1_at(&self, at: Segment2, function: usize) -> f64 {
+        let [f00, f10, f01, f11] = self.corners(at, function - 1);
+        let r = at.second.dx * at.second.inv_width;
+        ((f10 - f00) + (f11 - f10 - f01 + f00) * r) * at.first.inv_width
+    }
+
+    /// d function / d x2 at the located point.
+    pub fn slope2_at(&self, at: Segment2, function: usize) -> f64 {
+        let [f00, f10, f01, f11] = self.corners(at, function - 1);
+        let s = at.first.dx * at.first.inv_width;
+        ((f01 - f00) + (f11 - f10 - f01 + f00) * s) * at.second.inv_width
+    }
+}
+
+/// The segment `[row, row + 1]` of a strictly increasing grid of `len` points used at
+/// `x`: the one containing it, or the end one beyond the grid (linear extrapolation).
+/// A one-point grid is constant (zero width factor).
+fn locate_on(len: usize, grid: impl Fn(usize) -> f64, x: f64) -> Segment {
+    if len < 2 {
+        return Segment {
+            row: 0,
+            dx: 0.0,
+            inv_width: 0.0,
+        };
+    }
+    let mut row = 0;
+    while row + 2 < len && x >= grid(row + 1) {
+        row += 1;
+    }
+    Segment {
+        row,
+        dx: x - grid(row),
+        inv_width: 1.0 / (grid(row + 1) - grid(row)),
+    }
+}
+
+#[cfg(test)]
+mod table2_tests {
+    use super::*;
+
+    /// f(x1, x2) = 1 + 2 x1 + 3 x2 + 4 x1 x2 sampled on a 3 x 2 grid: bilinear
+    /// interpolation reproduces it everywhere, extrapolation included.
+    fn table() -> Table2 {
+        let (x1, x2) = ([0.0, 1.0, 3.0], [-1.0, 2.0]);
+        let f = |a: f64, b: f64| 1.0 + 2.0 * a + 3.0 * b + 4.0 * a * b;
+        let mut flat = vec![3.0, 2.0];
+        flat.extend(x1);
+        flat.extend(x2);
+        for a in x1 {
+            for b in x2 {
+                flat.push(f(a, b));
+            }
+        }
+        Table2::from_flat(1, &flat).unwrap()
+    }
+
+    #[test]
+    fn reproduces_a_bilinear_function_and_its_slopes() {
+        let t = table();
+        for (a, b) in [(0.5, 0.0), (2.0, 1.5), (-1.0, 3.0), (4.0, -2.0)] {
+            let at = t.locate(a, b);
+            assert!((t.value_at(at, 1) - (1.0 + 2.0 * a + 3.0 * b + 4.0 * a * b)).abs() < 1e-12);
+            assert!((t.slope1_at(at, 1) - (2.0 + 4.0 * b)).abs() < 1e-12);
+            assert!((t.slope2_at(at, 1) - (3.0 + 4.0 * a)).abs() < 1e-12);
+        }
+        assert_eq!(Table2::from_flat(1, &t.to_flat()).unwrap(), t);
+    }
+
+    #[test]
+    fn refuses_malformed_tables() {
+        assert!(matches!(
+            Table2::from_flat(1, &[2.5, 1.0]),
+            Err(TableError::BadGridSize { index: 1, .. })
+        ));
+        assert!(matches!(
+            Table2::from_flat(1, &[1.0, 1.0, 0.0, 0.0]),
+            Err(TableError::WrongLength {
+                expected: 5,
+                given: 4
+            })
+        ));
+        assert!(matches!(
+            Table2::from_flat(1, &[2.0, 1.0, 1.0, 1.0, 0.0, 5.0, 6.0]),
+            Err(TableError::NotMonotone { .. })
+        ));
+        assert_eq!(
+            Table2::zeros(2).value_at(Table2::zeros(2).locate(3.0, 4.0), 2),
+            0.0
+        );
     }
 }

@@ -937,9 +937,6 @@ component! {
 }
 
 #[test]
-#[ignore = "component! bug: set_parameter/parameter lower-case the name they are given but \
-            compare it with the name as declared, so a parameter declared with capitals \
-            (`Cl0`) is `Unknown` under every spelling"]
 fn parameter_declared_with_capitals_is_found_case_insensitively() {
     let mut c = Upper::default();
     assert_eq!(Upper::META.parameters[0].name, "Cl0");

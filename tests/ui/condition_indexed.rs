@@ -1,4 +1,4 @@
-// Indexing a condition must not turn it into a number.
+// A condition cannot be indexed.
 use ae::component;
 
 component! {
