@@ -6,4 +6,5 @@ mod compile_errors;
 mod components;
 mod demo1;
 mod dsl;
+mod lookup2;
 mod model;
