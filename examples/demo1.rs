@@ -1,5 +1,6 @@
 //! Demo 1 of the EASY5 AE guide: the tutorial's linear 747 airframe at appendix C
-//! case 3 (Mach 0.8, 12,192 m). Prints the linear model (A, B, C, D, eigenvalues),
+//! case 3 (Mach 0.8, 12,192 m). Prints the linear model (A, B, C, D, eigenvalues,
+//! modal matrix, controllability and observability ranks),
 //! simulates 0-150 s through the two 10 m/s, 5 s gusts with the Gear (BDF)
 //! integrator, and writes the time histories (CSV) and the tutorial's six displays
 //! (SVG) into an output folder.
@@ -13,7 +14,6 @@ use std::time::Instant;
 
 use ae::demos::data_dir;
 use ae::demos::demo1::{self, DISPLAYS, INPUTS, OUTPUTS};
-use ae::runtime::linear::format_matrix;
 use ae::runtime::output::{plot_displays, write_json, Display};
 use ae::runtime::{Method, SimOptions};
 use clap::Parser;
@@ -69,41 +69,7 @@ fn run(args: Args) -> Result<(), Box<dyn std::error::Error>> {
     // Jacobian of the flattened model.
     let x0 = model.initial_state().to_vec();
     let linear = model.linearize(0.0, &x0, &INPUTS, &OUTPUTS)?;
-    println!(
-        "{}",
-        format_matrix(
-            "SYSTEM MATRIX - A",
-            &linear.a,
-            &linear.state_names,
-            &linear.state_names
-        )
-    );
-    println!(
-        "{}",
-        format_matrix(
-            "CONTROL MATRIX - B",
-            &linear.b,
-            &linear.state_names,
-            &linear.input_names
-        )
-    );
-    println!(
-        "{}",
-        format_matrix(
-            "OUTPUT MATRIX - C",
-            &linear.c,
-            &linear.output_names,
-            &linear.state_names
-        )
-    );
-    println!("EIGENVALUES\n{}", linear.mode_table());
-    println!(
-        "controllability rank {} of {}, observability rank {} of {}\n",
-        linear.controllability_rank(),
-        linear.n_states(),
-        linear.observability_rank(),
-        linear.n_states()
-    );
+    println!("{}", linear.report());
 
     let options = SimOptions {
         t_start: 0.0,
@@ -145,7 +111,13 @@ fn run(args: Args) -> Result<(), Box<dyn std::error::Error>> {
                 run.history.names[run.history.names.iter().position(|n| n == s).unwrap_or(0)]
                     .clone()
             });
-            Display::new(*title, *unit, names)
+            let display = Display::new(*title, *unit, names);
+            // The tutorial zooms the gust profile (Figure 2) to the first seconds.
+            if series[0].starts_with("gu") {
+                display.zoomed(0.0, 10.0)
+            } else {
+                display
+            }
         })
         .collect();
     let plot = args.out.join("demo1_displays.svg");

@@ -236,6 +236,25 @@ impl LinearModel {
         ));
         out.push_str("\nSYSTEM EIGENVALUES\n");
         out.push_str(&self.mode_table());
+        let modal = self.modal_matrix();
+        if modal.ncols() == n {
+            // Column k is the eigenvector of eigenvalue k in `eigenvalues()` order.
+            let columns: Vec<String> = (1..=n).map(|k| format!("EIG {k}")).collect();
+            out.push('\n');
+            out.push_str(&format_matrix(
+                "MODAL MATRIX - T (REAL PARTS)",
+                &modal.map(|z| z.re),
+                &states,
+                &columns,
+            ));
+            out.push('\n');
+            out.push_str(&format_matrix(
+                "MODAL MATRIX - T (IMAGINARY PARTS)",
+                &modal.map(|z| z.im),
+                &states,
+                &columns,
+            ));
+        }
         out.push_str(&format!(
             "\nCONTROLLABILITY MATRIX RANK: {} of {n}\n",
             self.controllability_rank()

@@ -33,6 +33,8 @@ pub struct Display {
     pub y_label: String,
     /// Names of the time history's variables to plot, one line each.
     pub series: Vec<String>,
+    /// Time axis limits; `None` shows the whole run.
+    pub time_range: Option<(f64, f64)>,
 }
 
 impl Display {
@@ -46,6 +48,16 @@ impl Display {
             title: title.into(),
             y_label: y_label.into(),
             series: series.into_iter().map(Into::into).collect(),
+            time_range: None,
+        }
+    }
+
+    /// The same display zoomed to `start..end` seconds (the guide zooms its gust
+    /// profile to 0-6 s).
+    pub fn zoomed(self, start: f64, end: f64) -> Display {
+        Display {
+            time_range: Some((start, end)),
+            ..self
         }
     }
 }
@@ -131,8 +143,18 @@ fn draw_panel<DB: DrawingBackend>(
     display: &Display,
     series: &[Vec<f64>],
 ) -> Result<(), String> {
-    let x_range = axis_range(time.iter().copied());
-    let y_range = axis_range(series.iter().flatten().copied());
+    let shown = |t: f64| display.time_range.is_none_or(|(a, b)| t >= a && t <= b);
+    let x_range = match display.time_range {
+        Some((a, b)) if b > a => a..b,
+        _ => axis_range(time.iter().copied()),
+    };
+    let y_range = axis_range(
+        series
+            .iter()
+            .flat_map(|values| time.iter().zip(values))
+            .filter(|(t, _)| shown(**t))
+            .map(|(_, v)| *v),
+    );
     let mut chart = ChartBuilder::on(panel)
         .caption(&display.title, ("sans-serif", 24))
         .margin(12)
@@ -153,7 +175,7 @@ fn draw_panel<DB: DrawingBackend>(
         let points = time
             .iter()
             .zip(values)
-            .filter(|(t, v)| t.is_finite() && v.is_finite())
+            .filter(|(t, v)| t.is_finite() && v.is_finite() && shown(**t))
             .map(|(&t, &v)| (t, v));
         chart
             .draw_series(LineSeries::new(points, colour.stroke_width(2)))
