@@ -14,9 +14,9 @@ pub mod table;
 
 pub use component::{Component, ComponentMeta, JacobianBlocks, ParameterError, Port};
 pub use model::{Components, Link, Model, ModelError, Signal};
-pub use ode::OdeSystem;
+pub use ode::{OdeSystem, SparsityPattern};
 pub use simulation::{Simulation, SimulationError};
-pub use solve::{simulate, Method, SimOptions, SolveError, Stats};
+pub use solve::{simulate, LinearSolver, Method, SimOptions, SolveError, Stats};
 pub use table::{Segment, Segment2, Table1, Table2, TableError};
 
 /// Re-exported for the code `component!` generates.

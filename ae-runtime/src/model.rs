@@ -153,6 +153,10 @@ pub struct Model<C: Components> {
     /// needs (an entry's column never changes along the chain rule).
     state_tape: Vec<ChainOp>,
     row_of_output: Vec<usize>,
+    /// df/dx by column (the integrator's sparse pattern), and for each of its entries
+    /// the position in `values` it is read from.
+    state_pattern: crate::ode::SparsityPattern,
+    state_pattern_source: Vec<usize>,
     nx: usize,
     ny: usize,
 }
@@ -234,6 +238,12 @@ impl<C: Components> Model<C> {
             tape: Vec::new(),
             state_tape: Vec::new(),
             row_of_output: Vec::new(),
+            state_pattern: crate::ode::SparsityPattern {
+                n: total.x,
+                col_ptr: Vec::new(),
+                row_idx: Vec::new(),
+            },
+            state_pattern_source: Vec::new(),
             nx: total.x,
             ny: total.y,
         };
@@ -330,6 +340,34 @@ impl<C: Components> Model<C> {
         self.tape = tape;
         self.rows = SparseRows { start, cols };
         self.row_of_output = row_of_output;
+        self.build_state_pattern();
+    }
+
+    /// The pattern of df/dx by column, from the state rows.
+    fn build_state_pattern(&mut self) {
+        let mut entries: Vec<(usize, usize, usize)> = Vec::new(); // (column, row, entry)
+        for i in 0..self.nx {
+            for e in self.rows.row(self.state_row(i)) {
+                let column = self.rows.cols[e] as usize;
+                if column < self.nx {
+                    entries.push((column, i, e));
+                }
+            }
+        }
+        entries.sort_unstable();
+        let mut col_ptr = vec![0; self.nx + 1];
+        for &(column, _, _) in &entries {
+            col_ptr[column + 1] += 1;
+        }
+        for j in 0..self.nx {
+            col_ptr[j + 1] += col_ptr[j];
+        }
+        self.state_pattern = crate::ode::SparsityPattern {
+            n: self.nx,
+            col_ptr,
+            row_idx: entries.iter().map(|e| e.1).collect(),
+        };
+        self.state_pattern_source = entries.iter().map(|e| e.2).collect();
     }
 
     pub fn n_states(&self) -> usize {
@@ -1152,6 +1190,17 @@ impl<C: Components> crate::ode::OdeSystem for Model<C> {
                     jac[(i, col)] = self.values[e];
                 }
             }
+        }
+    }
+
+    fn jacobian_pattern(&self) -> Option<crate::ode::SparsityPattern> {
+        Some(self.state_pattern.clone())
+    }
+
+    fn jacobian_values(&mut self, t: f64, x: &[f64], values: &mut [f64]) {
+        self.evaluate_jacobian(t, x, true);
+        for (value, &e) in values.iter_mut().zip(&self.state_pattern_source) {
+            *value = self.values[e];
         }
     }
 

@@ -3,6 +3,15 @@
 
 use faer::MatMut;
 
+/// The structural non-zeros of a sparse `df/dx`, compressed by column: the rows of
+/// column `j` are `row_idx[col_ptr[j]..col_ptr[j + 1]]`, strictly increasing.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct SparsityPattern {
+    pub n: usize,
+    pub col_ptr: Vec<usize>,
+    pub row_idx: Vec<usize>,
+}
+
 /// `dx/dt = f(t, x)`, with its Jacobian and discrete events.
 pub trait OdeSystem {
     /// Number of continuous states.
@@ -14,6 +23,16 @@ pub trait OdeSystem {
     fn rhs(&mut self, t: f64, x: &[f64], dx: &mut [f64]);
     /// `jac = df/dx (t, x)`, dense, every entry written.
     fn jacobian(&mut self, t: f64, x: &[f64], jac: MatMut<'_, f64>);
+    /// The pattern of `df/dx`, if the system knows it; large systems with a pattern
+    /// are integrated with a sparse LU (see [`crate::solve::LinearSolver`]).
+    fn jacobian_pattern(&self) -> Option<SparsityPattern> {
+        None
+    }
+    /// The values of `df/dx` at `(t, x)` in the order of [`Self::jacobian_pattern`].
+    /// Only called on systems that return a pattern.
+    fn jacobian_values(&mut self, _t: f64, _x: &[f64], values: &mut [f64]) {
+        values.fill(f64::NAN);
+    }
     /// Number of zero-crossing functions (one per switch state).
     fn n_events(&self) -> usize {
         0

@@ -6,7 +6,7 @@ use ae::demos::demo1::{self, Demo1, INPUTS, OUTPUTS};
 use ae::runtime::check::system_jacobian;
 use ae::runtime::io::read_ax;
 use ae::runtime::linear::LinearModel;
-use ae::runtime::{Method, Model, SimOptions};
+use ae::runtime::{LinearSolver, Method, Model, SimOptions};
 use nalgebra::DMatrix;
 
 fn model() -> Model<Demo1> {
@@ -279,4 +279,25 @@ fn the_gusts_switch_on_and_off_at_the_located_times() {
         .unwrap();
     assert!((run.history.rows[k][0] - 10.0).abs() < 1e-12);
     assert!((run.history.rows[k][1] - 10.0).abs() < 1e-12);
+}
+
+#[test]
+fn sparse_and_dense_newton_solves_give_the_same_run() {
+    // The flattened model publishes its Jacobian pattern; forcing the sparse LU on
+    // it must change nothing but the linear algebra.
+    let run = |solver| {
+        let options = SimOptions {
+            t_stop: 30.0,
+            linear_solver: solver,
+            ..SimOptions::default()
+        };
+        model().simulate(&options, &OUTPUTS).unwrap()
+    };
+    let (sparse, dense) = (run(LinearSolver::Sparse), run(LinearSolver::Dense));
+    assert_eq!(sparse.summary.stats.steps, dense.summary.stats.steps);
+    for (s, d) in sparse.history.rows.iter().zip(&dense.history.rows) {
+        for (a, b) in s.iter().zip(d) {
+            assert!((a - b).abs() <= 1e-9 * (1.0 + b.abs()), "{a} vs {b}");
+        }
+    }
 }

@@ -11,12 +11,8 @@
 //! to converge or it is [`JACOBIAN_MAX_AGE`] steps old, and `I - c*J` is refactorised
 //! only after a new `J` or when `c` drifted by more than [`REFACTOR_CHANGE`].
 
-use faer::dyn_stack::{MemBuffer, MemStack};
-use faer::linalg::lu::partial_pivoting::{factor as lu_factor, solve as lu_solve};
-use faer::perm::PermRef;
-use faer::{Mat, MatMut, Par};
-
 use super::events::{self, AcceptedStep, InitialStep, Monitor, NonFiniteTrial};
+use super::newton::NewtonMatrix;
 use super::{RunSummary, SimOptions, SolveError, Stats};
 use crate::ode::OdeSystem;
 
@@ -62,7 +58,7 @@ pub fn bdf<S: OdeSystem>(
     events::check_adaptive_start(sys, options, x0)?;
 
     let mut stats = Stats::default();
-    let mut gear = Bdf::new(x0.len(), options);
+    let mut gear = Bdf::new(sys, options);
     gear.start(sys, options.t_start, x0, options.h_initial, &mut stats)?;
     let mut monitor = Monitor::start(sys, options, x0, &mut record);
 
@@ -162,7 +158,8 @@ enum Corrector {
 }
 
 impl Bdf {
-    fn new(n: usize, options: &SimOptions) -> Self {
+    fn new<S: OdeSystem>(sys: &S, options: &SimOptions) -> Self {
+        let n = sys.len();
         let zeros = || vec![0.0; n];
         let rtol = options.rtol;
         Bdf {
@@ -178,7 +175,7 @@ impl Bdf {
             order: 1,
             equal_steps: 0,
             differences: Differences::new(n),
-            newton: NewtonMatrix::new(n),
+            newton: NewtonMatrix::new(sys, options.linear_solver),
             jacobian_age: 0,
             jacobian_fresh: false,
             error_norm: 0.0,
@@ -239,11 +236,10 @@ impl Bdf {
         x: &[f64],
         stats: &mut Stats,
     ) {
-        sys.jacobian(t, x, self.newton.jacobian.as_mut());
+        self.newton.evaluate(sys, t, x);
         stats.jacobian_evaluations += 1;
         self.jacobian_age = 0;
         self.jacobian_fresh = true;
-        self.newton.invalidate();
     }
 
     /// Changes the step size by `ratio`, rescaling the differences to it.
@@ -330,7 +326,7 @@ impl Bdf {
                 self.evaluate_jacobian(sys, t_new, &y_predict, stats);
                 self.y_predict = y_predict;
             }
-            if self.newton.needs_factoring(c) {
+            if self.newton.needs_factoring(c, REFACTOR_CHANGE) {
                 self.newton.factor(c);
                 stats.factorizations += 1;
             }
@@ -616,79 +612,5 @@ impl Interpolant<'_> {
                 *o += product * d;
             }
         }
-    }
-}
-
-/// `J`, the LU factors of `I - c*J` and the factorisation's workspace.
-struct NewtonMatrix {
-    jacobian: Mat<f64>,
-    lu: Mat<f64>,
-    row_perm: Vec<usize>,
-    row_perm_inverse: Vec<usize>,
-    scratch: MemBuffer,
-    /// `c` of the current factors; `None` when they are not of the current `J`.
-    c_factored: Option<f64>,
-}
-
-impl NewtonMatrix {
-    fn new(n: usize) -> Self {
-        let factor_req =
-            lu_factor::lu_in_place_scratch::<usize, f64>(n, n, Par::Seq, Default::default());
-        let solve_req = lu_solve::solve_in_place_scratch::<usize, f64>(n, 1, Par::Seq);
-        NewtonMatrix {
-            jacobian: Mat::zeros(n, n),
-            lu: Mat::zeros(n, n),
-            row_perm: vec![0; n],
-            row_perm_inverse: vec![0; n],
-            scratch: MemBuffer::new(factor_req.or(solve_req)),
-            c_factored: None,
-        }
-    }
-
-    fn invalidate(&mut self) {
-        self.c_factored = None;
-    }
-
-    fn needs_factoring(&self, c: f64) -> bool {
-        match self.c_factored {
-            Some(c_factored) => (c / c_factored - 1.0).abs() > REFACTOR_CHANGE,
-            None => true,
-        }
-    }
-
-    /// Factorises `I - c*J` in place with partial pivoting.
-    fn factor(&mut self, c: f64) {
-        let n = self.jacobian.nrows();
-        for j in 0..n {
-            for i in 0..n {
-                let identity = if i == j { 1.0 } else { 0.0 };
-                self.lu[(i, j)] = identity - c * self.jacobian[(i, j)];
-            }
-        }
-        lu_factor::lu_in_place(
-            self.lu.as_mut(),
-            &mut self.row_perm,
-            &mut self.row_perm_inverse,
-            Par::Seq,
-            MemStack::new(&mut self.scratch),
-            Default::default(),
-        );
-        self.c_factored = Some(c);
-    }
-
-    /// Overwrites `rhs` with `(I - c*J)^-1 rhs`.
-    fn solve(&mut self, rhs: &mut [f64]) {
-        let n = rhs.len();
-        let perm = PermRef::new_checked(&self.row_perm, &self.row_perm_inverse, n);
-        let rhs = MatMut::from_column_major_slice_mut(rhs, n, 1);
-        // The unit lower factor L and the upper factor U share the one matrix.
-        lu_solve::solve_in_place(
-            self.lu.as_ref(),
-            self.lu.as_ref(),
-            perm,
-            rhs,
-            Par::Seq,
-            MemStack::new(&mut self.scratch),
-        );
     }
 }

@@ -5,12 +5,15 @@
 mod bdf;
 mod dopri;
 mod events;
+mod newton;
+pub mod problems;
 mod rk4;
 #[cfg(test)]
 mod tests;
 
 pub use bdf::bdf;
 pub use dopri::dopri5;
+pub use newton::SPARSE_THRESHOLD;
 pub use rk4::rk4;
 
 use crate::ode::OdeSystem;
@@ -26,6 +29,19 @@ pub enum Method {
     DormandPrince,
     /// Classical fourth-order Runge-Kutta with a fixed step.
     Rk4 { step: f64 },
+}
+
+/// How the implicit integrator solves its Newton systems `(I - c J) d = r`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum LinearSolver {
+    /// Sparse LU when the system publishes its Jacobian pattern and has at least
+    /// [`SPARSE_THRESHOLD`] states, dense LU otherwise.
+    #[default]
+    Auto,
+    /// Dense LU, whatever the size.
+    Dense,
+    /// Sparse LU on the system's pattern (dense if it has none).
+    Sparse,
 }
 
 /// Settings of one simulation run.
@@ -45,6 +61,8 @@ pub struct SimOptions {
     pub h_initial: Option<f64>,
     /// Give up after this many steps.
     pub max_steps: usize,
+    /// Dense or sparse LU for the implicit integrator.
+    pub linear_solver: LinearSolver,
 }
 
 impl Default for SimOptions {
@@ -59,6 +77,7 @@ impl Default for SimOptions {
             h_max: None,
             h_initial: None,
             max_steps: 10_000_000,
+            linear_solver: LinearSolver::Auto,
         }
     }
 }

@@ -680,3 +680,42 @@ fn simultaneous_crossings_are_reported_together() {
         assert!((summary.events[0].t - 0.3).abs() < 1e-10);
     }
 }
+
+mod sparse {
+    use super::super::problems::Diffusion;
+    use super::super::{simulate, LinearSolver, Method, SimOptions};
+
+    fn run(n: usize, solver: LinearSolver) -> (Vec<f64>, super::super::Stats) {
+        let mut sys = Diffusion { n };
+        let x0 = sys.initial();
+        let options = SimOptions {
+            t_stop: 0.05,
+            dt_out: 0.05,
+            rtol: 1e-8,
+            atol: 1e-10,
+            method: Method::Gear,
+            linear_solver: solver,
+            ..SimOptions::default()
+        };
+        let run = simulate(&mut sys, &x0, &options, |_, _, _| {}).unwrap();
+        (run.final_state, run.stats)
+    }
+
+    #[test]
+    fn sparse_and_dense_newton_solves_agree_with_the_exact_solution() {
+        // Diffusion's exact solution: two modes decaying at the discrete Laplacian's
+        // eigenvalues.
+        let n = 150;
+        let exact = Diffusion { n }.exact(0.05);
+        let peak = exact.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+        let (sparse, sparse_stats) = run(n, LinearSolver::Sparse);
+        let (dense, dense_stats) = run(n, LinearSolver::Dense);
+        for ((s, d), e) in sparse.iter().zip(&dense).zip(&exact) {
+            assert!((s - e).abs() < 1e-6 * peak, "sparse {s} vs exact {e}");
+            assert!((s - d).abs() < 1e-10 * peak, "sparse {s} vs dense {d}");
+        }
+        // The same steps: the linear solver changes how, not what, is solved.
+        assert_eq!(sparse_stats.steps, dense_stats.steps);
+        assert_eq!(sparse_stats.factorizations, dense_stats.factorizations);
+    }
+}
