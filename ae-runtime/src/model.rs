@@ -89,6 +89,14 @@ pub enum ModelError {
     },
     #[error("value {value} for {name} is not finite")]
     NotFinite { name: String, value: f64 },
+    #[error("{file}:{line}:{column}: {name}: {source}")]
+    InFile {
+        file: String,
+        line: usize,
+        column: usize,
+        name: String,
+        source: Box<ModelError>,
+    },
 }
 
 /// Where each instance's slices start in the model's flat vectors.
@@ -789,16 +797,27 @@ impl<C: Components> Model<C> {
     /// state (initial condition) followed by the instance name (`QBRLL` = `qbr` of
     /// `ll`). Arrays given in pieces (`R(3,1) = ...`) are assembled before they are
     /// set, so a table is checked once, whole.
+    ///
+    /// The file applies whole or not at all: on an error the model is left as it was.
     pub fn apply_aux(&mut self, aux: &crate::io::AuxFile) -> Result<(), ModelError> {
-        let mut pending: Vec<(usize, String, Vec<f64>, usize)> = Vec::new();
+        let mut staged = self.clone();
+        staged.apply_aux_in_place(aux)?;
+        *self = staged;
+        Ok(())
+    }
+
+    fn apply_aux_in_place(&mut self, aux: &crate::io::AuxFile) -> Result<(), ModelError> {
+        let located = |assignment: &crate::io::Assignment, e: ModelError| ModelError::InFile {
+            file: aux.file.clone(),
+            line: assignment.line,
+            column: assignment.column,
+            name: assignment.name.clone(),
+            source: Box::new(e),
+        };
+        // Parameters gather all their pieces first: (instance, name, values, first assignment).
+        let mut pending: Vec<(usize, String, Vec<f64>, &crate::io::Assignment)> = Vec::new();
         for assignment in &aux.assignments {
-            let located = |e: ModelError| ModelError::UnknownName {
-                name: format!(
-                    "{}:{}:{}: {}",
-                    aux.file, assignment.line, assignment.column, assignment.name
-                ),
-                hint: format!(" ({e})"),
-            };
+            let located = |e| located(assignment, e);
             let (k, item) = self.split_easy5_name(&assignment.name).map_err(located)?;
             let inst = C::INSTANCES[k];
             let full = format!("{}.{}", inst.name, item);
@@ -809,7 +828,7 @@ impl<C: Components> Model<C> {
                 let slot = match pending.iter().position(|p| p.0 == k && p.1 == item) {
                     Some(i) => i,
                     None => {
-                        pending.push((k, item.clone(), current, cols));
+                        pending.push((k, item.clone(), current, assignment));
                         pending.len() - 1
                     }
                 };
@@ -831,12 +850,12 @@ impl<C: Components> Model<C> {
                 self.set_initial(&full, &values).map_err(located)?;
             }
         }
-        for (k, item, values, _) in pending {
+        for (k, item, values, first) in pending {
             self.components
                 .set_parameter(k, &item, &values)
-                .map_err(|source| ModelError::Parameter {
-                    instance: format!("{} (from {})", C::INSTANCES[k].name, aux.file),
-                    source,
+                .map_err(|source| {
+                    let instance = C::INSTANCES[k].name.to_string();
+                    located(first, ModelError::Parameter { instance, source })
                 })?;
         }
         Ok(())
@@ -1253,7 +1272,7 @@ impl<C: Components> crate::ode::OdeSystem for Model<C> {
 
 /// Declare a model: its component instances (fields) and its connections.
 ///
-/// ```ignore
+/// ```text
 /// ae::model! {
 ///     pub struct Airframe {
 ///         lo: LongitudinalDerivatives,

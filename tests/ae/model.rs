@@ -254,3 +254,15 @@ fn aux_files_set_parameters_inputs_and_initial_conditions_by_easy5_name() {
     let e = model.apply_aux(&bad).unwrap_err().to_string();
     assert!(e.contains("bad.ax:3:1: KKONTROLLER"), "{e}");
 }
+
+#[test]
+fn a_state_going_non_finite_is_named_with_the_time() {
+    // tau = 0 makes x' = (u - x)/0 infinite at once: the error names the state.
+    let mut model = Feedback::default().build().unwrap();
+    model.set_parameter("plant", "tau", &[0.0]).unwrap();
+    let e = model
+        .simulate(&SimOptions::default(), &["plant.y"])
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("plant.x") && e.contains("t = 0"), "{e}");
+}
