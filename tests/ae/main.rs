@@ -8,3 +8,4 @@ mod demo1;
 mod dsl;
 mod lookup2;
 mod model;
+mod sampled;
