@@ -30,19 +30,19 @@ const JACOBIAN_TOLERANCE: f64 = 1e-6;
 // ---------------------------------------------------------------------------------
 // Helpers
 
-/// A small linear congruential generator (Knuth's MMIX constants) for arbitrary,
-/// reproducible operating points.
-struct Lcg(u64);
+/// Arbitrary, reproducible operating points (seeded).
+struct Points(rand::rngs::StdRng);
 
-impl Lcg {
+impl Points {
+    fn new(seed: u64) -> Points {
+        Points(<rand::rngs::StdRng as rand::SeedableRng>::seed_from_u64(
+            seed,
+        ))
+    }
+
     /// Uniform in [lo, hi).
     fn range(&mut self, lo: f64, hi: f64) -> f64 {
-        self.0 = self
-            .0
-            .wrapping_mul(6364136223846793005)
-            .wrapping_add(1442695040888963407);
-        let unit = (self.0 >> 11) as f64 / (1u64 << 53) as f64;
-        lo + (hi - lo) * unit
+        rand::Rng::random_range(&mut self.0, lo..hi)
     }
 
     fn vec(&mut self, n: usize, lo: f64, hi: f64) -> Vec<f64> {
@@ -230,7 +230,7 @@ struct Point<C> {
 
 /// LL with arbitrary 747-like parameters, derivatives, states, wind and controls;
 /// `a` and `b` left at zero (computed matrices).
-fn ll_point(rng: &mut Lcg) -> Point<LinearLongitudinal> {
+fn ll_point(rng: &mut Points) -> Point<LinearLongitudinal> {
     let c = LinearLongitudinal {
         mas: rng.range(2e5, 3e5),
         u0: rng.range(60.0, 270.0),
@@ -262,7 +262,7 @@ fn ll_point(rng: &mut Lcg) -> Point<LinearLongitudinal> {
 }
 
 /// LD likewise.
-fn ld_point(rng: &mut Lcg) -> Point<LinearLateral> {
+fn ld_point(rng: &mut Points) -> Point<LinearLateral> {
     let c = LinearLateral {
         mas: rng.range(2e5, 3e5),
         u0: rng.range(60.0, 270.0),
@@ -293,7 +293,7 @@ fn ld_point(rng: &mut Lcg) -> Point<LinearLateral> {
 }
 
 /// Random supplied matrices: every element non-zero.
-fn supply_matrices<C: Component>(point: &mut Point<C>, rng: &mut Lcg) {
+fn supply_matrices<C: Component>(point: &mut Point<C>, rng: &mut Points) {
     set_input::<C>(&mut point.u, "a", &rng.vec(16, -2.0, 2.0));
     set_input::<C>(&mut point.u, "b", &rng.vec(8, -2.0, 2.0));
 }
@@ -486,7 +486,7 @@ fn check_ld_outputs(label: &str, p: &Point<LinearLateral>, rates: &[f64]) {
 
 #[test]
 fn ll_jacobian_matches_central_differences() {
-    let mut rng = Lcg(0x4c4c);
+    let mut rng = Points::new(0x4c4c);
     for k in 0..4 {
         let mut p = ll_point(&mut rng);
         assert_jacobian(
@@ -504,7 +504,7 @@ fn ll_jacobian_matches_central_differences() {
 
 #[test]
 fn ld_jacobian_matches_central_differences() {
-    let mut rng = Lcg(0x4c44);
+    let mut rng = Points::new(0x4c44);
     for k in 0..4 {
         let mut p = ld_point(&mut rng);
         assert_jacobian(
@@ -524,7 +524,7 @@ fn ld_jacobian_matches_central_differences() {
 fn ll_computes_its_matrices_from_the_derivatives() {
     // A and B all zero: the data sheet's Etkin equations, with th0 != 0 so that the
     // gravity terms (cos, sin) and the Mwd coupling all take part.
-    let mut rng = Lcg(11);
+    let mut rng = Points::new(11);
     for k in 0..3 {
         let p = ll_point(&mut rng);
         let (a, b) = ll_matrices(&p);
@@ -541,7 +541,7 @@ fn ll_computes_its_matrices_from_the_derivatives() {
 
 #[test]
 fn ld_computes_its_matrices_from_the_derivatives() {
-    let mut rng = Lcg(12);
+    let mut rng = Points::new(12);
     for k in 0..3 {
         let p = ld_point(&mut rng);
         let (a, b) = ld_matrices(&p);
@@ -560,10 +560,10 @@ fn ld_computes_its_matrices_from_the_derivatives() {
 /// "If any element of `a` or `b` is non-zero, the supplied matrices are used" (both
 /// of them: an all-zero B then means no control power).
 fn supplied_cases<C: Component>(
-    mut point: impl FnMut(&mut Lcg) -> Point<C>,
+    mut point: impl FnMut(&mut Points) -> Point<C>,
     seed: u64,
 ) -> Vec<(String, Point<C>)> {
-    let mut rng = Lcg(seed);
+    let mut rng = Points::new(seed);
     let mut cases = Vec::new();
     for k in 0..2 {
         let mut p = point(&mut rng);
@@ -617,7 +617,7 @@ fn ld_uses_supplied_matrices() {
 fn wind_enters_on_the_data_sheet_axes() {
     // LL: d ST/dt = A (ST + (WM1, WM3, 0, 0)) + B u, so a wind WM equals a state shift
     // and WM(2) has no effect; LD: WM(2) on V only.
-    let mut rng = Lcg(31);
+    let mut rng = Points::new(31);
     let ll = ll_point(&mut rng);
     let ld = ld_point(&mut rng);
     let wm = [1.5, -2.5, 4.0];

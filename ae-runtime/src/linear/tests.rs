@@ -36,17 +36,11 @@ fn oscillator(re: f64, im: f64) -> DMatrix<f64> {
     DMatrix::from_row_slice(2, 2, &[re, im, -im, re])
 }
 
-/// Deterministic pseudo-random numbers in [-1, 1) (a 64-bit LCG, Knuth's MMIX constants).
-fn lcg(seed: u64, count: usize) -> Vec<f64> {
-    let mut state = seed;
-    (0..count)
-        .map(|_| {
-            state = state
-                .wrapping_mul(6364136223846793005)
-                .wrapping_add(1442695040888963407);
-            (state >> 11) as f64 / (1u64 << 52) as f64 - 1.0
-        })
-        .collect()
+/// Seeded pseudo-random numbers in [-1, 1).
+fn uniform(seed: u64, count: usize) -> Vec<f64> {
+    use rand::{Rng, SeedableRng};
+    let mut rng = rand::rngs::StdRng::seed_from_u64(seed);
+    (0..count).map(|_| rng.random_range(-1.0..1.0)).collect()
 }
 
 fn assert_modal(a: &DMatrix<f64>, tol: f64) {
@@ -176,7 +170,7 @@ fn unpaired_complex_root_is_its_own_mode() {
 /// A V = V Lambda for a dense seeded random 12x12 (real and complex roots mixed).
 #[test]
 fn modal_matrix_satisfies_eigen_equation() {
-    let a = DMatrix::from_vec(12, 12, lcg(7, 144));
+    let a = DMatrix::from_vec(12, 12, uniform(7, 144));
     assert_modal(&a, 1e-10);
     let values = autonomous(a).eigenvalues();
     let conjugates = values.iter().filter(|z| z.im != 0.0).count();
