@@ -517,17 +517,32 @@ impl<C: Components> Model<C> {
             .map_or("", |p| p.unit)
     }
 
+    /// The instance owning global slot `i` of a kind whose offsets `start` reads, and
+    /// the port and element of it there (binary search: offsets ascend).
+    fn owner_port(
+        &self,
+        i: usize,
+        start: fn(&Offsets) -> usize,
+        ports: fn(&ComponentMeta) -> &'static [Port],
+    ) -> Option<(usize, &'static Port, usize)> {
+        // The last instance starting at or before i: instances of size 0 before the
+        // owner share its start, and ones after it start beyond i.
+        let k = self
+            .offsets
+            .partition_point(|o| start(o) <= i)
+            .checked_sub(1)?;
+        let (port, element) =
+            ComponentMeta::locate(ports(C::INSTANCES[k].meta), i - start(&self.offsets[k]))?;
+        Some((k, port, element))
+    }
+
     fn port_of(
         &self,
         i: usize,
         start: fn(&Offsets) -> usize,
         ports: fn(&ComponentMeta) -> &'static [Port],
     ) -> Option<&'static Port> {
-        let k = (0..C::INSTANCES.len())
-            .rev()
-            .find(|&k| start(&self.offsets[k]) <= i)?;
-        ComponentMeta::locate(ports(C::INSTANCES[k].meta), i - start(&self.offsets[k]))
-            .map(|(p, _)| p)
+        self.owner_port(i, start, ports).map(|(_, p, _)| p)
     }
 
     fn label(
@@ -536,13 +551,8 @@ impl<C: Components> Model<C> {
         start: fn(&Offsets) -> usize,
         ports: fn(&ComponentMeta) -> &'static [Port],
     ) -> String {
-        let k = (0..C::INSTANCES.len())
-            .rev()
-            .find(|&k| start(&self.offsets[k]) <= i)
-            .unwrap_or(0);
-        let inst = C::INSTANCES[k];
-        match ComponentMeta::locate(ports(inst.meta), i - start(&self.offsets[k])) {
-            Some((port, e)) => port_name(inst.name, port, Some(e)),
+        match self.owner_port(i, start, ports) {
+            Some((k, port, e)) => port_name(C::INSTANCES[k].name, port, Some(e)),
             None => format!("#{i}"),
         }
     }
@@ -693,13 +703,8 @@ impl<C: Components> Model<C> {
     pub fn analysed_states(&self) -> Vec<usize> {
         (0..self.nx)
             .filter(|&i| {
-                let k = (0..C::INSTANCES.len())
-                    .rev()
-                    .find(|&k| self.offsets[k].x <= i)
-                    .unwrap_or(0);
-                let meta = C::INSTANCES[k].meta;
-                ComponentMeta::locate(meta.states, i - self.offsets[k].x)
-                    .is_some_and(|(p, _)| !p.frozen)
+                self.port_of(i, |o| o.x, |m| m.states)
+                    .is_some_and(|p| !p.frozen)
             })
             .collect()
     }
@@ -1113,41 +1118,43 @@ fn evaluation_order(
     owner_of_output: &[usize],
 ) -> Result<Vec<usize>, ModelError> {
     let n = instances.len();
-    // edges[a] = instances that need a's outputs before their own; with the ports.
+    // edges[a] = instances that need a's outputs before their own, with the ports;
+    // `needs[b]` counts the distinct instances b waits for.
     let mut edges: Vec<Vec<(usize, usize, usize)>> = vec![Vec::new(); n];
-    let mut indegree = vec![0usize; n];
+    let mut needs = vec![0usize; n];
+    // The last instance b for which instance a was counted (linear, not n^2, memory).
+    let mut counted_for = vec![usize::MAX; n];
     for b in 0..n {
         let meta = instances[b].meta;
-        let mut from_seen = vec![false; n];
         for j in 0..meta.nu() {
             let Some(y) = source[offsets[b].u + j] else {
                 continue;
             };
-            let feeds = meta.dydu.iter().any(|&(_, jj)| jj as usize == j);
-            let a = owner_of_output[y];
-            if feeds {
-                if !from_seen[a] {
-                    from_seen[a] = true;
-                    indegree[b] += 1;
-                }
-                edges[a].push((b, y, offsets[b].u + j));
+            if !meta.dydu.iter().any(|&(_, jj)| jj as usize == j) {
+                continue; // no direct feedthrough: no ordering constraint
             }
+            let a = owner_of_output[y];
+            if counted_for[a] != b {
+                counted_for[a] = b;
+                needs[b] += 1;
+            }
+            edges[a].push((b, y, offsets[b].u + j));
         }
     }
+    // Kahn's algorithm, first come first served (declaration order among equals).
     let mut order = Vec::with_capacity(n);
-    let mut ready: Vec<usize> = (0..n).filter(|&k| indegree[k] == 0).rev().collect();
-    let mut remaining = indegree.clone();
-    while let Some(a) = ready.pop() {
+    let mut ready: std::collections::VecDeque<usize> = (0..n).filter(|&k| needs[k] == 0).collect();
+    let mut released_by = vec![usize::MAX; n];
+    while let Some(a) = ready.pop_front() {
         order.push(a);
-        let mut released: Vec<usize> = Vec::new();
         for &(b, _, _) in &edges[a] {
-            if released.contains(&b) {
+            if released_by[b] == a {
                 continue;
             }
-            released.push(b);
-            remaining[b] -= 1;
-            if remaining[b] == 0 {
-                ready.insert(0, b);
+            released_by[b] = a;
+            needs[b] -= 1;
+            if needs[b] == 0 {
+                ready.push_back(b);
             }
         }
     }
