@@ -90,8 +90,15 @@ impl Table1 {
         self.data[row * self.cols]
     }
 
+    /// NaN for a column the table does not have (never a panic).
     fn y(&self, row: usize, col: usize) -> f64 {
-        self.data[row * self.cols + col]
+        if col >= self.cols {
+            return f64::NAN;
+        }
+        self.data
+            .get(row * self.cols + col)
+            .copied()
+            .unwrap_or(f64::NAN)
     }
 
     /// The segment in use at `x`, found once and shared by every column's lookup
@@ -103,7 +110,7 @@ impl Table1 {
     /// Column `col` at the point `at` was located for.
     pub fn value_at(&self, at: Segment, col: usize) -> f64 {
         if self.rows() < 2 {
-            return self.data.get(col).copied().unwrap_or(0.0);
+            return self.y(0, col);
         }
         self.y(at.row, col) + self.slope_at(at, col) * at.dx
     }
@@ -145,6 +152,8 @@ mod tests {
         assert!((t.value(1, -1.0) - -1.0).abs() < 1e-15);
         assert!((t.value(1, 4.0) - 15.0).abs() < 1e-15);
         assert_eq!(t.slope(1, 0.5), 2.0);
+        // A column the table does not have is NaN, not a panic.
+        assert!(t.value(2, 0.5).is_nan() && t.slope(7, 0.5).is_nan());
         let at = t.locate(2.0);
         assert!((t.value_at(at, 1) - 7.0).abs() < 1e-15);
         assert_eq!(t.slope_at(at, 1), 4.0);
@@ -275,10 +284,17 @@ impl Table2 {
         }
     }
 
+    /// NaN for a function the table does not have (never a panic).
     fn at(&self, function: usize, i: usize, j: usize) -> f64 {
         let (n1, n2) = (self.x1.len(), self.x2.len());
         let (i, j) = (i.min(n1 - 1), j.min(n2 - 1));
-        self.values[(function * n1 + i) * n2 + j]
+        if function >= self.functions {
+            return f64::NAN;
+        }
+        self.values
+            .get((function * n1 + i) * n2 + j)
+            .copied()
+            .unwrap_or(f64::NAN)
     }
 
     /// The four corner values of the cell, (i, j), (i+1, j), (i, j+1), (i+1, j+1).
@@ -294,7 +310,7 @@ impl Table2 {
 
     /// Function `function` (1-based, as the columns of [`Table1`]) at the located point.
     pub fn value_at(&self, at: Segment2, function: usize) -> f64 {
-        let [f00, f10, f01, f11] = self.corners(at, function - 1);
+        let [f00, f10, f01, f11] = self.corners(at, function.wrapping_sub(1));
         let (s, r) = (
             at.first.dx * at.first.inv_width,
             at.second.dx * at.second.inv_width,
@@ -304,14 +320,14 @@ impl Table2 {
 
     /// d function / d x1 at the located point.
     pub fn slope1_at(&self, at: Segment2, function: usize) -> f64 {
-        let [f00, f10, f01, f11] = self.corners(at, function - 1);
+        let [f00, f10, f01, f11] = self.corners(at, function.wrapping_sub(1));
         let r = at.second.dx * at.second.inv_width;
         ((f10 - f00) + (f11 - f10 - f01 + f00) * r) * at.first.inv_width
     }
 
     /// d function / d x2 at the located point.
     pub fn slope2_at(&self, at: Segment2, function: usize) -> f64 {
-        let [f00, f10, f01, f11] = self.corners(at, function - 1);
+        let [f00, f10, f01, f11] = self.corners(at, function.wrapping_sub(1));
         let s = at.first.dx * at.first.inv_width;
         ((f01 - f00) + (f11 - f10 - f01 + f00) * s) * at.second.inv_width
     }
@@ -369,6 +385,8 @@ mod table2_tests {
             assert!((t.slope2_at(at, 1) - (3.0 + 4.0 * a)).abs() < 1e-12);
         }
         assert_eq!(Table2::from_flat(1, &t.to_flat()).unwrap(), t);
+        let at = t.locate(0.5, 0.0);
+        assert!(t.value_at(at, 0).is_nan() && t.slope1_at(at, 2).is_nan());
     }
 
     #[test]

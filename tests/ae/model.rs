@@ -266,3 +266,36 @@ fn a_state_going_non_finite_is_named_with_the_time() {
         .to_string();
     assert!(e.contains("plant.x") && e.contains("t = 0"), "{e}");
 }
+
+ae::model! {
+    struct Stateless { un: Units }
+    connect {}
+}
+
+#[test]
+fn a_model_without_states_still_simulates_and_linearises() {
+    // UN has no states: its outputs are constants (1 m = 1/0.3048 ft).
+    let mut model = Stateless::default().build().unwrap();
+    for method in [
+        Method::Gear,
+        Method::DormandPrince,
+        Method::Rk4 { step: 0.1 },
+    ] {
+        let options = SimOptions {
+            t_stop: 1.0,
+            method,
+            ..SimOptions::default()
+        };
+        let run = model.simulate(&options, &["un.mtf"]).unwrap();
+        assert_eq!(run.history.len(), 11, "{method:?}");
+        assert!(run
+            .history
+            .rows
+            .iter()
+            .all(|r| (r[0] - 1.0 / 0.3048).abs() < 1e-12));
+    }
+    let lin = model.linearize(0.0, &[], &["un.un"], &["un.kg"]).unwrap();
+    assert_eq!(lin.a.shape(), (0, 0));
+    // kg = 3.986012e14 m^3/s^2 in SI whatever the selector's small change: D = 0.
+    assert_eq!(lin.d[(0, 0)], 0.0);
+}
