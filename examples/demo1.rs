@@ -6,7 +6,8 @@
 //! (SVG) into an output folder.
 //!
 //! ```text
-//! cargo run --release --example demo1 -- [--out DIR] [--json FILE] [--rtol R] [--atol A]
+//! cargo run --release --example demo1 -- [--out DIR] [--json FILE] [--method gear|dopri|rk4]
+//!     [--rtol R] [--atol A] [--step H]
 //! ```
 
 use std::path::PathBuf;
@@ -33,6 +34,30 @@ struct Args {
     /// Absolute tolerance of the integrator.
     #[arg(long, default_value_t = 1e-10)]
     atol: f64,
+    /// Integrator.
+    #[arg(long, value_enum, default_value_t = Integrator::Gear)]
+    method: Integrator,
+    /// Step of the fixed-step RK4 method.
+    #[arg(long, default_value_t = 0.01)]
+    step: f64,
+}
+
+#[derive(Clone, Copy, clap::ValueEnum)]
+enum Integrator {
+    /// Variable-step variable-order BDF (EASY5's default)
+    Gear,
+    /// Dormand-Prince 5(4)
+    Dopri,
+    /// Fixed-step classical Runge-Kutta (see --step)
+    Rk4,
+}
+
+fn method(args: &Args) -> Method {
+    match args.method {
+        Integrator::Gear => Method::Gear,
+        Integrator::Dopri => Method::DormandPrince,
+        Integrator::Rk4 => Method::Rk4 { step: args.step },
+    }
 }
 
 #[derive(serde::Serialize)]
@@ -75,23 +100,24 @@ fn run(args: Args) -> Result<(), Box<dyn std::error::Error>> {
         t_start: 0.0,
         t_stop: 150.0,
         dt_out: 0.1,
-        method: Method::Gear,
+        method: method(&args),
         rtol: args.rtol,
         atol: args.atol,
         ..SimOptions::default()
     };
     let signals: Vec<&str> = DISPLAYS.iter().flat_map(|d| d.2.iter().copied()).collect();
     eprintln!(
-        "simulating 0-150 s with Gear (rtol {:e}, atol {:e}) ...",
-        args.rtol, args.atol
+        "simulating 0-150 s with {:?} (rtol {:e}, atol {:e}) ...",
+        options.method, args.rtol, args.atol
     );
     let started = Instant::now();
     let run = model.simulate(&options, &signals)?;
     let wall = started.elapsed().as_secs_f64();
     let s = run.summary.stats;
     println!(
-        "SIMULATION 0-150 s, Gear: {wall:.4} s wall, {} steps ({} rejected), {} derivative evaluations, \
+        "SIMULATION 0-150 s, {:?}: {wall:.4} s wall, {} steps ({} rejected), {} derivative evaluations, \
          {} Jacobian evaluations, {} factorisations, {} switch events at t = {:?}",
+        options.method,
         s.steps,
         s.rejected_steps,
         s.rhs_evaluations,
