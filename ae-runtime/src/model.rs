@@ -89,6 +89,8 @@ pub enum ModelError {
     },
     #[error("value {value} for {name} is not finite")]
     NotFinite { name: String, value: f64 },
+    #[error("{0}")]
+    Layout(crate::io::AuxErrorKind),
     #[error("{file}:{line}:{column}: {name}: {source}")]
     InFile {
         file: String,
@@ -286,12 +288,11 @@ impl<C: Components> Model<C> {
             for local_row in 0..count {
                 // (column, local jacobian entry, source entry or DIRECT)
                 let mut contributions: Vec<(u32, u32, u32)> = Vec::new();
-                for (e, &(i, j)) in by_x
+                for (e, &(_, j)) in by_x
                     .iter()
                     .enumerate()
                     .filter(|(_, p)| p.0 as usize == local_row)
                 {
-                    let _ = i;
                     contributions.push(((off.x + j as usize) as u32, (x_base + e) as u32, DIRECT));
                 }
                 for (e, &(_, j)) in by_u
@@ -956,9 +957,11 @@ fn finite(name: &str, value: f64) -> Result<(), ModelError> {
     }
 }
 
-/// Write an assignment's values into a flat row-major array of `cols` columns,
-/// growing it by whole rows where a row-order write runs past its end (a table's
-/// number of rows is the data's, as EASY5's variable dimension N).
+/// Write an assignment's values into a flat row-major array of `cols` columns, in the
+/// file's layout ([`crate::io::ax::fill_one`]). A plain list must give every element
+/// (so that `-2,114,660`, three values, is not taken for one); a row-order write past
+/// the last row adds rows, since a table's number of rows is its data's (EASY5's
+/// variable dimension N).
 fn place(
     values: &mut Vec<f64>,
     cols: usize,
@@ -966,53 +969,23 @@ fn place(
 ) -> Result<(), ModelError> {
     use crate::io::Order;
     let cols = cols.max(1);
-    let rows_now = values.len() / cols;
-    // A plain list loads an array in column order, as EASY5 does.
-    let order = match assignment.order {
-        Order::Vector if cols > 1 => Order::ColumnMajor { start: (1, 1) },
-        other => other,
-    };
-    let flat: Vec<usize> = match order {
-        Order::Scalar | Order::Vector => (0..assignment.values.len()).collect(),
-        Order::RowMajor { start: (r, c) } => {
-            let first = (r.max(1) - 1) * cols + (c.max(1) - 1);
-            (first..first + assignment.values.len()).collect()
-        }
-        Order::ColumnMajor { start: (r, c) } => {
-            // Column order fills down a column of the rows the array has now.
-            let rows = rows_now.max(1);
-            let first = (c.max(1) - 1) * rows + (r.max(1) - 1);
-            (first..first + assignment.values.len())
-                .map(|n| (n % rows) * cols + n / rows)
-                .collect()
-        }
-    };
-    if matches!(order, Order::Scalar | Order::Vector) && flat.len() != values.len() {
+    let given = assignment.values.len();
+    if matches!(assignment.order, Order::Scalar | Order::Vector) && given != values.len() {
         return Err(ModelError::WrongLength {
             instance: String::new(),
             name: assignment.name.clone(),
             expected: values.len(),
-            given: flat.len(),
+            given,
         });
     }
-    let needed = flat.iter().max().map_or(0, |m| m + 1);
-    if needed > values.len() {
-        if matches!(order, Order::RowMajor { .. }) && cols > 1 {
-            let rows = needed.div_ceil(cols);
-            values.resize(rows * cols, 0.0);
-        } else {
-            return Err(ModelError::WrongLength {
-                instance: String::new(),
-                name: assignment.name.clone(),
-                expected: values.len(),
-                given: needed,
-            });
+    if let Order::RowMajor { start: (r, c) } = assignment.order {
+        let end = (r.max(1) - 1) * cols + (c.max(1) - 1) + given;
+        if cols > 1 && end > values.len() {
+            values.resize(end.div_ceil(cols) * cols, 0.0);
         }
     }
-    for (&i, &v) in flat.iter().zip(&assignment.values) {
-        values[i] = v;
-    }
-    Ok(())
+    let rows = values.len() / cols;
+    crate::io::ax::fill_one(assignment, rows, cols, values).map_err(ModelError::Layout)
 }
 
 /// Instance owning each global slot of a kind.

@@ -417,7 +417,9 @@ impl AuxFile {
     }
 }
 
-fn fill_one(
+/// Write one assignment into `target`, a `rows` x `cols` array stored row by row, in
+/// the layout its order gives (see [`AuxFile::fill`]).
+pub fn fill_one(
     a: &Assignment,
     rows: usize,
     cols: usize,
@@ -436,6 +438,9 @@ fn fill_one(
         rows,
         cols,
     };
+    if rows.checked_mul(cols) != Some(target.len()) {
+        return Err(too_big());
+    }
     let (r0, c0) = match (start.0.checked_sub(1), start.1.checked_sub(1)) {
         (Some(r0), Some(c0)) if r0 < rows && c0 < cols => (r0, c0),
         _ => return Err(too_big()),
