@@ -602,6 +602,7 @@ impl<C: Components> Model<C> {
     pub fn set_input(&mut self, name: &str, values: &[f64]) -> Result<(), ModelError> {
         let indices = self.resolve(name, Kind::Input)?;
         check_length(name, &indices, values)?;
+        // Check every element before writing any: a refused call changes nothing.
         for (&i, &v) in indices.iter().zip(values) {
             if let Some(y) = self.source[i] {
                 return Err(ModelError::InputConnected {
@@ -610,6 +611,8 @@ impl<C: Components> Model<C> {
                 });
             }
             finite(name, v)?;
+        }
+        for (&i, &v) in indices.iter().zip(values) {
             self.u[i] = v;
         }
         Ok(())
@@ -619,8 +622,8 @@ impl<C: Components> Model<C> {
     pub fn set_initial(&mut self, name: &str, values: &[f64]) -> Result<(), ModelError> {
         let indices = self.resolve(name, Kind::State)?;
         check_length(name, &indices, values)?;
+        values.iter().try_for_each(|&v| finite(name, v))?;
         for (&i, &v) in indices.iter().zip(values) {
-            finite(name, v)?;
             self.x_initial[i] = v;
         }
         Ok(())
