@@ -46,6 +46,14 @@ pub fn expand(component: &Component, mut lowered: Lowered) -> TokenStream {
     let g = &lowered.graph;
     let outputs_body = assignments(g, &params, &[(quote!(y), &lowered.outputs)]);
     let derivatives_body = assignments(g, &params, &[(quote!(dx), &lowered.derivatives)]);
+    let fused_body = assignments(
+        g,
+        &params,
+        &[
+            (quote!(y), &lowered.outputs),
+            (quote!(dx), &lowered.derivatives),
+        ],
+    );
     let crossings_body = assignments(g, &params, &[(quote!(z), &lowered.crossings)]);
     let values = |block: &[(u32, u32, Id)]| block.iter().map(|e| e.2).collect::<Vec<_>>();
     let (vfx, vfu, vyx, vyu) = (values(&dfdx), values(&dfdu), values(&dydx), values(&dydu));
@@ -135,6 +143,11 @@ pub fn expand(component: &Component, mut lowered: Lowered) -> TokenStream {
             #[inline]
             fn derivatives(&self, t: f64, x: &[f64], s: &[f64], u: &[f64], dx: &mut [f64]) {
                 #derivatives_body
+            }
+
+            #[inline]
+            fn outputs_and_derivatives(&self, t: f64, x: &[f64], s: &[f64], u: &[f64], y: &mut [f64], dx: &mut [f64]) {
+                #fused_body
             }
 
             #[inline]

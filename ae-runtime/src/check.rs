@@ -92,6 +92,19 @@ pub fn component_jacobian<C: Component>(
         worst: String::new(),
         entries: 0,
     };
+    // The fused evaluation the model uses must equal the separate ones, bit for bit.
+    let separate = eval(x, u);
+    let mut fused = vec![0.0; nx + ny];
+    let (f, y) = fused.split_at_mut(nx);
+    c.outputs_and_derivatives(t, x, s, u, y, f);
+    if let Some(k) = (0..nx + ny).find(|&k| fused[k].to_bits() != separate[k].to_bits()) {
+        check.max_error = f64::INFINITY;
+        check.worst = format!(
+            "outputs_and_derivatives differs at {k}: {} vs {}",
+            fused[k], separate[k]
+        );
+        return check;
+    }
     let mut compare =
         |block: usize, name: &str, rows: usize, cols: usize, column: usize, fd: &[f64]| {
             for i in 0..rows {

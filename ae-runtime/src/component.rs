@@ -152,6 +152,21 @@ pub trait Component: Clone {
     fn outputs(&self, t: f64, x: &[f64], s: &[f64], u: &[f64], y: &mut [f64]);
     /// State derivatives `dx = f(t, x, s, u)`.
     fn derivatives(&self, t: f64, x: &[f64], s: &[f64], u: &[f64], dx: &mut [f64]);
+    /// Outputs and derivatives together: what the model calls when all of a
+    /// component's inputs are known before its outputs. `component!` generates it with
+    /// the two sharing their common subexpressions; by default it calls both.
+    fn outputs_and_derivatives(
+        &self,
+        t: f64,
+        x: &[f64],
+        s: &[f64],
+        u: &[f64],
+        y: &mut [f64],
+        dx: &mut [f64],
+    ) {
+        self.outputs(t, x, s, u, y);
+        self.derivatives(t, x, s, u, dx);
+    }
     /// Exact (symbolic) Jacobian blocks at `(t, x, s, u)`.
     fn jacobian(&self, t: f64, x: &[f64], s: &[f64], u: &[f64], jac: JacobianBlocks<'_>);
     /// One zero-crossing function per switch state; the switch changes when its

@@ -30,6 +30,17 @@ pub trait Components: Clone {
     const INSTANCES: &'static [Instance];
     fn outputs(&self, k: usize, t: f64, x: &[f64], s: &[f64], u: &[f64], y: &mut [f64]);
     fn derivatives(&self, k: usize, t: f64, x: &[f64], s: &[f64], u: &[f64], dx: &mut [f64]);
+    #[allow(clippy::too_many_arguments)]
+    fn outputs_and_derivatives(
+        &self,
+        k: usize,
+        t: f64,
+        x: &[f64],
+        s: &[f64],
+        u: &[f64],
+        y: &mut [f64],
+        dx: &mut [f64],
+    );
     fn jacobian(&self, k: usize, t: f64, x: &[f64], s: &[f64], u: &[f64], jac: JacobianBlocks<'_>);
     fn zero_crossings(&self, k: usize, t: f64, x: &[f64], s: &[f64], u: &[f64], z: &mut [f64]);
     fn switch_update(&self, k: usize, j: usize, t: f64, x: &[f64], s: &[f64], u: &[f64]) -> f64;
@@ -145,6 +156,9 @@ pub struct Model<C: Components> {
     source: Vec<Option<usize>>,
     /// Per instance: (global input, global output) copies.
     gathers: Vec<Vec<(usize, usize)>>,
+    /// Per instance: every connected input comes from an instance earlier in `order`,
+    /// so its derivatives can be evaluated with its outputs, sharing the work.
+    inputs_ready: Vec<bool>,
     /// Model column of each free (unconnected) input, by global input index.
     free_column: Vec<Option<usize>>,
     free_inputs: Vec<usize>,
@@ -215,6 +229,22 @@ impl<C: Components> Model<C> {
                 range.filter_map(|i| source[i].map(|y| (i, y))).collect()
             })
             .collect();
+        let position: Vec<usize> = {
+            let mut p = vec![0; instances.len()];
+            for (at, &k) in order.iter().enumerate() {
+                p[k] = at;
+            }
+            p
+        };
+        let owner_of_output_slot = &owner_of_output;
+        let inputs_ready = (0..instances.len())
+            .map(|k| {
+                let range = offsets[k].u..offsets[k].u + instances[k].meta.nu();
+                range
+                    .filter_map(|i| source[i])
+                    .all(|y| position[owner_of_output_slot[y]] < position[k])
+            })
+            .collect();
         let mut free_column = vec![None; total.u];
         let mut free_inputs = Vec::new();
         for i in 0..total.u {
@@ -235,6 +265,7 @@ impl<C: Components> Model<C> {
             order,
             source,
             gathers,
+            inputs_ready,
             free_column,
             free_inputs,
             u: defaults(|m| m.input_defaults),
@@ -1172,8 +1203,34 @@ impl<C: Components> crate::ode::OdeSystem for Model<C> {
     }
 
     fn rhs(&mut self, t: f64, x: &[f64], dx: &mut [f64]) {
-        self.evaluate_outputs(t, x);
+        // Outputs in evaluation order; an instance whose inputs are all known by then
+        // gets its derivatives in the same call, the others once every input is in.
+        for idx in 0..self.order.len() {
+            let k = self.order[idx];
+            self.gather(k);
+            let (s, xk, u, y) = self.slices(k, x);
+            let o = self.offsets[k].x;
+            let dxk = &mut dx[o..o + xk.len()];
+            if self.inputs_ready[k] {
+                self.components.outputs_and_derivatives(
+                    k,
+                    t,
+                    xk,
+                    &self.s[s],
+                    &self.u[u],
+                    &mut self.y[y],
+                    dxk,
+                );
+            } else {
+                self.components
+                    .outputs(k, t, xk, &self.s[s], &self.u[u], &mut self.y[y]);
+            }
+        }
         for k in 0..C::INSTANCES.len() {
+            if self.inputs_ready[k] {
+                continue;
+            }
+            self.gather(k);
             let (s, xk, u, _) = self.slices(k, x);
             let o = self.offsets[k].x;
             let n = xk.len();
@@ -1316,6 +1373,13 @@ macro_rules! model {
             fn derivatives(&self, k: usize, t: f64, x: &[f64], s: &[f64], u: &[f64], dx: &mut [f64]) {
                 let mut index = 0usize;
                 $(if k == index { return $crate::Component::derivatives(&self.$inst, t, x, s, u, dx); } index += 1;)*
+                let _ = index;
+            }
+
+            #[inline]
+            fn outputs_and_derivatives(&self, k: usize, t: f64, x: &[f64], s: &[f64], u: &[f64], y: &mut [f64], dx: &mut [f64]) {
+                let mut index = 0usize;
+                $(if k == index { return $crate::Component::outputs_and_derivatives(&self.$inst, t, x, s, u, y, dx); } index += 1;)*
                 let _ = index;
             }
 
