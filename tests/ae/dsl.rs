@@ -1262,3 +1262,51 @@ fn switch_states_cross_and_update() {
         assert_jacobian(&c, t, &x, &s, &u);
     }
 }
+
+mod documented_example {
+    //! The syntax summary in `ae_macros::component`'s documentation, compiled as written.
+    use ae::component;
+    use ae::runtime::check::component_jacobian;
+    use ae::runtime::Component;
+
+    component! {
+        /// One-line description (doc comments become rustdoc, with tables of the items).
+        pub struct Name {
+            code "XX";
+            parameters { /// doc
+                         k: f64 [N/m] = 2.0,
+                         m: [[f64; 3]; 3] [kg*m^2] = 0.0,
+                         cof: Table<18> [-],
+                         grid: Table2<2> [-], }
+            inputs     { u: [f64; 3] [m/s] = 0.0,
+                         v: f64 [m/s], }
+            states     { x: f64 [m] = 1.0,
+                         #[frozen] d: f64 [m] = 0.0, }
+            switches   { sw: f64 [-] = 0.0, }
+            outputs    { y: f64 [N], }
+            equations {
+                let a = m * u + cross(u, [1.0, 0.0, 0.0]);
+                der(x) = -k * x + a[0] + lookup(cof, v)[3] + lookup2(grid, v, x)[0];
+                der(d) = if sw == 1.0 { v } else { 0.0 };
+                y = k * x;
+                crossing(sw) = t - 1.0;
+                update(sw) = sw + 1.0;
+            }
+        }
+    }
+
+    #[test]
+    fn the_documented_example_compiles_and_differentiates() {
+        let mut c = Name::default();
+        c.set_parameter("m", &[1.0, 2.0, 3.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0])
+            .unwrap();
+        // x' = -k x + (m u + u x e1)[0] at u = (1, 2, 3): (1 + 4 + 9) + 0 = 14, tables zero.
+        let (x, s, u) = ([0.5, 0.0], [1.0], [1.0, 2.0, 3.0, 7.0]);
+        let mut dx = [0.0; 2];
+        c.derivatives(0.0, &x, &s, &u, &mut dx);
+        assert_eq!(dx, [-2.0 * 0.5 + 14.0, 7.0]);
+        assert!(Name::META.inputs[1].required && Name::META.states[1].frozen);
+        let check = component_jacobian(&c, 0.0, &x, &s, &u);
+        assert!(check.max_error < 1e-8, "{}", check.worst);
+    }
+}
