@@ -599,18 +599,40 @@ impl<C: Components> Model<C> {
     /// Resolve `instance.port` or `instance.port(k)` (1-based element) among `kind`.
     fn resolve(&self, name: &str, kind: Kind) -> Result<Vec<usize>, ModelError> {
         let (path, element) = split_element(name);
-        let (instance, port_name) =
-            path.split_once('.')
-                .ok_or_else(|| ModelError::UnknownName {
+        let ports_of = |meta: &ComponentMeta| match kind {
+            Kind::Output => meta.outputs,
+            Kind::State => meta.states,
+            Kind::Input => meta.inputs,
+        };
+        let (k, port_name) = match path.split_once('.') {
+            Some((instance, port)) => (self.instance_index(instance)?, port.to_string()),
+            // EASY5's names: the port followed by the instance, `QLL` or `Q LL`.
+            None => {
+                let joined: String = path.split_whitespace().collect();
+                self.split_easy5_name(&joined, |meta, item| {
+                    find_port(ports_of(meta), item).is_some()
+                })
+                .map_err(|_| ModelError::UnknownName {
                     name: name.to_string(),
-                    hint: " (write `instance.port` or `instance.port(k)`)".to_string(),
-                })?;
-        let k = self.instance_index(instance)?;
+                    hint: " (write `instance.port`, `instance.port(k)` or EASY5's `PORTINSTANCE`)"
+                        .to_string(),
+                })?
+            }
+        };
+        let port_name = port_name.as_str();
         let inst = C::INSTANCES[k];
-        let (ports, base, kind_name) = match kind {
-            Kind::Output => (inst.meta.outputs, self.offsets[k].y, "output"),
-            Kind::State => (inst.meta.states, self.offsets[k].x, "state"),
-            Kind::Input => (inst.meta.inputs, self.offsets[k].u, "input"),
+        let (ports, kind_name) = (
+            ports_of(inst.meta),
+            match kind {
+                Kind::Output => "output",
+                Kind::State => "state",
+                Kind::Input => "input",
+            },
+        );
+        let base = match kind {
+            Kind::Output => self.offsets[k].y,
+            Kind::State => self.offsets[k].x,
+            Kind::Input => self.offsets[k].u,
         };
         let port = find_port(ports, port_name).ok_or_else(|| ModelError::UnknownPort {
             instance: inst.name.to_string(),
@@ -693,7 +715,7 @@ impl<C: Components> Model<C> {
     pub fn signal(&self, name: &str) -> Result<Signal, ModelError> {
         match self.resolve(name, Kind::Output) {
             Ok(indices) => Ok(Signal::Outputs(indices)),
-            Err(ModelError::UnknownPort { .. }) => self
+            Err(ModelError::UnknownPort { .. } | ModelError::UnknownName { .. }) => self
                 .resolve(name, Kind::State)
                 .map(Signal::States)
                 .map_err(|_| ModelError::UnknownName {
@@ -858,7 +880,14 @@ impl<C: Components> Model<C> {
         let mut pending: Vec<(usize, String, Vec<f64>, &crate::io::Assignment)> = Vec::new();
         for assignment in &aux.assignments {
             let located = |e| located(assignment, e);
-            let (k, item) = self.split_easy5_name(&assignment.name).map_err(located)?;
+            let settable = |meta: &ComponentMeta, item: &str| {
+                [meta.parameters, meta.inputs, meta.states]
+                    .iter()
+                    .any(|ports| find_port(ports, item).is_some())
+            };
+            let (k, item) = self
+                .split_easy5_name(&assignment.name, settable)
+                .map_err(located)?;
             let inst = C::INSTANCES[k];
             let full = format!("{}.{}", inst.name, item);
             if let Some(current) = self.components.parameter(k, &item) {
@@ -902,18 +931,18 @@ impl<C: Components> Model<C> {
     }
 
     /// `QBRLL` -> (index of `ll`, `qbr`); the split must be unique.
-    fn split_easy5_name(&self, name: &str) -> Result<(usize, String), ModelError> {
+    fn split_easy5_name(
+        &self,
+        name: &str,
+        known: impl Fn(&ComponentMeta, &str) -> bool,
+    ) -> Result<(usize, String), ModelError> {
         let upper = name.to_ascii_uppercase();
         let mut found = Vec::new();
         for (k, inst) in C::INSTANCES.iter().enumerate() {
             let suffix = inst.name.to_ascii_uppercase();
             if let Some(item) = upper.strip_suffix(&suffix) {
                 let item = item.to_ascii_lowercase();
-                let meta = inst.meta;
-                let known = find_port(meta.parameters, &item).is_some()
-                    || find_port(meta.inputs, &item).is_some()
-                    || find_port(meta.states, &item).is_some();
-                if known && !item.is_empty() {
+                if !item.is_empty() && known(inst.meta, &item) {
                     found.push((k, item));
                 }
             }

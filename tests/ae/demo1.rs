@@ -301,3 +301,23 @@ fn sparse_and_dense_newton_solves_give_the_same_run() {
         }
     }
 }
+
+#[test]
+fn signals_can_be_named_as_in_easy5() {
+    // The tutorial's plot variables and linear-model inputs: `Q LL`, `PHILD`, `DE LL`.
+    let mut model = model();
+    let x0 = model.initial_state().to_vec();
+    let by_easy5 = model
+        .linearize(0.0, &x0, &["DE LL", "DR LD"], &["Q LL", "PHILD"])
+        .unwrap();
+    let by_path = model
+        .linearize(0.0, &x0, &["ll.de", "ld.dr"], &["ll.q", "ld.phi"])
+        .unwrap();
+    assert_eq!(by_easy5.b, by_path.b);
+    assert_eq!(by_easy5.c, by_path.c);
+    assert_eq!(by_easy5.output_names, ["ll.q", "ld.phi"]);
+    assert!(matches!(
+        model.signal("QXX"),
+        Err(ae::runtime::ModelError::UnknownName { .. })
+    ));
+}
