@@ -40,6 +40,38 @@ fn dense(pattern: &[(u32, u32)], values: &[f64], rows: usize, cols: usize) -> Ve
     m
 }
 
+/// The values of the four generated Jacobian blocks at `(t, x, s, u)`, in the order
+/// of the META patterns (NaN where the generated code wrote nothing).
+pub fn jacobian_values<C: Component>(
+    c: &C,
+    t: f64,
+    x: &[f64],
+    s: &[f64],
+    u: &[f64],
+) -> [Vec<f64>; 4] {
+    let m = C::META;
+    let mut values = [
+        vec![f64::NAN; m.dfdx.len()],
+        vec![f64::NAN; m.dfdu.len()],
+        vec![f64::NAN; m.dydx.len()],
+        vec![f64::NAN; m.dydu.len()],
+    ];
+    let [dfdx, dfdu, dydx, dydu] = &mut values;
+    c.jacobian(
+        t,
+        x,
+        s,
+        u,
+        JacobianBlocks {
+            dfdx,
+            dfdu,
+            dydx,
+            dydu,
+        },
+    );
+    values
+}
+
 /// Compare all four Jacobian blocks of `c` at `(t, x, s, u)` with central differences
 /// of its derivatives and outputs, over every entry (so a missing pattern entry is
 /// caught as well as a wrong value).
@@ -52,27 +84,7 @@ pub fn component_jacobian<C: Component>(
 ) -> JacobianCheck {
     let m = C::META;
     let (nx, nu, ny) = (m.nx(), m.nu(), m.ny());
-    let mut values = [
-        vec![0.0; m.dfdx.len()],
-        vec![0.0; m.dfdu.len()],
-        vec![0.0; m.dydx.len()],
-        vec![0.0; m.dydu.len()],
-    ];
-    {
-        let [fx, fu, yx, yu] = &mut values;
-        c.jacobian(
-            t,
-            x,
-            s,
-            u,
-            JacobianBlocks {
-                dfdx: fx,
-                dfdu: fu,
-                dydx: yx,
-                dydu: yu,
-            },
-        );
-    }
+    let values = jacobian_values(c, t, x, s, u);
     let analytic = [
         dense(m.dfdx, &values[0], nx, nx),
         dense(m.dfdu, &values[1], nx, nu),
@@ -113,7 +125,7 @@ pub fn component_jacobian<C: Component>(
                 if a != 0.0 {
                     check.entries += 1;
                 }
-                if error > check.max_error {
+                if error.is_nan() || error > check.max_error {
                     check.max_error = error;
                     check.worst = format!(
                         "{name}({i},{column}): analytic {a:e}, finite difference {:e}",
@@ -157,7 +169,7 @@ pub fn system_jacobian<S: OdeSystem>(sys: &mut S, t: f64, x: &[f64]) -> Jacobian
                 check.entries += 1;
             }
             let error = (a - fd).abs() / a.abs().max(1.0);
-            if error > check.max_error {
+            if error.is_nan() || error > check.max_error {
                 check.max_error = error;
                 check.worst = format!(
                     "({}, {}): analytic {a:e}, finite difference {fd:e}",

@@ -484,13 +484,18 @@ fn check_ld_outputs(label: &str, p: &Point<LinearLateral>, rates: &[f64]) {
 // ---------------------------------------------------------------------------------
 // LL and LD
 
-#[test]
-fn ll_jacobian_matches_central_differences() {
-    let mut rng = Points::new(0x4c4c);
+/// LL's or LD's Jacobian at random points, with A and B computed from the derivatives
+/// (held there by `ComputedMatrices`) and then supplied.
+fn assert_airframe_jacobians<C: Component>(
+    label: &str,
+    seed: u64,
+    point: fn(&mut Points) -> Point<C>,
+) {
+    let mut rng = Points::new(seed);
     for k in 0..4 {
-        let mut p = ll_point(&mut rng);
+        let mut p = point(&mut rng);
         assert_jacobian(
-            &format!("LL computed #{k}"),
+            &format!("{label} computed #{k}"),
             &ComputedMatrices(p.c.clone()),
             0.0,
             &p.x,
@@ -498,26 +503,25 @@ fn ll_jacobian_matches_central_differences() {
             &p.u,
         );
         supply_matrices(&mut p, &mut rng);
-        assert_jacobian(&format!("LL supplied #{k}"), &p.c, 0.0, &p.x, &[], &p.u);
+        assert_jacobian(
+            &format!("{label} supplied #{k}"),
+            &p.c,
+            0.0,
+            &p.x,
+            &[],
+            &p.u,
+        );
     }
 }
 
 #[test]
+fn ll_jacobian_matches_central_differences() {
+    assert_airframe_jacobians("LL", 0x4c4c, ll_point);
+}
+
+#[test]
 fn ld_jacobian_matches_central_differences() {
-    let mut rng = Points::new(0x4c44);
-    for k in 0..4 {
-        let mut p = ld_point(&mut rng);
-        assert_jacobian(
-            &format!("LD computed #{k}"),
-            &ComputedMatrices(p.c.clone()),
-            0.0,
-            &p.x,
-            &[],
-            &p.u,
-        );
-        supply_matrices(&mut p, &mut rng);
-        assert_jacobian(&format!("LD supplied #{k}"), &p.c, 0.0, &p.x, &[], &p.u);
-    }
+    assert_airframe_jacobians("LD", 0x4c44, ld_point);
 }
 
 #[test]

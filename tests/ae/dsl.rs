@@ -6,7 +6,7 @@
 
 use ae::component;
 use ae::runtime::check::component_jacobian;
-use ae::runtime::{Component, ComponentMeta, JacobianBlocks, ParameterError, Port, TableError};
+use ae::runtime::{Component, ComponentMeta, ParameterError, Port, TableError};
 
 // ---------------------------------------------------------------------------------
 // Helpers
@@ -44,29 +44,28 @@ fn crossings_of<C: Component>(c: &C, t: f64, x: &[f64], s: &[f64], u: &[f64]) ->
     z
 }
 
+/// Outputs and derivatives of `c` at `(c, t, x, s, u)` against the hand-written values.
+fn assert_evaluates<C: Component>(
+    (c, t, x, s, u): (&C, f64, &[f64], &[f64], &[f64]),
+    outputs: &[f64],
+    derivatives: &[f64],
+    label: &str,
+) {
+    assert_close(
+        &outputs_of(c, t, x, s, u),
+        outputs,
+        &format!("{label} outputs"),
+    );
+    assert_close(
+        &derivatives_of(c, t, x, s, u),
+        derivatives,
+        &format!("{label} derivatives"),
+    );
+}
+
 /// The four Jacobian blocks' values, in the order of the META patterns.
 fn jacobian_of<C: Component>(c: &C, t: f64, x: &[f64], s: &[f64], u: &[f64]) -> [Vec<f64>; 4] {
-    let m = C::META;
-    let mut v = [
-        vec![f64::NAN; m.dfdx.len()],
-        vec![f64::NAN; m.dfdu.len()],
-        vec![f64::NAN; m.dydx.len()],
-        vec![f64::NAN; m.dydu.len()],
-    ];
-    let [fx, fu, yx, yu] = &mut v;
-    c.jacobian(
-        t,
-        x,
-        s,
-        u,
-        JacobianBlocks {
-            dfdx: fx,
-            dfdu: fu,
-            dydx: yx,
-            dydu: yu,
-        },
-    );
-    v
+    ae::runtime::check::jacobian_values(c, t, x, s, u)
 }
 
 /// Generated Jacobian against central differences: < 1e-6 relative to max(1, |entry|).
@@ -180,32 +179,14 @@ fn scalar_functions_match_hand_written_formulas() {
     let mut c = Scalars::default();
     for (x, y, a, b, t) in SCALAR_POINTS {
         let (out, der) = scalars_by_hand(&c, t, x, y, a, b);
-        assert_close(
-            &outputs_of(&c, t, &[x, y], &[], &[a, b]),
-            &out,
-            "Scalars outputs",
-        );
-        assert_close(
-            &derivatives_of(&c, t, &[x, y], &[], &[a, b]),
-            &der,
-            "Scalars derivatives",
-        );
+        assert_evaluates((&c, t, &[x, y], &[], &[a, b]), &out, &der, "Scalars");
     }
     // parameters are read at run time
     c.set_parameter("mod", &[-0.75]).unwrap();
     c.set_parameter("K", &[2.0]).unwrap();
     let (x, y, a, b, t) = SCALAR_POINTS[2];
     let (out, der) = scalars_by_hand(&c, t, x, y, a, b);
-    assert_close(
-        &outputs_of(&c, t, &[x, y], &[], &[a, b]),
-        &out,
-        "Scalars outputs",
-    );
-    assert_close(
-        &derivatives_of(&c, t, &[x, y], &[], &[a, b]),
-        &der,
-        "Scalars derivatives",
-    );
+    assert_evaluates((&c, t, &[x, y], &[], &[a, b]), &out, &der, "Scalars");
 }
 
 #[test]
@@ -334,16 +315,7 @@ fn conditionals_match_hand_written_formulas() {
     let c = Conditional::default();
     for (x, z, u, v) in CONDITIONAL_POINTS {
         let (out, der) = conditional_by_hand(x, z, u, v);
-        assert_close(
-            &outputs_of(&c, 0.0, &[x, z], &[], &[u, v]),
-            &out,
-            "Conditional outputs",
-        );
-        assert_close(
-            &derivatives_of(&c, 0.0, &[x, z], &[], &[u, v]),
-            &der,
-            "Conditional derivatives",
-        );
+        assert_evaluates((&c, 0.0, &[x, z], &[], &[u, v]), &out, &der, "Conditional");
     }
 }
 
@@ -567,16 +539,7 @@ fn vectors_and_matrices_match_hand_written_formulas() {
     );
     for at in rigid_points() {
         let (out, der) = rigid_by_hand(&p, &at);
-        assert_close(
-            &outputs_of(&p, 0.0, &at.x(), &[], &at.u()),
-            &out,
-            "Rigid outputs",
-        );
-        assert_close(
-            &derivatives_of(&p, 0.0, &at.x(), &[], &at.u()),
-            &der,
-            "Rigid derivatives",
-        );
+        assert_evaluates((&p, 0.0, &at.x(), &[], &at.u()), &out, &der, "Rigid");
     }
     // with other parameter values, set by name
     p.set_parameter("J", &[1.0, 0.2, 0.3, 0.4, 5.0, 0.6, 0.7, 0.8, 9.0])
@@ -584,16 +547,7 @@ fn vectors_and_matrices_match_hand_written_formulas() {
     p.set_parameter("r", &[-1.0, 0.5, 2.0]).unwrap();
     let at = &rigid_points()[1];
     let (out, der) = rigid_by_hand(&p, at);
-    assert_close(
-        &outputs_of(&p, 0.0, &at.x(), &[], &at.u()),
-        &out,
-        "Rigid outputs",
-    );
-    assert_close(
-        &derivatives_of(&p, 0.0, &at.x(), &[], &at.u()),
-        &der,
-        "Rigid derivatives",
-    );
+    assert_evaluates((&p, 0.0, &at.x(), &[], &at.u()), &out, &der, "Rigid");
 }
 
 #[test]
@@ -775,15 +729,11 @@ fn sparsity_patterns_are_exact() {
         assert_eq!(fu, [x[0], -1.0]);
         assert_eq!(yx, [4.0 * x[1], 2.0, 1.0]);
         assert_eq!(yu, [1.0, 1.0]);
-        assert_close(
-            &outputs_of(&c, 0.0, &x, &[], &u),
+        assert_evaluates(
+            (&c, 0.0, &x, &[], &u),
             &[2.0 * x[1] * x[1], u[1], u[0], 2.0 * x[2], x[1]],
-            "Sparse outputs",
-        );
-        assert_close(
-            &derivatives_of(&c, 0.0, &x, &[], &u),
             &[x[0] * u[1], x[2].sin() - u[0], 3.0],
-            "Sparse derivatives",
+            "Sparse",
         );
         assert_jacobian(&c, 0.0, &x, &[], &u);
     }
@@ -1138,15 +1088,11 @@ fn described_evaluates_and_differentiates() {
             + 21.0
             + (u[6] * x[0] + u[7] * x[1])
             + (u[1] + u[2] + u[3]);
-        assert_close(
-            &outputs_of(&c, 0.0, &x, &s, &u),
+        assert_evaluates(
+            (&c, 0.0, &x, &s, &u),
             &[pw, x[0], x[1], x[2], s[0], x[3] * u[8]],
-            "Described outputs",
-        );
-        assert_close(
-            &derivatives_of(&c, 0.0, &x, &s, &u),
             &[u[1], u[5] / 2.0, u[8], -x[3]],
-            "Described derivatives",
+            "Described",
         );
         assert_close(
             &crossings_of(&c, 0.0, &x, &s, &u),

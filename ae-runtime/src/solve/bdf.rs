@@ -34,10 +34,20 @@ const JACOBIAN_MAX_AGE: usize = 20;
 /// Relative change of `c` beyond which `I - c*J` is refactorised.
 const REFACTOR_CHANGE: f64 = 0.3;
 
-/// `gamma_k = sum_{j=1..k} 1/j`; with all `kappa = 0` this is also `alpha_k`, the
-/// coefficient of the corrector in the order-`k` formula.
+/// `gamma_k = sum_{j=1..k} 1/j` for k = 0..=MAX_ORDER; with all `kappa = 0` this is
+/// also `alpha_k`, the coefficient of the corrector in the order-`k` formula. A table,
+/// because the predictor reads it for every state at every step.
+const GAMMA: [f64; MAX_ORDER + 1] = [
+    0.0,
+    1.0,
+    1.0 + 1.0 / 2.0,
+    1.0 + 1.0 / 2.0 + 1.0 / 3.0,
+    1.0 + 1.0 / 2.0 + 1.0 / 3.0 + 1.0 / 4.0,
+    1.0 + 1.0 / 2.0 + 1.0 / 3.0 + 1.0 / 4.0 + 1.0 / 5.0,
+];
+
 fn gamma(k: usize) -> f64 {
-    (1..=k).map(|j| 1.0 / j as f64).sum()
+    GAMMA[k]
 }
 
 /// Error constant of the order-`k` BDF: the local error is about this times
