@@ -69,9 +69,10 @@ component! {
             ];
             wm = wm_in + axis * g;
             der(dp) = if during && !time_mode { u[0] } else { 0.0 };
-            // Negative while the status holds; reaching zero moves it on.
+            // Negative while the status holds; rising to zero moves it on (at the start of
+            // a run, a status whose threshold is already passed moves on at once).
             let end = if time_mode { t - tst - len } else { dp - len };
-            crossing(sw) = if sw == 0.0 { t - tst } else { if during { end } else { -1.0 } };
+            crossing(sw) = rising(if sw == 0.0 { t - tst } else { if during { end } else { -1.0 } });
             update(sw) = sw + 1.0;
         }
     }

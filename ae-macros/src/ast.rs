@@ -9,9 +9,12 @@
 //!     inputs     { wm: [f64; 3] [m/s] = 0.0, ... }
 //!     states     { st: [f64; 4] [-] = 0.0, ... }
 //!     switches   { sw: f64 [-] = 0.0, ... }
+//!     samples(tau) { d: f64 [-] = 0.0, ... }      // or samples(tau, offset); one at most
 //!     outputs    { du: f64 [m/s], ... }
 //!     equations  { let a = ...; der(st) = ...; du = ...;
-//!                  crossing(sw) = ...; update(sw) = ...; }
+//!                  crossing(sw) = rising(t - 1.0); // or falling(...), or plain
+//!                  update(sw) = ...; reset(st, sw) = ...;
+//!                  update(d) = 0.5 * d + 0.1 * normal(); }
 //! }
 //! ```
 
@@ -26,6 +29,7 @@ pub enum Section {
     Inputs,
     States,
     Switches,
+    Samples,
     Outputs,
 }
 
@@ -36,6 +40,7 @@ impl Section {
             Section::Inputs => "inputs",
             Section::States => "states",
             Section::Switches => "switches",
+            Section::Samples => "samples",
             Section::Outputs => "outputs",
         }
     }
@@ -69,8 +74,26 @@ pub struct Item {
     pub shape_span: Span,
     pub unit: String,
     pub default: Option<Expr>,
-    /// `#[frozen]`: left out of linear analysis (states only).
+    /// `#[frozen]`: left out of linear analysis (states and sample states only).
     pub frozen: bool,
+}
+
+/// Which sign changes of a zero-crossing function fire its switch.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Direction {
+    Either,
+    Rising,
+    Falling,
+}
+
+impl Direction {
+    pub fn variant(self) -> &'static str {
+        match self {
+            Direction::Either => "Either",
+            Direction::Rising => "Rising",
+            Direction::Falling => "Falling",
+        }
+    }
 }
 
 pub enum Equation {
@@ -78,10 +101,18 @@ pub enum Equation {
         name: Ident,
         value: Expr,
     },
-    /// `target(arg) = value` with target in der / crossing / update.
+    /// `target(arg) = value` with target in der / crossing / update; `direction` is
+    /// that of `crossing(arg) = rising(value)` / `falling(value)` (`Either` otherwise).
     Special {
         kind: Ident,
         arg: Ident,
+        value: Expr,
+        direction: Direction,
+    },
+    /// `reset(state, switch) = value`.
+    Reset {
+        state: Ident,
+        switch: Ident,
         value: Expr,
     },
     Output {
@@ -96,9 +127,17 @@ pub struct Component {
     pub name: Ident,
     pub code: Option<LitStr>,
     pub sections: Vec<(Section, Ident, Vec<Item>)>,
+    /// The clock of the sample states, `samples(tau, offset)`.
+    pub clock: Option<Clock>,
     pub equations: Vec<Equation>,
     /// Errors found while parsing equations, reported with the rest.
     pub parse_errors: Vec<syn::Error>,
+}
+
+/// `samples(tau)` or `samples(tau, offset)`.
+pub struct Clock {
+    pub tau: Expr,
+    pub offset: Option<Expr>,
 }
 
 impl Component {
@@ -124,6 +163,7 @@ impl Parse for Component {
             name,
             code: None,
             sections: Vec::new(),
+            clock: None,
             equations: Vec::new(),
             parse_errors: Vec::new(),
         };
@@ -145,13 +185,17 @@ impl Parse for Component {
                 "inputs" => Section::Inputs,
                 "states" => Section::States,
                 "switches" => Section::Switches,
+                "samples" => {
+                    parse_clock(&body, &keyword, &mut component)?;
+                    Section::Samples
+                }
                 "outputs" => Section::Outputs,
                 other => {
                     return Err(syn::Error::new(
                         keyword.span(),
                         format!(
                             "unknown section `{other}`: expected `code`, `parameters`, `inputs`, \
-                             `states`, `switches`, `outputs` or `equations`"
+                             `states`, `switches`, `samples`, `outputs` or `equations`"
                         ),
                     ))
                 }
@@ -172,6 +216,57 @@ impl Parse for Component {
     }
 }
 
+/// The `(tau)` or `(tau, offset)` after `samples`. A second `samples` section is
+/// reported, and its items kept (as more sample states on the first clock) so that
+/// their uses are not reported too.
+fn parse_clock(input: ParseStream, keyword: &Ident, component: &mut Component) -> syn::Result<()> {
+    const FORMS: &str = "`samples(tau) { ... }` or `samples(tau, offset) { ... }`";
+    if !input.peek(syn::token::Paren) {
+        return Err(syn::Error::new(
+            keyword.span(),
+            format!("`samples` needs its clock: {FORMS}"),
+        ));
+    }
+    let args;
+    let paren = syn::parenthesized!(args in input);
+    let args = syn::punctuated::Punctuated::<Expr, Token![,]>::parse_terminated(&args)?;
+    let mut args = args.into_iter();
+    let clock = match (args.next(), args.next(), args.next()) {
+        (Some(tau), offset, None) => Some(Clock { tau, offset }),
+        _ => {
+            component.parse_errors.push(syn::Error::new(
+                paren.span.join(),
+                format!(
+                    "the clock of the sample states is {FORMS}: a period and an optional offset"
+                ),
+            ));
+            None
+        }
+    };
+    if component
+        .sections
+        .iter()
+        .any(|(s, _, _)| *s == Section::Samples)
+    {
+        let mut error = syn::Error::new(
+            keyword.span(),
+            "a component has at most one `samples` section: all its sample states share one clock",
+        );
+        let first = component
+            .sections
+            .iter()
+            .find(|(s, _, _)| *s == Section::Samples)
+            .map(|(_, k, _)| k.span());
+        if let Some(first) = first {
+            error.combine(syn::Error::new(first, "the first `samples` section"));
+        }
+        component.parse_errors.push(error);
+    } else if clock.is_some() {
+        component.clock = clock;
+    }
+    Ok(())
+}
+
 fn parse_item(input: ParseStream, section: Section) -> syn::Result<Item> {
     let attrs = input.call(Attribute::parse_outer)?;
     let docs = doc_lines(&attrs);
@@ -182,14 +277,14 @@ fn parse_item(input: ParseStream, section: Section) -> syn::Result<Item> {
     {
         return Err(syn::Error::new_spanned(
             other,
-            "only doc comments and `#[frozen]` (on states) are allowed here",
+            "only doc comments and `#[frozen]` (on states and sample states) are allowed here",
         ));
     }
     if let Some(attr) = attrs.iter().find(|a| a.path().is_ident("frozen")) {
-        if section != Section::States {
+        if section != Section::States && section != Section::Samples {
             return Err(syn::Error::new_spanned(
                 attr,
-                "`#[frozen]` applies to states only",
+                "`#[frozen]` applies to states and sample states only",
             ));
         }
     }
@@ -309,17 +404,25 @@ fn parse_equations(input: ParseStream, component: &mut Component) -> syn::Result
             other => component.parse_errors.push(syn::Error::new_spanned(
                 other,
                 "expected `let name = ...;`, `der(state) = ...;`, `output = ...;`, \
-                 `crossing(switch) = ...;` or `update(switch) = ...;`",
+                 `crossing(switch) = ...;`, `update(switch) = ...;`, \
+                 `reset(state, switch) = ...;` or `update(sample) = ...;`",
             )),
         }
     }
     Ok(())
 }
 
+const LEFT_SIDES: &str = "the left side must be an output name, `der(state)`, `crossing(switch)`, \
+     `update(switch)`, `reset(state, switch)` or `update(sample)`";
+
 fn equation(left: Expr, value: Expr) -> syn::Result<Equation> {
     match left {
         Expr::Path(path) if path.path.get_ident().is_some() => Ok(Equation::Output {
-            name: path.path.get_ident().cloned().unwrap_or_else(|| Ident::new("_", Span::call_site())),
+            name: path
+                .path
+                .get_ident()
+                .cloned()
+                .unwrap_or_else(|| Ident::new("_", Span::call_site())),
             value,
         }),
         Expr::Call(call) => {
@@ -327,27 +430,62 @@ fn equation(left: Expr, value: Expr) -> syn::Result<Equation> {
                 Expr::Path(p) => p.path.get_ident().cloned(),
                 _ => None,
             };
-            let arg = match call.args.first() {
-                Some(Expr::Path(p)) if call.args.len() == 1 => p.path.get_ident().cloned(),
-                _ => None,
-            };
-            match (kind, arg) {
-                (Some(kind), Some(arg))
+            let args: Vec<Option<Ident>> = call
+                .args
+                .iter()
+                .map(|arg| match arg {
+                    Expr::Path(p) => p.path.get_ident().cloned(),
+                    _ => None,
+                })
+                .collect();
+            match (kind, &args[..]) {
+                (Some(kind), [Some(arg)])
                     if ["der", "crossing", "update"].contains(&kind.to_string().as_str()) =>
                 {
-                    Ok(Equation::Special { kind, arg, value })
+                    let (direction, value) = if kind == "crossing" {
+                        direction(value)
+                    } else {
+                        (Direction::Either, value)
+                    };
+                    Ok(Equation::Special {
+                        kind,
+                        arg: arg.clone(),
+                        value,
+                        direction,
+                    })
                 }
-                _ => Err(syn::Error::new_spanned(
-                    call,
-                    "the left side must be an output name, `der(state)`, `crossing(switch)` or `update(switch)`",
-                )),
+                (Some(kind), [Some(state), Some(switch)]) if kind == "reset" => {
+                    Ok(Equation::Reset {
+                        state: state.clone(),
+                        switch: switch.clone(),
+                        value,
+                    })
+                }
+                _ => Err(syn::Error::new_spanned(call, LEFT_SIDES)),
             }
         }
-        other => Err(syn::Error::new_spanned(
-            other,
-            "the left side must be an output name, `der(state)`, `crossing(switch)` or `update(switch)`",
-        )),
+        other => Err(syn::Error::new_spanned(other, LEFT_SIDES)),
     }
+}
+
+/// The direction of a crossing: `rising(g)` and `falling(g)` wrap a whole right side.
+/// Any other use of them is reported where expressions are lowered.
+fn direction(value: Expr) -> (Direction, Expr) {
+    if let Expr::Call(call) = &value {
+        let name = match &*call.func {
+            Expr::Path(p) => p.path.get_ident().map(key),
+            _ => None,
+        };
+        let direction = match name.as_deref() {
+            Some("rising") => Some(Direction::Rising),
+            Some("falling") => Some(Direction::Falling),
+            _ => None,
+        };
+        if let (Some(direction), Some(inner), 1) = (direction, call.args.first(), call.args.len()) {
+            return (direction, inner.clone());
+        }
+    }
+    (Direction::Either, value)
 }
 
 /// The name of an identifier as users see it (`r#mod` is `mod`).

@@ -1,11 +1,12 @@
 //! Code generation: the parameter struct, its metadata, and straight-line evaluation
-//! code for outputs, derivatives, zero crossings and the four Jacobian blocks.
+//! code for outputs, derivatives, zero crossings, switch updates and resets, the sample
+//! clock and update, the four Jacobian blocks and the five sample Jacobian blocks.
 
 use proc_macro2::{Literal, TokenStream};
-use quote::{format_ident, quote};
+use quote::{format_ident, quote, ToTokens};
 
 use crate::ast::{key, Component, Item, Section, Shape};
-use crate::graph::{Cmp, Func, Func2, Graph, Id, Leaf, Node};
+use crate::graph::{Cmp, Draw, Func, Func2, Graph, Id, Leaf, Node};
 use crate::lower::{default_values, Lowered};
 
 /// Path of the runtime crate as the calling crate names it: `::ae_runtime` when it
@@ -35,40 +36,115 @@ pub fn expand(component: &Component, mut lowered: Lowered) -> TokenStream {
     let params: Vec<&Item> = component.items(Section::Parameters).collect();
     let structure = parameter_struct(component);
 
-    // Jacobian blocks: differentiate every root with respect to every state and input.
+    // Jacobian blocks: differentiate every root with respect to every state and input,
+    // then the sample blocks (last, so that the others, and the graph's node numbers,
+    // are the same as without sample states).
     let states: Vec<Leaf> = (0..lowered.nx).map(Leaf::State).collect();
     let inputs: Vec<Leaf> = (0..lowered.nu).map(Leaf::Input).collect();
     let dfdx = jacobian_block(&mut lowered.graph, &lowered.derivatives, &states);
     let dfdu = jacobian_block(&mut lowered.graph, &lowered.derivatives, &inputs);
     let dydx = jacobian_block(&mut lowered.graph, &lowered.outputs, &states);
     let dydu = jacobian_block(&mut lowered.graph, &lowered.outputs, &inputs);
+    let samples: Vec<Leaf> = (0..lowered.sample_updates.len())
+        .map(Leaf::Sample)
+        .collect();
+    let dfdd = jacobian_block(&mut lowered.graph, &lowered.derivatives, &samples);
+    let dydd = jacobian_block(&mut lowered.graph, &lowered.outputs, &samples);
+    let dgdx = jacobian_block(&mut lowered.graph, &lowered.sample_updates, &states);
+    let dgdd = jacobian_block(&mut lowered.graph, &lowered.sample_updates, &samples);
+    let dgdu = jacobian_block(&mut lowered.graph, &lowered.sample_updates, &inputs);
 
     let g = &lowered.graph;
-    let outputs_body = assignments(g, &params, &[(quote!(y), &lowered.outputs)]);
-    let derivatives_body = assignments(g, &params, &[(quote!(dx), &lowered.derivatives)]);
+    let ns = lowered.ns;
+    // Random draws read the draws of the call (sample update) or take their means
+    // (sample Jacobian); no other function has any.
+    let emit = Emit {
+        params: &params,
+        ns,
+        drawn: false,
+    };
+    let outputs_body = assignments(g, &emit, &[(quote!(y), &lowered.outputs, 0)]);
+    let derivatives_body = assignments(g, &emit, &[(quote!(dx), &lowered.derivatives, 0)]);
     let fused_body = assignments(
         g,
-        &params,
+        &emit,
         &[
-            (quote!(y), &lowered.outputs),
-            (quote!(dx), &lowered.derivatives),
+            (quote!(y), &lowered.outputs, 0),
+            (quote!(dx), &lowered.derivatives, 0),
         ],
     );
-    let crossings_body = assignments(g, &params, &[(quote!(z), &lowered.crossings)]);
+    let crossings_body = assignments(g, &emit, &[(quote!(z), &lowered.crossings, 0)]);
     let values = |block: &[(u32, u32, Id)]| block.iter().map(|e| e.2).collect::<Vec<_>>();
     let (vfx, vfu, vyx, vyu) = (values(&dfdx), values(&dfdu), values(&dydx), values(&dydu));
     let jacobian_body = assignments(
         g,
-        &params,
+        &emit,
         &[
-            (quote!(jac.dfdx), &vfx),
-            (quote!(jac.dfdu), &vfu),
-            (quote!(jac.dydx), &vyx),
-            (quote!(jac.dydu), &vyu),
+            (quote!(jac.dfdx), &vfx, 0),
+            (quote!(jac.dfdu), &vfu, 0),
+            (quote!(jac.dydx), &vyx, 0),
+            (quote!(jac.dydu), &vyu, 0),
         ],
     );
-    let update_lets = lets(g, &params, &lowered.updates);
-    let update_values = lowered.updates.iter().map(|&id| node_name(id));
+    let switch_updates_body = switch_updates(g, &emit, &lowered);
+    let sample_functions = lowered.clock.map(|[tau, offset]| {
+        let clock_lets = lets(g, &emit, &[tau, offset]);
+        let (tau, offset) = (node_name(tau), node_name(offset));
+        let draws = g.sites.iter().map(|draw| match draw {
+            Draw::Normal => quote!(rng.normal()),
+            Draw::Uniform => quote!(rng.uniform()),
+        });
+        let sites = g.sites.len();
+        // Every site drawn once, in site order, before anything is evaluated: the draws
+        // do not depend on the branches taken.
+        let draws = if sites == 0 {
+            quote!()
+        } else {
+            quote!(let __ae_r: [f64; #sites] = [#(#draws),*];)
+        };
+        let drawn = Emit {
+            drawn: true,
+            ..emit
+        };
+        let update_body = assignments(
+            g,
+            &drawn,
+            &[(quote!(s_new), &lowered.sample_updates, ns)],
+        );
+        let (vfd, vyd, vgx, vgd, vgu) = (
+            values(&dfdd),
+            values(&dydd),
+            values(&dgdx),
+            values(&dgdd),
+            values(&dgdu),
+        );
+        let sample_jacobian_body = assignments(
+            g,
+            &emit,
+            &[
+                (quote!(jac.dfdd), &vfd, 0),
+                (quote!(jac.dydd), &vyd, 0),
+                (quote!(jac.dgdx), &vgx, 0),
+                (quote!(jac.dgdd), &vgd, 0),
+                (quote!(jac.dgdu), &vgu, 0),
+            ],
+        );
+        quote! {
+            fn sample_clock(&self, t: f64, x: &[f64], s: &[f64], u: &[f64]) -> [f64; 2] {
+                #clock_lets
+                [#tau, #offset]
+            }
+
+            fn sample_update(&self, t: f64, x: &[f64], s: &[f64], u: &[f64], rng: &mut #rt::random::Stream, s_new: &mut [f64]) {
+                #draws
+                #update_body
+            }
+
+            fn sample_jacobian(&self, t: f64, x: &[f64], s: &[f64], u: &[f64], jac: #rt::SampleJacobianBlocks<'_>) {
+                #sample_jacobian_body
+            }
+        }
+    });
 
     let pattern = |block: &[(u32, u32, Id)]| {
         let pairs = block.iter().map(|(i, j, _)| quote!((#i, #j)));
@@ -80,12 +156,24 @@ pub fn expand(component: &Component, mut lowered: Lowered) -> TokenStream {
         pattern(&dydx),
         pattern(&dydu),
     );
+    let (pfd, pyd, pgx, pgd, pgu) = (
+        pattern(&dfdd),
+        pattern(&dydd),
+        pattern(&dgdx),
+        pattern(&dgdd),
+        pattern(&dgdu),
+    );
+    let directions = lowered.directions.iter().map(|d| {
+        let variant = format_ident!("{}", d.variant());
+        quote!(#rt::Direction::#variant)
+    });
     let ports = |section| ports(component, section);
-    let (p_params, p_inputs, p_states, p_switches, p_outputs) = (
+    let (p_params, p_inputs, p_states, p_switches, p_samples, p_outputs) = (
         ports(Section::Parameters),
         ports(Section::Inputs),
         ports(Section::States),
         ports(Section::Switches),
+        ports(Section::Samples),
         ports(Section::Outputs),
     );
     let flat_defaults = |section| -> Vec<Literal> {
@@ -98,10 +186,11 @@ pub fn expand(component: &Component, mut lowered: Lowered) -> TokenStream {
             .map(Literal::f64_suffixed)
             .collect()
     };
-    let (input_defaults, state_initial, switch_initial) = (
+    let (input_defaults, state_initial, switch_initial, sample_initial) = (
         flat_defaults(Section::Inputs),
         flat_defaults(Section::States),
         flat_defaults(Section::Switches),
+        flat_defaults(Section::Samples),
     );
     let type_name = key(name);
     let code = component
@@ -125,14 +214,22 @@ pub fn expand(component: &Component, mut lowered: Lowered) -> TokenStream {
                 inputs: #p_inputs,
                 states: #p_states,
                 switches: #p_switches,
+                samples: #p_samples,
                 outputs: #p_outputs,
                 input_defaults: &[#(#input_defaults),*],
                 state_initial: &[#(#state_initial),*],
                 switch_initial: &[#(#switch_initial),*],
+                sample_initial: &[#(#sample_initial),*],
+                directions: &[#(#directions),*],
                 dfdx: #pfx,
                 dfdu: #pfu,
                 dydx: #pyx,
                 dydu: #pyu,
+                dfdd: #pfd,
+                dydd: #pyd,
+                dgdx: #pgx,
+                dgdd: #pgd,
+                dgdu: #pgu,
             };
 
             #[inline]
@@ -159,11 +256,11 @@ pub fn expand(component: &Component, mut lowered: Lowered) -> TokenStream {
                 #crossings_body
             }
 
-            fn switch_update(&self, k: usize, t: f64, x: &[f64], s: &[f64], u: &[f64]) -> f64 {
-                #update_lets
-                let updates: &[f64] = &[#(#update_values),*];
-                updates.get(k).copied().unwrap_or(f64::NAN)
+            fn switch_updates(&self, fired: &[bool], t: f64, x: &[f64], s: &[f64], u: &[f64], s_new: &mut [f64], x_new: &mut [f64]) {
+                #switch_updates_body
             }
+
+            #sample_functions
 
             fn set_parameter(&mut self, name: &str, values: &[f64]) -> ::core::result::Result<(), #rt::ParameterError> {
                 match name.to_ascii_lowercase().as_str() {
@@ -317,10 +414,26 @@ fn doc_tables(component: &Component) -> String {
         if items.is_empty() {
             continue;
         }
-        let mut title = section.keyword().to_string();
+        let mut title = match section {
+            Section::Samples => "sample states".to_string(),
+            _ => section.keyword().to_string(),
+        };
         title[..1].make_ascii_uppercase();
+        let clock = match (&component.clock, section) {
+            (Some(clock), Section::Samples) => {
+                let tau = clock.tau.to_token_stream().to_string();
+                match &clock.offset {
+                    Some(offset) => format!(
+                        "Sampled every `{tau}`, first at `{}` after the start.\n\n",
+                        offset.to_token_stream()
+                    ),
+                    None => format!("Sampled every `{tau}`, first at the start.\n\n"),
+                }
+            }
+            _ => String::new(),
+        };
         text.push_str(&format!(
-            "# {title}\n\n| name | size | unit | default | description |\n|---|---|---|---|---|\n"
+            "# {title}\n\n{clock}| name | size | unit | default | description |\n|---|---|---|---|---|\n"
         ));
         for item in items {
             let size = match item.shape {
@@ -426,13 +539,48 @@ fn node_name(id: Id) -> proc_macro2::Ident {
     format_ident!("__ae_n{}", id)
 }
 
+/// What the emitted code of a node depends on besides the graph.
+#[derive(Clone, Copy)]
+struct Emit<'a> {
+    params: &'a [&'a Item],
+    /// Number of switch scalars: sample state `i` is `s[ns + i]`.
+    ns: usize,
+    /// Draws read `__ae_r` (the sample update) rather than take their means.
+    drawn: bool,
+}
+
+/// `switch_updates`: every value from the values before the event, then, for each
+/// fired switch in flat order, its new value and the resets it carries.
+fn switch_updates(graph: &Graph, emit: &Emit, lowered: &Lowered) -> TokenStream {
+    let mut roots = lowered.updates.clone();
+    for (_, set) in &lowered.resets {
+        roots.extend(set.iter().map(|&(_, id)| id));
+    }
+    let lets = lets(graph, emit, &roots);
+    let blocks = lowered.updates.iter().enumerate().map(|(k, &id)| {
+        let value = node_name(id);
+        let resets = lowered
+            .resets
+            .iter()
+            .filter(|(switch, _)| *switch == k)
+            .flat_map(|(_, set)| set.iter())
+            .map(|&(i, id)| {
+                let value = node_name(id);
+                quote!(x_new[#i] = #value;)
+            });
+        quote!(if fired[#k] { s_new[#k] = #value; #(#resets)* })
+    });
+    quote!(#lets #(#blocks)*)
+}
+
 /// One `let` per live node of the roots, in topological order. Lookups in one table
 /// at one argument share the search for the segment, emitted before the first.
-fn lets(graph: &Graph, params: &[&Item], roots: &[Id]) -> TokenStream {
+fn lets(graph: &Graph, emit: &Emit, roots: &[Id]) -> TokenStream {
+    let params = emit.params;
     let mut located = std::collections::HashSet::new();
     let statements = graph.cone(roots).into_iter().map(|id| {
         let name = node_name(id);
-        let value = node_code(graph, params, id);
+        let value = node_code(graph, emit, id);
         let segment = match graph.nodes[id] {
             Node::Lookup { param, arg, .. } | Node::Slope { param, arg, .. }
                 if located.insert((param, arg, arg)) =>
@@ -463,28 +611,30 @@ fn segment_name(param: usize, a1: Id, a2: Id) -> proc_macro2::Ident {
     format_ident!("__ae_segment_{}_{}_{}", param, a1, a2)
 }
 
-/// The lets for all roots of all targets, then `target[k] = node` for each.
+/// The lets for all roots of all targets, then `target[offset + k] = node` for each.
 fn assignments(
     graph: &Graph,
-    params: &[&Item],
-    targets: &[(TokenStream, &Vec<Id>)],
+    emit: &Emit,
+    targets: &[(TokenStream, &Vec<Id>, usize)],
 ) -> TokenStream {
     let all: Vec<Id> = targets
         .iter()
-        .flat_map(|(_, ids)| ids.iter().copied())
+        .flat_map(|(_, ids, _)| ids.iter().copied())
         .collect();
-    let lets = lets(graph, params, &all);
-    let stores = targets.iter().flat_map(|(target, ids)| {
+    let lets = lets(graph, emit, &all);
+    let stores = targets.iter().flat_map(|(target, ids, offset)| {
         ids.iter().enumerate().map(move |(k, &id)| {
             let name = node_name(id);
+            let k = offset + k;
             quote!(#target[#k] = #name;)
         })
     });
     quote!(#lets #(#stores)*)
 }
 
-fn node_code(graph: &Graph, params: &[&Item], id: Id) -> TokenStream {
+fn node_code(graph: &Graph, emit: &Emit, id: Id) -> TokenStream {
     let n = node_name;
+    let params = emit.params;
     match graph.nodes[id] {
         Node::Const(bits) => {
             let v = f64::from_bits(bits);
@@ -504,6 +654,10 @@ fn node_code(graph: &Graph, params: &[&Item], id: Id) -> TokenStream {
             Leaf::State(i) => quote!(x[#i]),
             Leaf::Input(i) => quote!(u[#i]),
             Leaf::Switch(i) => quote!(s[#i]),
+            Leaf::Sample(i) => {
+                let i = emit.ns + i;
+                quote!(s[#i])
+            }
             Leaf::Param { param, element } => {
                 let item = params[param];
                 let field = &item.name;
@@ -518,6 +672,14 @@ fn node_code(graph: &Graph, params: &[&Item], id: Id) -> TokenStream {
                 }
             }
         },
+        Node::Draw(draw, site) => {
+            if emit.drawn {
+                quote!(__ae_r[#site])
+            } else {
+                let mean = Literal::f64_suffixed(draw.mean());
+                quote!(#mean)
+            }
+        }
         Node::Add(a, b) => {
             let (a, b) = (n(a), n(b));
             quote!(#a + #b)

@@ -1,6 +1,7 @@
 //! The expression DAG: hash-consed scalar nodes (identical subtrees are one node, so
 //! common subexpressions are shared by construction), simplified as they are built
 //! (constant folding, 0/1 rules), and differentiated symbolically with memoisation.
+//! Random draws are the one exception to sharing: every call site is its own node.
 
 use std::collections::HashMap;
 
@@ -13,6 +14,8 @@ pub enum Leaf {
     State(usize),
     Input(usize),
     Switch(usize),
+    /// Sample state number `i` (counted from the first sample state).
+    Sample(usize),
     /// Scalar `element` of parameter number `param`.
     Param {
         param: usize,
@@ -45,6 +48,31 @@ pub enum Func2 {
     Max,
 }
 
+/// A random draw: `normal()` or `uniform()`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum Draw {
+    Normal,
+    Uniform,
+}
+
+impl Draw {
+    /// How it is written in equations.
+    pub fn call(self) -> &'static str {
+        match self {
+            Draw::Normal => "normal()",
+            Draw::Uniform => "uniform()",
+        }
+    }
+
+    /// Its mean: the value it takes where no stream is at hand (the sample Jacobian).
+    pub fn mean(self) -> f64 {
+        match self {
+            Draw::Normal => 0.0,
+            Draw::Uniform => 0.5,
+        }
+    }
+}
+
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub enum Cmp {
     Lt,
@@ -60,6 +88,9 @@ pub enum Node {
     /// f64 bits, so that nodes hash.
     Const(u64),
     Leaf(Leaf),
+    /// The draw of call site `site` (numbered in source order): distinct sites are
+    /// distinct nodes, so two draws are never shared.
+    Draw(Draw, usize),
     Add(Id, Id),
     Sub(Id, Id),
     Mul(Id, Id),
@@ -117,6 +148,8 @@ pub struct Graph {
     pub nodes: Vec<Node>,
     index: HashMap<Node, Id>,
     derivatives: HashMap<(Id, Leaf), Id>,
+    /// The kind of every draw site, in site order.
+    pub sites: Vec<Draw>,
 }
 
 impl Graph {
@@ -138,6 +171,26 @@ impl Graph {
 
     pub fn leaf(&mut self, leaf: Leaf) -> Id {
         self.intern(Node::Leaf(leaf))
+    }
+
+    /// A new draw site.
+    pub fn draw(&mut self, draw: Draw) -> Id {
+        let site = self.sites.len();
+        self.sites.push(draw);
+        self.intern(Node::Draw(draw, site))
+    }
+
+    /// The first draw the roots depend on, if any.
+    pub fn draw_in(&self, roots: &[Id]) -> Option<Draw> {
+        if self.sites.is_empty() {
+            return None;
+        }
+        self.cone(roots)
+            .into_iter()
+            .find_map(|id| match self.nodes[id] {
+                Node::Draw(draw, _) => Some(draw),
+                _ => None,
+            })
     }
 
     pub fn value_of(&self, id: Id) -> Option<f64> {
@@ -273,7 +326,8 @@ impl Graph {
     fn derive(&mut self, id: Id, var: Leaf) -> Id {
         let zero = self.constant(0.0);
         match self.nodes[id] {
-            Node::Const(_) => zero,
+            // A draw is a constant of the instant: it does not depend on any variable.
+            Node::Const(_) | Node::Draw(..) => zero,
             Node::Leaf(leaf) => self.constant(if leaf == var { 1.0 } else { 0.0 }),
             Node::Add(a, b) => {
                 let (da, db) = (self.derivative(a, var), self.derivative(b, var));
@@ -459,7 +513,7 @@ impl Graph {
 
     pub fn children(&self, id: Id) -> Vec<Id> {
         match self.nodes[id] {
-            Node::Const(_) | Node::Leaf(_) => vec![],
+            Node::Const(_) | Node::Leaf(_) | Node::Draw(..) => vec![],
             Node::Neg(a) | Node::Call(_, a) | Node::Powi(a, _) | Node::Not(a) => vec![a],
             Node::Lookup { arg, .. } | Node::Slope { arg, .. } => vec![arg],
             Node::Lookup2 { a1, a2, .. } | Node::Slope2 { a1, a2, .. } => vec![a1, a2],
@@ -482,6 +536,7 @@ impl Graph {
         match self.nodes[id] {
             Node::Const(bits) => f64::from_bits(bits),
             Node::Leaf(l) => leaf(l),
+            Node::Draw(draw, _) => draw.mean(),
             Node::Add(a, c) => self.eval(a, leaf) + self.eval(c, leaf),
             Node::Sub(a, c) => self.eval(a, leaf) - self.eval(c, leaf),
             Node::Mul(a, c) => self.eval(a, leaf) * self.eval(c, leaf),
@@ -629,5 +684,52 @@ mod tests {
         let (dfdx, dfdy) = (g.derivative(f, X), g.derivative(f, Y));
         assert!((g.eval(dfdx, &at(xv, yv)) - dx).abs() < 1e-14);
         assert!((g.eval(dfdy, &at(xv, yv)) - dy).abs() < 1e-13);
+    }
+
+    #[test]
+    fn draws_are_never_shared_and_have_no_derivative() {
+        let mut g = Graph::default();
+        let x = g.leaf(X);
+        let d = g.leaf(Leaf::Sample(0));
+        let (n1, n2, u1) = (
+            g.draw(Draw::Normal),
+            g.draw(Draw::Normal),
+            g.draw(Draw::Uniform),
+        );
+        assert_ne!(n1, n2, "two call sites are two draws");
+        assert_eq!(g.sites, [Draw::Normal, Draw::Normal, Draw::Uniform]);
+        assert_eq!(g.nodes[n2], Node::Draw(Draw::Normal, 1));
+        // f = d * n1 + x * u1: df/dd = n1, df/dx = u1, and nothing wrt a draw's "value"
+        let a = g.mul(d, n1);
+        let b = g.mul(x, u1);
+        let f = g.add(a, b);
+        assert_eq!(g.derivative(f, Leaf::Sample(0)), n1);
+        assert_eq!(g.derivative(f, X), u1);
+        let dn = g.derivative(n1, X);
+        assert_eq!(g.value_of(dn), Some(0.0));
+        assert_eq!(g.draw_in(&[f]), Some(Draw::Normal));
+        assert_eq!(g.draw_in(&[b]), Some(Draw::Uniform));
+        assert_eq!(g.draw_in(&[x, d]), None);
+        // in evaluation (and the sample Jacobian) a draw is its mean
+        assert_eq!(g.eval(f, &|_| 2.0), 2.0 * 0.0 + 2.0 * 0.5);
+    }
+
+    #[test]
+    fn sample_states_are_differentiated_like_states() {
+        // g = exp(-d) + d * x: dg/dd = -exp(-d) + x, dg/dx = d
+        let mut g = Graph::default();
+        let (x, d) = (g.leaf(X), g.leaf(Leaf::Sample(1)));
+        let nd = g.neg(d);
+        let e = g.call(Func::Exp, nd);
+        let p = g.mul(d, x);
+        let f = g.add(e, p);
+        let (dv, xv) = (0.3f64, -1.2f64);
+        let at = |l: Leaf| if l == X { xv } else { dv };
+        let dd = g.derivative(f, Leaf::Sample(1));
+        let dx = g.derivative(f, X);
+        assert!((g.eval(dd, &at) - (-(-dv).exp() + xv)).abs() < 1e-15);
+        assert_eq!(g.eval(dx, &at), dv);
+        let other = g.derivative(f, Leaf::Sample(0));
+        assert_eq!(g.value_of(other), Some(0.0));
     }
 }

@@ -1,11 +1,12 @@
 //! The `component!` macro of ae.
 //!
-//! A component declares parameters, inputs, states, switch states and outputs, each
-//! with its unit and a one-line description, and its equations. At compile time the
-//! macro expands vector and matrix expressions element-wise, builds a hash-consed
-//! expression graph, differentiates it symbolically with respect to every state and
-//! input, and emits straight-line code for the outputs, the state derivatives, the
-//! zero-crossing functions and the four Jacobian blocks with their sparsity patterns.
+//! A component declares parameters, inputs, states, switch states, sample states and
+//! outputs, each with its unit and a one-line description, and its equations. At
+//! compile time the macro expands vector and matrix expressions element-wise, builds a
+//! hash-consed expression graph, differentiates it symbolically with respect to every
+//! state, input and sample state, and emits straight-line code for the outputs, the
+//! state derivatives, the zero-crossing functions, the switch updates and resets, the
+//! sample clock and update, and the Jacobian blocks with their sparsity patterns.
 //! See the `ae` crate for the syntax and examples.
 
 mod ast;
@@ -26,20 +27,25 @@ use proc_macro::TokenStream;
 ///                      k: f64 [N/m] = 2.0,               // fields of the struct
 ///                      m: [[f64; 3]; 3] [kg*m^2] = 0.0,  // a number broadcasts
 ///                      cof: Table<18> [-],               // rows [x, y1..y17], set at run time
-///                      grid: Table2<2> [-], }            // 2 functions of 2 variables
+///                      grid: Table2<2> [-],              // 2 functions of 2 variables
+///                      tau: f64 [s] = 0.1, }
 ///         inputs     { u: [f64; 3] [m/s] = 0.0,          // a default: may stay unconnected
 ///                      v: f64 [m/s], }                   // no default: must be connected
 ///         states     { x: f64 [m] = 1.0,                 // initial condition
-///                      #[frozen] d: f64 [m] = 0.0, }     // left out of linear analysis
+///                      #[frozen] dist: f64 [m] = 0.0, }  // left out of linear analysis
 ///         switches   { sw: f64 [-] = 0.0, }
+///         samples(tau) { d: f64 [-] = 0.0, }             // sampled every tau (at most one
+///                                                        // section; samples(tau, offset))
 ///         outputs    { y: f64 [N], }
 ///         equations {
 ///             let a = m * u + cross(u, [1.0, 0.0, 0.0]);  // vectors expand element-wise
 ///             der(x) = -k * x + a[0] + lookup(cof, v)[3] + lookup2(grid, v, x)[0];
-///             der(d) = if sw == 1.0 { v } else { 0.0 };
-///             y = k * x;
-///             crossing(sw) = t - 1.0;                 // sw changes when this reaches 0
+///             der(dist) = if sw == 1.0 { v } else { 0.0 };
+///             y = k * x + d;
+///             crossing(sw) = rising(t - 1.0);         // sw changes when this rises through 0
 ///             update(sw) = sw + 1.0;                  // ... to this value
+///             reset(x, sw) = 0.0;                     // ... and x is set to this
+///             update(d) = 0.5 * d + v + 0.1 * normal(); // d's value after each sample
 ///         }
 ///     }
 /// }
@@ -47,9 +53,70 @@ use proc_macro::TokenStream;
 ///
 /// Functions: `sin cos tan asin acos atan atan2 sqrt exp ln abs powi powf hypot min max
 /// dot cross norm sum transpose qmul lookup lookup2` (also as methods, `x.sin()`), with
-/// `PI` and the time `t`. The generated type implements `ae_runtime::Component`:
-/// outputs, derivatives, zero crossings and the four exact Jacobian blocks with their
-/// sparsity patterns.
+/// `PI` and the time `t`; random draws `normal() uniform()` (see below). The generated
+/// type implements `ae_runtime::Component`: outputs, derivatives, zero crossings, switch
+/// updates and resets, the sample clock and update, and the exact Jacobian blocks with
+/// their sparsity patterns.
+///
+/// - **Switches**: `crossing(sw) = g;` fires `sw` when `g` crosses zero either way;
+///   `rising(g)` only from below, `falling(g)` only from above (the wrapper takes the
+///   whole right side, and a vector switch gives every element that direction).
+///   `update(sw) = ...;` is its new value.
+/// - **Resets**: `reset(state, sw) = value;` sets the whole continuous `state` (scalar
+///   or vector) when the scalar switch `sw` fires. A state may be reset by several
+///   switches: when several fire at once the resets apply in the order of the
+///   switches' flat indices, the later one winning. At most one reset of a state per
+///   switch.
+/// - **Sample states**: `samples(tau) { ... }` or `samples(tau, offset) { ... }` declares
+///   them like states (`#[frozen]` allowed); `tau` and `offset` are expressions (a
+///   parameter, an input, a number). Every sample state needs `update(d) = ...;`, its
+///   value after each sample. Sample states can be read in every equation and are
+///   differentiated like states (the sample Jacobian blocks `df/dd`, `dy/dd`, `dg/dx`,
+///   `dg/dd`, `dg/du`).
+/// - **Random draws**: `normal()` (standard normal) and `uniform()` (on `[0, 1)`) can
+///   only be used in what an `update(d)` of a sample state computes (also through a
+///   `let`). Every call site is one draw per sample (a `let` bound to a draw and used
+///   twice is one draw, and so is `k * normal()` in every element of a vector `k`); all
+///   sites are drawn at each sample, in source order, whatever branches are taken. In the sample Jacobian a draw is a constant at its mean (0 for
+///   `normal()`, 1/2 for `uniform()`).
+/// - Every value an update, reset or sample update computes is taken from the values
+///   before the event or sample.
+///
+/// # At one instant
+///
+/// An *instant* is a time at which discrete things happen: the start of a run, a
+/// sample falling due, a zero-crossing function crossing zero in its direction. The
+/// integrators step exactly onto sample times and locate crossings to a few ulps on
+/// their dense output; at the instant `t` the model then does this:
+///
+/// 1. **One round of updates, all from the values before it.** Every sample due at `t`
+///    (`update(d)` of each component whose clock has come) and every switch whose
+///    crossing was located at `t` (`update(sw)` and the `reset(x, sw)` it carries) are
+///    computed from the states, discrete states and inputs as they were just before
+///    the round, then all are written together. A sample update therefore sees the
+///    other samplers' old values: two samplers in series delay by two samples, as in
+///    EASY5, and `update(y1) = y0` stores the previous `y0`.
+/// 2. **Cascades to a fixed point.** The zero-crossing functions are evaluated again
+///    and each is compared with its reference (its value before the instant, or after
+///    its own last update): one that crossed zero in its direction fires in the next
+///    round, which again computes everything from the values the previous round left.
+///    Rounds repeat at the same `t` until none fires. A switch still firing after 100
+///    rounds chatters: the run stops with an error naming it.
+/// 3. **Restart.** If only sample states changed, the state is continuous and only its
+///    derivative may jump: Gear keeps its order, step and Jacobian (its history is
+///    corrected for the jump) and DOPRI5 its step. If a switch changed or a state was
+///    reset, the integrator starts afresh from the new state.
+///
+/// After the instant a function that fired and was left at zero (or beyond) fires
+/// again only once it has left zero and crossed back, so a ball resting on the floor
+/// after its last bounce does not bounce again at once. At the start of a run there is
+/// no past: a `rising` function already at or above zero fires, a `falling` one at or
+/// below zero, an either-way one exactly at zero. Samples fall at `t_start + offset`,
+/// then every `tau` (read at each sample, so a `tau` from an input may change); with
+/// no offset the first is at `t_start` itself. An output time that coincides with an
+/// instant records the values the instant leaves. Random draws come from the
+/// instance's own stream (the model's seed and the instance's name, see
+/// `ae_runtime::random`), so results do not depend on the order of evaluation.
 #[proc_macro]
 pub fn component(input: TokenStream) -> TokenStream {
     let component = syn::parse_macro_input!(input as ast::Component);

@@ -8,8 +8,8 @@ use proc_macro2::Span;
 use syn::spanned::Spanned;
 use syn::{BinOp, Expr, Ident, Lit, UnOp};
 
-use crate::ast::{key, Component, Equation, Item, Section, Shape};
-use crate::graph::{Cmp, Func, Func2, Graph, Id, Leaf};
+use crate::ast::{key, Component, Direction, Equation, Item, Section, Shape};
+use crate::graph::{Cmp, Draw, Func, Func2, Graph, Id, Leaf};
 
 /// A value during lowering: a rows x cols block of scalar nodes (row-major).
 #[derive(Clone)]
@@ -63,8 +63,30 @@ pub struct Lowered {
     pub outputs: Vec<Id>,
     pub crossings: Vec<Id>,
     pub updates: Vec<Id>,
+    /// The direction of every switch scalar's crossing.
+    pub directions: Vec<Direction>,
+    /// For each switch scalar (in flat order) that carries resets, the (state scalar,
+    /// value) pairs it sets, in state order.
+    pub resets: Vec<(usize, Vec<(usize, Id)>)>,
+    /// `update(d)` of every sample-state scalar.
+    pub sample_updates: Vec<Id>,
+    /// Period and offset of the sample clock, with a `samples` section.
+    pub clock: Option<[Id; 2]>,
     pub nx: usize,
     pub nu: usize,
+    pub ns: usize,
+}
+
+/// The slots the equations fill, one per scalar.
+struct Targets {
+    derivatives: Vec<Option<Id>>,
+    outputs: Vec<Option<Id>>,
+    crossings: Vec<Option<Id>>,
+    updates: Vec<Option<Id>>,
+    directions: Vec<Direction>,
+    /// Per switch scalar: the reset value of every state scalar it resets.
+    resets: HashMap<usize, Vec<Option<Id>>>,
+    sample_updates: Vec<Option<Id>>,
 }
 
 struct Lowering<'a> {
@@ -91,51 +113,84 @@ pub fn lower(component: &Component) -> Result<Lowered, Vec<syn::Error>> {
     };
     lowering.declare_all();
     let sizes = |section| -> usize { component.items(section).map(|i| i.shape.len()).sum() };
-    let (nx, nu, ny, ns) = (
+    let (nx, nu, ny, ns, nd) = (
         sizes(Section::States),
         sizes(Section::Inputs),
         sizes(Section::Outputs),
         sizes(Section::Switches),
+        sizes(Section::Samples),
     );
-    let mut derivatives = vec![None; nx];
-    let mut outputs = vec![None; ny];
-    let mut crossings = vec![None; ns];
-    let mut updates = vec![None; ns];
+    let mut targets = Targets {
+        derivatives: vec![None; nx],
+        outputs: vec![None; ny],
+        crossings: vec![None; ns],
+        updates: vec![None; ns],
+        directions: vec![Direction::Either; ns],
+        resets: HashMap::new(),
+        sample_updates: vec![None; nd],
+    };
     for equation in &component.equations {
-        lowering.equation(
-            equation,
-            &mut derivatives,
-            &mut outputs,
-            &mut crossings,
-            &mut updates,
-        );
+        lowering.equation(equation, &mut targets);
     }
-    lowering.require_all(Section::States, &derivatives, "der({})", "");
-    lowering.require_all(Section::Outputs, &outputs, "{} = ...", "");
+    // After the equations, so that the clock may use their `let`s.
+    let clock = component.clock.as_ref().map(|clock| {
+        let tau = lowering.clock_value(&clock.tau, "period");
+        let offset = match &clock.offset {
+            Some(offset) => lowering.clock_value(offset, "offset"),
+            None => lowering.graph.constant(0.0),
+        };
+        [tau, offset]
+    });
+    lowering.require_all(Section::States, &targets.derivatives, "der({})", "");
+    lowering.require_all(Section::Outputs, &targets.outputs, "{} = ...", "");
     lowering.require_all(
         Section::Switches,
-        &crossings,
+        &targets.crossings,
         "crossing({})",
         "the zero-crossing function that changes it",
     );
     lowering.require_all(
         Section::Switches,
-        &updates,
+        &targets.updates,
         "update({})",
         "the value it takes at the crossing",
+    );
+    lowering.require_all(
+        Section::Samples,
+        &targets.sample_updates,
+        "update({})",
+        "the value it takes at each sample",
     );
     if !lowering.errors.is_empty() {
         return Err(lowering.errors);
     }
     let flat = |v: Vec<Option<Id>>| v.into_iter().map(|id| id.unwrap_or(0)).collect();
+    let mut resets: Vec<(usize, Vec<(usize, Id)>)> = targets
+        .resets
+        .into_iter()
+        .map(|(switch, slots)| {
+            let set = slots
+                .into_iter()
+                .enumerate()
+                .filter_map(|(i, id)| id.map(|id| (i, id)))
+                .collect();
+            (switch, set)
+        })
+        .collect();
+    resets.sort_by_key(|(switch, _)| *switch);
     Ok(Lowered {
         graph: lowering.graph,
-        derivatives: flat(derivatives),
-        outputs: flat(outputs),
-        crossings: flat(crossings),
-        updates: flat(updates),
+        derivatives: flat(targets.derivatives),
+        outputs: flat(targets.outputs),
+        crossings: flat(targets.crossings),
+        updates: flat(targets.updates),
+        directions: targets.directions,
+        resets,
+        sample_updates: flat(targets.sample_updates),
+        clock,
         nx,
         nu,
+        ns,
     })
 }
 
@@ -218,14 +273,7 @@ impl Lowering<'_> {
         }
     }
 
-    fn equation(
-        &mut self,
-        equation: &Equation,
-        derivatives: &mut [Option<Id>],
-        outputs: &mut [Option<Id>],
-        crossings: &mut [Option<Id>],
-        updates: &mut [Option<Id>],
-    ) {
+    fn equation(&mut self, equation: &Equation, targets: &mut Targets) {
         match equation {
             Equation::Let { name, value } => {
                 if key(name) == "t" {
@@ -253,44 +301,168 @@ impl Lowering<'_> {
             Equation::Output { name, value } => {
                 let Some(declared) = self.lookup_declared(
                     name,
-                    Section::Outputs,
+                    &[Section::Outputs],
                     "outputs",
                     "; use `let name = ...;` for an intermediate value",
                 ) else {
                     return;
                 };
                 match self.expr(value) {
+                    Some(v) if self.draws_in(value, &v) => {
+                        // Reported once: later reads of the output are not reported too.
+                        self.locals.remove(&key(name));
+                        self.poisoned.insert(key(name));
+                        self.attempted(declared, &mut targets.outputs);
+                    }
                     Some(v) => {
-                        if self.assign(name, value.span(), declared, &v, outputs) {
+                        if self.assign(name, value.span(), declared, &v, &mut targets.outputs) {
                             self.locals.insert(key(name), v);
                         }
                     }
-                    None => self.attempted(declared, outputs),
+                    None => self.attempted(declared, &mut targets.outputs),
                 }
             }
-            Equation::Special { kind, arg, value } => {
-                let (section, table, what) = match kind.to_string().as_str() {
-                    "der" => (Section::States, derivatives, "states"),
-                    "crossing" => (Section::Switches, crossings, "switches"),
-                    _ => (Section::Switches, updates, "switches"),
+            Equation::Special {
+                kind,
+                arg,
+                value,
+                direction,
+            } => {
+                let (sections, what): (&[Section], _) = match kind.to_string().as_str() {
+                    "der" => (&[Section::States], "states"),
+                    "crossing" => (&[Section::Switches], "switches"),
+                    _ => (
+                        &[Section::Switches, Section::Samples],
+                        "switches` or `samples",
+                    ),
                 };
-                let Some(declared) = self.lookup_declared(arg, section, what, "") else {
+                let Some(declared) = self.lookup_declared(arg, sections, what, "") else {
                     return;
                 };
+                let table = match (kind.to_string().as_str(), declared.section) {
+                    ("der", _) => &mut targets.derivatives,
+                    ("crossing", _) => &mut targets.crossings,
+                    (_, Section::Samples) => &mut targets.sample_updates,
+                    _ => &mut targets.updates,
+                };
+                // Only the update of a sample state may draw random numbers.
+                let random = declared.section == Section::Samples;
                 match self.expr(value) {
+                    Some(v) if !random && self.draws_in(value, &v) => {
+                        self.attempted(declared, table);
+                    }
                     Some(v) => {
-                        self.assign(arg, value.span(), declared, &v, table);
+                        if self.assign(arg, value.span(), declared, &v, table) && kind == "crossing"
+                        {
+                            let len = declared.shape.len();
+                            targets.directions[declared.offset..declared.offset + len]
+                                .fill(*direction);
+                        }
                     }
                     None => self.attempted(declared, table),
                 }
             }
+            Equation::Reset {
+                state,
+                switch,
+                value,
+            } => self.reset(state, switch, value, targets),
+        }
+    }
+
+    /// `reset(state, switch) = value`: the whole state, when the scalar switch fires.
+    fn reset(&mut self, state: &Ident, switch: &Ident, value: &Expr, targets: &mut Targets) {
+        let target = self.lookup_declared(state, &[Section::States], "states", "");
+        let by = self.lookup_declared(switch, &[Section::Switches], "switches", "");
+        let (Some(target), Some(by)) = (target, by) else {
+            return;
+        };
+        if by.shape.len() != 1 {
+            let Shape::Real { rows, cols } = by.shape else {
+                return;
+            };
+            self.error(
+                switch.span(),
+                format!(
+                    "a reset is carried by one scalar switch, but `{switch}` is {}",
+                    shape_name(rows, cols)
+                ),
+            );
+            return;
+        }
+        let Some(v) = self.expr(value) else {
+            return;
+        };
+        if self.draws_in(value, &v) || !self.check_shape(state, value.span(), target, &v) {
+            return;
+        }
+        let nx = targets.derivatives.len();
+        let slots = targets
+            .resets
+            .entry(by.offset)
+            .or_insert_with(|| vec![None; nx]);
+        if slots[target.offset].is_some() {
+            self.error(
+                state.span(),
+                format!("`{state}` already has a reset by `{switch}`"),
+            );
+            return;
+        }
+        for (k, &id) in v.ids.iter().enumerate() {
+            slots[target.offset + k] = Some(id);
+        }
+    }
+
+    /// The period or offset of the sample clock: a number, no draw.
+    fn clock_value(&mut self, expr: &Expr, what: &str) -> Id {
+        let fallback = self.graph.constant(0.0);
+        let Some(v) = self.expr(expr) else {
+            return fallback;
+        };
+        if self.draws_in(expr, &v) {
+            return fallback;
+        }
+        if v.boolean {
+            self.error(
+                expr.span(),
+                "expected a number, found a condition; use `if cond { a } else { b }`",
+            );
+            return fallback;
+        }
+        if !v.is_scalar() {
+            self.error(
+                expr.span(),
+                format!(
+                    "the {what} of the sample clock must be a scalar, found {}",
+                    v.shape()
+                ),
+            );
+            return fallback;
+        }
+        v.ids[0]
+    }
+
+    /// Report a random draw in a value that is not a sample update, on its right side.
+    fn draws_in(&mut self, expr: &Expr, value: &Value) -> bool {
+        match self.graph.draw_in(&value.ids) {
+            Some(draw) => {
+                self.error(
+                    expr.span(),
+                    format!(
+                        "`{}` draws a random number and can only be used in `update(...)` of a sample state",
+                        draw.call()
+                    ),
+                );
+                true
+            }
+            None => false,
         }
     }
 
     fn lookup_declared(
         &mut self,
         name: &Ident,
-        section: Section,
+        sections: &[Section],
         what: &str,
         hint: &str,
     ) -> Option<Declared> {
@@ -298,7 +470,7 @@ impl Lowering<'_> {
             return None;
         }
         match self.declared.get(&key(name)) {
-            Some(d) if d.section == section => Some(*d),
+            Some(d) if sections.contains(&d.section) => Some(*d),
             Some(d) => {
                 let d = *d;
                 self.error(
@@ -328,6 +500,25 @@ impl Lowering<'_> {
         value: &Value,
         slots: &mut [Option<Id>],
     ) -> bool {
+        if !matches!(declared.shape, Shape::Real { .. }) {
+            return false;
+        }
+        if !self.check_shape(name, span, declared, value) {
+            self.attempted(declared, slots);
+            return false;
+        }
+        if slots[declared.offset].is_some() {
+            self.error(name.span(), format!("`{name}` already has an equation"));
+            return false;
+        }
+        for (k, &id) in value.ids.iter().enumerate() {
+            slots[declared.offset + k] = Some(id);
+        }
+        true
+    }
+
+    /// A value for declared item `name` is a number of its shape (reported if not).
+    fn check_shape(&mut self, name: &Ident, span: Span, declared: Declared, value: &Value) -> bool {
         let Shape::Real { rows, cols } = declared.shape else {
             return false;
         };
@@ -336,7 +527,6 @@ impl Lowering<'_> {
                 span,
                 "expected a number, found a condition; use `if cond { a } else { b }`",
             );
-            self.attempted(declared, slots);
             return false;
         }
         if (value.rows, value.cols) != (rows, cols) {
@@ -348,15 +538,7 @@ impl Lowering<'_> {
                     value.shape()
                 ),
             );
-            self.attempted(declared, slots);
             return false;
-        }
-        if slots[declared.offset].is_some() {
-            self.error(name.span(), format!("`{name}` already has an equation"));
-            return false;
-        }
-        for (k, &id) in value.ids.iter().enumerate() {
-            slots[declared.offset + k] = Some(id);
         }
         true
     }
@@ -421,6 +603,7 @@ impl Lowering<'_> {
                     Section::Inputs => Leaf::Input(declared.offset + k),
                     Section::States => Leaf::State(declared.offset + k),
                     Section::Switches => Leaf::Switch(declared.offset + k),
+                    Section::Samples => Leaf::Sample(declared.offset + k),
                     Section::Outputs => unreachable!("rejected above"),
                 };
                 self.graph.leaf(leaf)
@@ -466,7 +649,7 @@ impl Lowering<'_> {
                             ident.span(),
                             format!(
                                 "`{name}` is not declared: declare it under `parameters`, `inputs`, \
-                                 `states` or `switches`, or define it with `let {name} = ...;` before this line"
+                                 `states`, `switches` or `samples`, or define it with `let {name} = ...;` before this line"
                             ),
                         );
                         None
@@ -812,6 +995,8 @@ impl Lowering<'_> {
             _ => None,
         };
         let arity = match fname.as_str() {
+            "normal" | "uniform" => 0,
+            "rising" | "falling" => 1,
             _ if unary.is_some() => 1,
             "norm" | "sum" | "transpose" => 1,
             _ if binary.is_some() => 2,
@@ -822,7 +1007,8 @@ impl Lowering<'_> {
                     name.span(),
                     format!(
                         "unknown function `{fname}`: available are sin cos tan asin acos atan atan2 sqrt exp \
-                         ln abs powi powf hypot min max dot cross norm sum transpose qmul lookup lookup2"
+                         ln abs powi powf hypot min max dot cross norm sum transpose qmul lookup lookup2 \
+                         normal uniform"
                     ),
                 );
                 return None;
@@ -835,8 +1021,21 @@ impl Lowering<'_> {
             );
             return None;
         }
-        if fname == "lookup" || fname == "lookup2" {
-            return self.lookup(name, args);
+        match fname.as_str() {
+            "lookup" | "lookup2" => return self.lookup(name, args),
+            "normal" => return Some(Value::scalar(self.graph.draw(Draw::Normal))),
+            "uniform" => return Some(Value::scalar(self.graph.draw(Draw::Uniform))),
+            "rising" | "falling" => {
+                self.error(
+                    name.span(),
+                    format!(
+                        "`{fname}(...)` gives the direction of a crossing: it can only be the whole \
+                         right side of `crossing(switch) = {fname}(...);`"
+                    ),
+                );
+                return None;
+            }
+            _ => {}
         }
         if fname == "powi" {
             let base = self.expr(args[0])?;

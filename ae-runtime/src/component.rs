@@ -1,6 +1,9 @@
 //! The contract between a component written with `component!` and the model that
 //! flattens it. A component is plain data (its parameters) plus pure functions of
-//! `(t, x, s, u)`: states, switch states and inputs are owned by the model.
+//! `(t, x, s, u)`: states, discrete states and inputs are owned by the model.
+//!
+//! The discrete slice `s` of a component holds its switch states first, then its
+//! sample states: `s[..META.ns()]` are switches, `s[META.ns()..]` samples.
 
 use crate::table::TableError;
 
@@ -46,6 +49,33 @@ impl Port {
     }
 }
 
+/// Which sign changes of a zero-crossing function fire its switch.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Direction {
+    /// From below to at-or-above zero, or from above to at-or-below.
+    #[default]
+    Either,
+    /// From below zero to at or above it (`crossing(s) = rising(g)`).
+    Rising,
+    /// From above zero to at or below it (`crossing(s) = falling(g)`).
+    Falling,
+}
+
+impl Direction {
+    /// `g` went from `from` to `to` across zero in this direction. A function exactly
+    /// zero at `from` never counts: a switch that leaves its function at zero is not
+    /// triggered again until the function has left zero.
+    pub fn crossed(self, from: f64, to: f64) -> bool {
+        let rising = from < 0.0 && to >= 0.0;
+        let falling = from > 0.0 && to <= 0.0;
+        match self {
+            Direction::Either => rising || falling,
+            Direction::Rising => rising,
+            Direction::Falling => falling,
+        }
+    }
+}
+
 /// Everything the model needs to know about a component type, known at compile time.
 #[derive(Debug, Clone, Copy)]
 pub struct ComponentMeta {
@@ -57,6 +87,8 @@ pub struct ComponentMeta {
     pub inputs: &'static [Port],
     pub states: &'static [Port],
     pub switches: &'static [Port],
+    /// Sample states, with offsets counted from the first sample state.
+    pub samples: &'static [Port],
     pub outputs: &'static [Port],
     /// Defaults of the inputs, flattened (an unconnected input keeps its default).
     pub input_defaults: &'static [f64],
@@ -64,12 +96,25 @@ pub struct ComponentMeta {
     pub state_initial: &'static [f64],
     /// Initial values of the switch states, flattened.
     pub switch_initial: &'static [f64],
+    /// Initial values of the sample states, flattened.
+    pub sample_initial: &'static [f64],
+    /// The direction of each switch's zero-crossing function (one per switch scalar).
+    pub directions: &'static [Direction],
     /// Structural non-zeros of the four Jacobian blocks as (row, column) pairs;
     /// `Component::jacobian` writes the values in this order.
     pub dfdx: &'static [(u32, u32)],
     pub dfdu: &'static [(u32, u32)],
     pub dydx: &'static [(u32, u32)],
     pub dydu: &'static [(u32, u32)],
+    /// Patterns over the sample states `d` (column or row = index among the sample
+    /// states) and of the sample update `g` (`d+ = g(t, x, s, u)`), in the order
+    /// `Component::sample_jacobian` writes them: `df/dd`, `dy/dd`, `dg/dx`, `dg/dd`,
+    /// `dg/du`.
+    pub dfdd: &'static [(u32, u32)],
+    pub dydd: &'static [(u32, u32)],
+    pub dgdx: &'static [(u32, u32)],
+    pub dgdd: &'static [(u32, u32)],
+    pub dgdu: &'static [(u32, u32)],
 }
 
 impl ComponentMeta {
@@ -79,8 +124,13 @@ impl ComponentMeta {
     pub const fn nu(&self) -> usize {
         self.input_defaults.len()
     }
+    /// Number of switch scalars (and of zero-crossing functions).
     pub const fn ns(&self) -> usize {
         self.switch_initial.len()
+    }
+    /// Number of sample-state scalars.
+    pub const fn nd(&self) -> usize {
+        self.sample_initial.len()
     }
     pub fn ny(&self) -> usize {
         self.outputs.iter().map(Port::len).sum()
@@ -109,6 +159,16 @@ pub struct JacobianBlocks<'a> {
     pub dfdu: &'a mut [f64],
     pub dydx: &'a mut [f64],
     pub dydu: &'a mut [f64],
+}
+
+/// Destination of [`Component::sample_jacobian`]: values in the order of the sample
+/// patterns of [`ComponentMeta`].
+pub struct SampleJacobianBlocks<'a> {
+    pub dfdd: &'a mut [f64],
+    pub dydd: &'a mut [f64],
+    pub dgdx: &'a mut [f64],
+    pub dgdd: &'a mut [f64],
+    pub dgdu: &'a mut [f64],
 }
 
 /// Why a parameter could not be set.
@@ -169,11 +229,56 @@ pub trait Component: Clone {
     }
     /// Exact (symbolic) Jacobian blocks at `(t, x, s, u)`.
     fn jacobian(&self, t: f64, x: &[f64], s: &[f64], u: &[f64], jac: JacobianBlocks<'_>);
-    /// One zero-crossing function per switch state; the switch changes when its
-    /// function changes sign.
+    /// One zero-crossing function per switch scalar (`z.len() == META.ns()`); the
+    /// switch fires when its function crosses zero in its [`Direction`].
     fn zero_crossings(&self, t: f64, x: &[f64], s: &[f64], u: &[f64], z: &mut [f64]);
-    /// The value switch state `k` takes when its zero-crossing function changes sign.
-    fn switch_update(&self, k: usize, t: f64, x: &[f64], s: &[f64], u: &[f64]) -> f64;
+    /// At an event where switch scalar `k` fired for every `fired[k]`: writes the new
+    /// values of those switches into `s_new[k]` and the resets they carry into
+    /// `x_new`, all computed from the values before the event `(x, s, u)`. Entries not
+    /// updated are left as they are (the model fills `s_new`, `x_new` with `s`, `x`).
+    #[allow(clippy::too_many_arguments)]
+    fn switch_updates(
+        &self,
+        fired: &[bool],
+        t: f64,
+        x: &[f64],
+        s: &[f64],
+        u: &[f64],
+        s_new: &mut [f64],
+        x_new: &mut [f64],
+    );
+    /// Period and offset `[tau, offset]` of the component's sample clock at `(t, x, s,
+    /// u)` (samples at `t_start + offset`, then every `tau`); `[inf, 0]` without
+    /// sample states.
+    fn sample_clock(&self, t: f64, x: &[f64], s: &[f64], u: &[f64]) -> [f64; 2] {
+        let _ = (t, x, s, u);
+        [f64::INFINITY, 0.0]
+    }
+    /// At a sample: writes the new sample states into `s_new[META.ns()..]`, computed
+    /// from the values before the sample and the draws of `rng`.
+    fn sample_update(
+        &self,
+        t: f64,
+        x: &[f64],
+        s: &[f64],
+        u: &[f64],
+        rng: &mut crate::random::Stream,
+        s_new: &mut [f64],
+    ) {
+        let _ = (t, x, s, u, rng, s_new);
+    }
+    /// Exact Jacobian blocks with respect to the sample states, and of the sample
+    /// update, at `(t, x, s, u)` (random draws count as constants).
+    fn sample_jacobian(
+        &self,
+        t: f64,
+        x: &[f64],
+        s: &[f64],
+        u: &[f64],
+        jac: SampleJacobianBlocks<'_>,
+    ) {
+        let _ = (t, x, s, u, jac);
+    }
     /// Set a parameter by name (case-insensitive) from its flat, row-major values.
     fn set_parameter(&mut self, name: &str, values: &[f64]) -> Result<(), ParameterError>;
     /// The flat, row-major values of a parameter, by name (case-insensitive).

@@ -8,11 +8,14 @@ pub mod linear;
 pub mod model;
 pub mod ode;
 pub mod output;
+pub mod random;
 pub mod simulation;
 pub mod solve;
 pub mod table;
 
-pub use component::{Component, ComponentMeta, JacobianBlocks, ParameterError, Port};
+pub use component::{
+    Component, ComponentMeta, Direction, JacobianBlocks, ParameterError, Port, SampleJacobianBlocks,
+};
 pub use model::{Components, Link, Model, ModelError, Signal};
 pub use ode::{OdeSystem, SparsityPattern};
 pub use simulation::{Simulation, SimulationError};

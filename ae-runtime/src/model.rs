@@ -6,7 +6,11 @@
 //! `Model<YourModel>::rhs` is one monomorphic function: no trait objects and no
 //! allocation per call. Wiring is checked once, in [`Model::new`].
 
-use crate::component::{ComponentMeta, JacobianBlocks, ParameterError, Port};
+use crate::component::{
+    ComponentMeta, Direction, JacobianBlocks, ParameterError, Port, SampleJacobianBlocks,
+};
+use crate::random::Stream;
+use crate::solve::SolveError;
 
 /// One component instance of a model.
 #[derive(Debug, Clone, Copy)]
@@ -43,7 +47,40 @@ pub trait Components: Clone {
     );
     fn jacobian(&self, k: usize, t: f64, x: &[f64], s: &[f64], u: &[f64], jac: JacobianBlocks<'_>);
     fn zero_crossings(&self, k: usize, t: f64, x: &[f64], s: &[f64], u: &[f64], z: &mut [f64]);
-    fn switch_update(&self, k: usize, j: usize, t: f64, x: &[f64], s: &[f64], u: &[f64]) -> f64;
+    #[allow(clippy::too_many_arguments)]
+    fn switch_updates(
+        &self,
+        k: usize,
+        fired: &[bool],
+        t: f64,
+        x: &[f64],
+        s: &[f64],
+        u: &[f64],
+        s_new: &mut [f64],
+        x_new: &mut [f64],
+    );
+    fn sample_clock(&self, k: usize, t: f64, x: &[f64], s: &[f64], u: &[f64]) -> [f64; 2];
+    #[allow(clippy::too_many_arguments)]
+    fn sample_update(
+        &self,
+        k: usize,
+        t: f64,
+        x: &[f64],
+        s: &[f64],
+        u: &[f64],
+        rng: &mut Stream,
+        s_new: &mut [f64],
+    );
+    #[allow(clippy::too_many_arguments)]
+    fn sample_jacobian(
+        &self,
+        k: usize,
+        t: f64,
+        x: &[f64],
+        s: &[f64],
+        u: &[f64],
+        jac: SampleJacobianBlocks<'_>,
+    );
     fn set_parameter(&mut self, k: usize, name: &str, values: &[f64])
         -> Result<(), ParameterError>;
     fn parameter(&self, k: usize, name: &str) -> Option<Vec<f64>>;
@@ -102,6 +139,10 @@ pub enum ModelError {
     NotFinite { name: String, value: f64 },
     #[error("{0}")]
     Layout(crate::io::AuxErrorKind),
+    #[error("sampled-data linearisation: {0}")]
+    Sampling(String),
+    #[error("linearisation point: {0}")]
+    OperatingPoint(String),
     #[error("{file}:{line}:{column}: {name}: {source}")]
     InFile {
         file: String,
@@ -118,8 +159,58 @@ struct Offsets {
     x: usize,
     u: usize,
     y: usize,
+    /// Discrete slice: the instance's switches, then its sample states.
     s: usize,
+    /// Zero-crossing functions (= switch scalars).
+    z: usize,
+    /// Sample states, counted over the model's sample states alone.
+    d: usize,
     jac: usize,
+}
+
+/// Where each of the nine Jacobian blocks of an instance starts in its part of the
+/// local Jacobian buffer: `dfdx dfdu dydx dydu dfdd dydd dgdx dgdd dgdu`.
+fn block_starts(m: &ComponentMeta) -> [usize; 10] {
+    let sizes = [
+        m.dfdx.len(),
+        m.dfdu.len(),
+        m.dydx.len(),
+        m.dydu.len(),
+        m.dfdd.len(),
+        m.dydd.len(),
+        m.dgdx.len(),
+        m.dgdd.len(),
+        m.dgdu.len(),
+    ];
+    let mut starts = [0; 10];
+    for (i, size) in sizes.iter().enumerate() {
+        starts[i + 1] = starts[i] + size;
+    }
+    starts
+}
+
+/// The nine blocks of an instance's local Jacobian buffer, at `starts` ([`block_starts`]).
+fn split_blocks<'a>(mut local: &'a mut [f64], starts: &[usize; 10]) -> [&'a mut [f64]; 9] {
+    std::array::from_fn(|i| {
+        let (block, rest) = std::mem::take(&mut local).split_at_mut(starts[i + 1] - starts[i]);
+        local = rest;
+        block
+    })
+}
+
+/// The sample clock of one instance: samples at `anchor + count * tau`. Re-anchored
+/// when `tau` changes, so that a constant interval accumulates no rounding.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Clock {
+    anchor: f64,
+    count: u64,
+    tau: f64,
+}
+
+impl Clock {
+    fn next(&self) -> f64 {
+        self.anchor + self.count as f64 * self.tau
+    }
 }
 
 /// One step of the chain rule: `values[dst] += jac[local] * (src ? values[src] : 1)`.
@@ -131,6 +222,17 @@ struct ChainOp {
 }
 
 const DIRECT: u32 = u32::MAX;
+
+const EMPTY_PORT: Port = Port {
+    name: "",
+    rows: 0,
+    cols: 0,
+    offset: 0,
+    unit: "",
+    doc: "",
+    required: false,
+    frozen: false,
+};
 
 /// Sparse rows over the model's columns (states, then free inputs).
 #[derive(Debug, Clone, Default)]
@@ -166,6 +268,13 @@ pub struct Model<C: Components> {
     y: Vec<f64>,
     s: Vec<f64>,
     s_initial: Vec<f64>,
+    /// Workspace of an instant: the discrete states and states after its updates.
+    s_new: Vec<f64>,
+    x_new: Vec<f64>,
+    clocks: Vec<Option<Clock>>,
+    next_sample: Option<f64>,
+    seed: u64,
+    streams: Vec<Stream>,
     x_initial: Vec<f64>,
     local_jac: Vec<f64>,
     /// Rows of dy/d(columns) for every global output, then of df/d(columns) for
@@ -183,6 +292,12 @@ pub struct Model<C: Components> {
     state_pattern_source: Vec<usize>,
     nx: usize,
     ny: usize,
+    /// Zero-crossing functions and sample-state scalars.
+    nz: usize,
+    nd: usize,
+    /// Rows of the sample updates start here (after outputs and states), and their
+    /// columns after the free inputs.
+    first_sample_column: usize,
 }
 
 fn port_name(instance: &str, port: &Port, element: Option<usize>) -> String {
@@ -207,9 +322,10 @@ impl<C: Components> Model<C> {
             total.x += inst.meta.nx();
             total.u += inst.meta.nu();
             total.y += inst.meta.ny();
-            total.s += inst.meta.ns();
-            let m = inst.meta;
-            total.jac += m.dfdx.len() + m.dfdu.len() + m.dydx.len() + m.dydu.len();
+            total.s += inst.meta.ns() + inst.meta.nd();
+            total.z += inst.meta.ns();
+            total.d += inst.meta.nd();
+            total.jac += block_starts(inst.meta)[9];
         }
         let source = resolve_links(instances, &offsets, total.u, links)?;
         for (k, inst) in instances.iter().enumerate() {
@@ -259,6 +375,12 @@ impl<C: Components> Model<C> {
                 .flat_map(|i| f(i.meta).iter().copied())
                 .collect()
         };
+        let discrete_initial: Vec<f64> = instances
+            .iter()
+            .flat_map(|i| i.meta.switch_initial.iter().chain(i.meta.sample_initial))
+            .copied()
+            .collect();
+        let first_sample_column = total.x + free_inputs.len();
         let mut model = Model {
             components,
             offsets,
@@ -270,8 +392,14 @@ impl<C: Components> Model<C> {
             free_inputs,
             u: defaults(|m| m.input_defaults),
             y: vec![0.0; total.y],
-            s: defaults(|m| m.switch_initial),
-            s_initial: defaults(|m| m.switch_initial),
+            s: discrete_initial.clone(),
+            s_new: discrete_initial.clone(),
+            s_initial: discrete_initial,
+            x_new: vec![0.0; total.x],
+            clocks: vec![None; instances.len()],
+            next_sample: None,
+            seed: 0,
+            streams: instances.iter().map(|i| Stream::new(0, i.name)).collect(),
             x_initial: defaults(|m| m.state_initial),
             local_jac: vec![0.0; total.jac],
             rows: SparseRows::default(),
@@ -287,6 +415,9 @@ impl<C: Components> Model<C> {
             state_pattern_source: Vec::new(),
             nx: total.x,
             ny: total.y,
+            nz: total.z,
+            nd: total.d,
+            first_sample_column,
         };
         model.build_tape();
         Ok(model)
@@ -294,48 +425,79 @@ impl<C: Components> Model<C> {
 
     /// The chain rule through the connections, in evaluation order, recorded once:
     /// rows of every output (in evaluation order), then of every state derivative
-    /// (state `i` is row `ny + i`), over the columns: states, then free inputs.
+    /// (state `i` is row `ny + i`), then of every sample update (sample state `j` is
+    /// row `ny + nx + j`), over the columns: states, free inputs, sample states.
     fn build_tape(&mut self) {
+        #[derive(Clone, Copy, PartialEq)]
+        enum Pass {
+            Outputs,
+            States,
+            Samples,
+        }
         let instances = C::INSTANCES;
         let mut start = vec![0usize];
         let mut cols: Vec<u32> = Vec::new();
         let mut tape = Vec::new();
         let mut row_of_output = vec![usize::MAX; self.ny];
-        let outputs_then_states = self
+        let mut integration_tape_end: Option<usize> = None;
+        let passes = self
             .order
             .iter()
-            .map(|&k| (k, true))
-            .chain((0..instances.len()).map(|k| (k, false)));
-        for (k, output_pass) in outputs_then_states {
+            .map(|&k| (k, Pass::Outputs))
+            .chain((0..instances.len()).map(|k| (k, Pass::States)))
+            .chain((0..instances.len()).map(|k| (k, Pass::Samples)));
+        for (k, pass) in passes {
+            if pass == Pass::Samples {
+                integration_tape_end.get_or_insert(tape.len());
+            }
             let meta = instances[k].meta;
             let off = self.offsets[k].clone();
-            let (by_x, by_u, count, x_base) = if output_pass {
-                let base = off.jac + meta.dfdx.len() + meta.dfdu.len();
-                (meta.dydx, meta.dydu, meta.ny(), base)
-            } else {
-                (meta.dfdx, meta.dfdu, meta.nx(), off.jac)
+            let b = block_starts(meta);
+            // (pattern, start in the local buffer) over x, u and d, and the row count.
+            let (by_x, by_u, by_d, count) = match pass {
+                Pass::Outputs => (
+                    (meta.dydx, b[2]),
+                    (meta.dydu, b[3]),
+                    (meta.dydd, b[5]),
+                    meta.ny(),
+                ),
+                Pass::States => (
+                    (meta.dfdx, b[0]),
+                    (meta.dfdu, b[1]),
+                    (meta.dfdd, b[4]),
+                    meta.nx(),
+                ),
+                Pass::Samples => (
+                    (meta.dgdx, b[6]),
+                    (meta.dgdu, b[8]),
+                    (meta.dgdd, b[7]),
+                    meta.nd(),
+                ),
             };
-            let u_base = x_base + by_x.len();
+            let entries = |block: (&'static [(u32, u32)], usize), local_row: usize| {
+                let (pattern, base) = block;
+                pattern
+                    .iter()
+                    .enumerate()
+                    .filter(move |(_, p)| p.0 as usize == local_row)
+                    .map(move |(e, &(_, j))| (j as usize, (off.jac + base + e) as u32))
+            };
             for local_row in 0..count {
                 // (column, local jacobian entry, source entry or DIRECT)
                 let mut contributions: Vec<(u32, u32, u32)> = Vec::new();
-                for (e, &(_, j)) in by_x
-                    .iter()
-                    .enumerate()
-                    .filter(|(_, p)| p.0 as usize == local_row)
-                {
-                    contributions.push(((off.x + j as usize) as u32, (x_base + e) as u32, DIRECT));
+                for (j, local) in entries(by_x, local_row) {
+                    contributions.push(((off.x + j) as u32, local, DIRECT));
                 }
-                for (e, &(_, j)) in by_u
-                    .iter()
-                    .enumerate()
-                    .filter(|(_, p)| p.0 as usize == local_row)
-                {
-                    let input = off.u + j as usize;
+                for (j, local) in entries(by_d, local_row) {
+                    let column = self.first_sample_column + off.d + j;
+                    contributions.push((column as u32, local, DIRECT));
+                }
+                for (j, local) in entries(by_u, local_row) {
+                    let input = off.u + j;
                     match (self.source[input], self.free_column[input]) {
                         (Some(y), _) => {
                             // Evaluation order guarantees the source row exists when the
-                            // input feeds through; state rows come after all outputs.
+                            // input feeds through; later rows come after all outputs.
                             let r = row_of_output[y];
                             if r == usize::MAX {
                                 continue;
@@ -343,16 +505,16 @@ impl<C: Components> Model<C> {
                             for (offset, &column) in cols[start[r]..start[r + 1]].iter().enumerate()
                             {
                                 let entry = (start[r] + offset) as u32;
-                                contributions.push((column, (u_base + e) as u32, entry));
+                                contributions.push((column, local, entry));
                             }
                         }
                         (None, Some(column)) => {
-                            contributions.push((column as u32, (u_base + e) as u32, DIRECT));
+                            contributions.push((column as u32, local, DIRECT));
                         }
                         (None, None) => {}
                     }
                 }
-                if output_pass {
+                if pass == Pass::Outputs {
                     row_of_output[off.y + local_row] = start.len() - 1;
                 }
                 let mut row_cols: Vec<u32> = contributions.iter().map(|c| c.0).collect();
@@ -371,8 +533,10 @@ impl<C: Components> Model<C> {
                 }
             }
         }
+        let integration_tape_end = integration_tape_end.unwrap_or(tape.len());
         self.values = vec![0.0; cols.len()];
-        self.state_tape = tape
+        // Integration needs only the state columns of the output and state rows.
+        self.state_tape = tape[..integration_tape_end]
             .iter()
             .copied()
             .filter(|op| (cols[op.dst as usize] as usize) < self.nx)
@@ -419,14 +583,75 @@ impl<C: Components> Model<C> {
         &self.x_initial
     }
 
-    /// Current switch states.
+    /// Current discrete states: per instance, its switches then its sample states.
     pub fn switch_states(&self) -> &[f64] {
         &self.s
     }
 
-    /// Restore the switch states to their initial values (before a new run).
+    /// Restore the discrete states to their initial values (before a new run).
     pub fn reset_switches(&mut self) {
         self.s.copy_from_slice(&self.s_initial);
+    }
+
+    /// The seed of the model's random streams (0 unless set). Each instance draws
+    /// from its own stream, derived from this seed and its name
+    /// ([`crate::random::Stream`]), restarted at the beginning of every run.
+    pub fn seed(&self) -> u64 {
+        self.seed
+    }
+
+    /// Set the seed of the model's random streams.
+    pub fn set_seed(&mut self, seed: u64) {
+        self.seed = seed;
+    }
+
+    /// Everything discrete back to the start of a run at `(t, x)`: the discrete
+    /// states to their initial values, the random streams to their first draw, and
+    /// each sample clock to its first sample at `t + offset`.
+    pub fn reset_discrete(&mut self, t: f64, x: &[f64]) -> Result<(), SolveError> {
+        self.reset_switches();
+        for (stream, inst) in self.streams.iter_mut().zip(C::INSTANCES) {
+            *stream = Stream::new(self.seed, inst.name);
+        }
+        self.evaluate_outputs(t, x);
+        for k in 0..C::INSTANCES.len() {
+            self.clocks[k] = None;
+            if C::INSTANCES[k].meta.nd() == 0 {
+                continue;
+            }
+            let [tau, offset] = self.clock_at(k, t, x)?;
+            self.clocks[k] = Some(Clock {
+                anchor: t + offset,
+                count: 0,
+                tau,
+            });
+        }
+        self.next_sample = self.earliest_sample();
+        Ok(())
+    }
+
+    /// The `[tau, offset]` of instance `k`'s clock at `(t, x)`, checked.
+    fn clock_at(&self, k: usize, t: f64, x: &[f64]) -> Result<[f64; 2], SolveError> {
+        let (s, xk, u, _) = self.slices(k, x);
+        let [tau, offset] = self
+            .components
+            .sample_clock(k, t, xk, &self.s[s], &self.u[u]);
+        if !(tau > 0.0 && tau.is_finite() && offset.is_finite()) {
+            return Err(SolveError::SampleInterval {
+                t,
+                instance: C::INSTANCES[k].name.to_string(),
+                tau: if offset.is_finite() { tau } else { offset },
+            });
+        }
+        Ok([tau, offset])
+    }
+
+    fn earliest_sample(&self) -> Option<f64> {
+        self.clocks
+            .iter()
+            .flatten()
+            .map(Clock::next)
+            .min_by(f64::total_cmp)
     }
 
     fn slices<'a>(
@@ -442,7 +667,7 @@ impl<C: Components> Model<C> {
         let meta = C::INSTANCES[k].meta;
         let o = &self.offsets[k];
         (
-            o.s..o.s + meta.ns(),
+            o.s..o.s + meta.ns() + meta.nd(),
             &x[o.x..o.x + meta.nx()],
             o.u..o.u + meta.nu(),
             o.y..o.y + meta.ny(),
@@ -475,18 +700,19 @@ impl<C: Components> Model<C> {
         &self.y
     }
 
-    /// The flattened Jacobian at `(t, x)`: every output row and state row over the
-    /// columns (states, then free inputs, unless `states_only`).
+    /// The flattened Jacobian at `(t, x)`: with `states_only`, the state columns of
+    /// the output and state rows (what integration needs); otherwise every row
+    /// (outputs, states, sample updates) over every column (states, free inputs,
+    /// sample states).
     fn evaluate_jacobian(&mut self, t: f64, x: &[f64], states_only: bool) {
         self.evaluate_outputs(t, x);
         for k in 0..C::INSTANCES.len() {
             let meta = C::INSTANCES[k].meta;
             let (s, xk, u, _) = self.slices(k, x);
             let base = self.offsets[k].jac;
-            let (fx, rest) = self.local_jac[base..].split_at_mut(meta.dfdx.len());
-            let (fu, rest) = rest.split_at_mut(meta.dfdu.len());
-            let (yx, rest) = rest.split_at_mut(meta.dydx.len());
-            let yu = &mut rest[..meta.dydu.len()];
+            let b = block_starts(meta);
+            let local = &mut self.local_jac[base..base + b[9]];
+            let [fx, fu, yx, yu, fd, yd, gx, gd, gu] = split_blocks(local, &b);
             let blocks = JacobianBlocks {
                 dfdx: fx,
                 dfdu: fu,
@@ -494,7 +720,19 @@ impl<C: Components> Model<C> {
                 dydu: yu,
             };
             self.components
-                .jacobian(k, t, xk, &self.s[s], &self.u[u], blocks);
+                .jacobian(k, t, xk, &self.s[s.clone()], &self.u[u.clone()], blocks);
+            if states_only || meta.nd() == 0 {
+                continue;
+            }
+            let blocks = SampleJacobianBlocks {
+                dfdd: fd,
+                dydd: yd,
+                dgdx: gx,
+                dgdd: gd,
+                dgdu: gu,
+            };
+            self.components
+                .sample_jacobian(k, t, xk, &self.s[s], &self.u[u], blocks);
         }
         self.values.fill(0.0);
         let tape = if states_only {
@@ -532,9 +770,40 @@ impl<C: Components> Model<C> {
         self.label(i, |o| o.y, |m| m.outputs)
     }
 
-    /// Name of a switch state, `instance.port(k)`.
+    /// Name of switch scalar `i` (also zero-crossing function `i`), `instance.port(k)`.
     pub fn switch_label(&self, i: usize) -> String {
-        self.label(i, |o| o.s, |m| m.switches)
+        self.label(i, |o| o.z, |m| m.switches)
+    }
+
+    /// Name of sample-state scalar `j` (counted over the model's sample states).
+    pub fn sample_label(&self, j: usize) -> String {
+        self.label(j, |o| o.d, |m| m.samples)
+    }
+
+    /// Name of entry `i` of the discrete vector ([`Self::switch_states`]).
+    fn discrete_label(&self, i: usize) -> String {
+        let k = self.offsets.partition_point(|o| o.s <= i).saturating_sub(1);
+        let meta = C::INSTANCES[k].meta;
+        let local = i - self.offsets[k].s;
+        if local < meta.ns() {
+            self.switch_label(self.offsets[k].z + local)
+        } else {
+            self.sample_label(self.offsets[k].d + local - meta.ns())
+        }
+    }
+
+    /// Number of sample-state scalars.
+    pub fn n_samples(&self) -> usize {
+        self.nd
+    }
+
+    /// Current value of sample-state scalar `j`.
+    pub fn sample_value(&self, j: usize) -> f64 {
+        let (k, _, _) = self
+            .owner_port(j, |o| o.d, |m| m.samples)
+            .unwrap_or((0, &EMPTY_PORT, 0));
+        let o = &self.offsets[k];
+        self.s[o.s + C::INSTANCES[k].meta.ns() + j - o.d]
     }
 
     /// Unit of a global output.
@@ -766,16 +1035,45 @@ impl<C: Components> Model<C> {
             .collect()
     }
 
-    /// Exact linear model at `(t, x)` (no perturbation): A over the analysed states,
-    /// B for the named free inputs, C and D for the named outputs or states.
-    pub fn linearize(
+    /// Sample states that linear analysis keeps (all but the frozen ones).
+    pub fn analysed_samples(&self) -> Vec<usize> {
+        (0..self.nd)
+            .filter(|&j| {
+                self.port_of(j, |o| o.d, |m| m.samples)
+                    .is_some_and(|p| !p.frozen)
+            })
+            .collect()
+    }
+
+    /// The frozen states and sample states, named, with the reason.
+    fn frozen_names(&self) -> Vec<String> {
+        let is_frozen = |port: Option<&Port>| port.is_some_and(|p| p.frozen);
+        let states = (0..self.nx)
+            .filter(|&i| is_frozen(self.port_of(i, |o| o.x, |m| m.states)))
+            .map(|i| self.state_label(i));
+        let samples = (0..self.nd)
+            .filter(|&j| is_frozen(self.port_of(j, |o| o.d, |m| m.samples)))
+            .map(|j| self.sample_label(j));
+        states
+            .chain(samples)
+            .map(|name| format!("{name} (signal generator, held at its value)"))
+            .collect()
+    }
+
+    /// The dense blocks of the exact linearisation at `(t, x)` (see
+    /// [`crate::linear::SampledBlocks`]) over the analysed states and sample states,
+    /// the named free inputs and the named outputs (or states), with their names and
+    /// each analysed sample state's interval.
+    fn linear_blocks(
         &mut self,
         t: f64,
         x: &[f64],
         inputs: &[&str],
         outputs: &[&str],
-    ) -> Result<crate::linear::LinearModel, ModelError> {
+    ) -> Result<LinearBlocks, ModelError> {
+        check_operating_point(self.nx, t, x)?;
         let states = self.analysed_states();
+        let samples = self.analysed_samples();
         let mut input_cols = Vec::new();
         let mut input_names = Vec::new();
         for name in inputs {
@@ -802,57 +1100,174 @@ impl<C: Components> Model<C> {
                 }
             }
         }
+        let taus = samples
+            .iter()
+            .map(|&j| {
+                let (k, _, _) =
+                    self.owner_port(j, |o| o.d, |m| m.samples)
+                        .unwrap_or((0, &EMPTY_PORT, 0));
+                self.clock_at(k, t, x).map(|[tau, _]| (k, tau))
+            })
+            .collect::<Result<Vec<_>, _>>()
+            .map_err(|e| ModelError::Sampling(e.to_string()))?;
         self.evaluate_jacobian(t, x, false);
-        let state_col: Vec<Option<usize>> = {
-            let mut map = vec![None; self.nx];
-            for (n, &i) in states.iter().enumerate() {
-                map[i] = Some(n);
-            }
-            map
-        };
-        let (ns, ni, no) = (states.len(), input_cols.len(), out_rows.len());
-        let mut a = nalgebra::DMatrix::zeros(ns, ns);
-        let mut b = nalgebra::DMatrix::zeros(ns, ni);
-        let mut c = nalgebra::DMatrix::zeros(no, ns);
-        let mut d = nalgebra::DMatrix::zeros(no, ni);
-        let fill_row = |row: usize,
-                        r: usize,
-                        left: &mut nalgebra::DMatrix<f64>,
-                        right: &mut nalgebra::DMatrix<f64>| {
-            for e in self.rows.row(row) {
-                let col = self.rows.cols[e] as usize;
-                let v = self.values[e];
-                if col < self.nx {
-                    if let Some(j) = state_col[col] {
-                        left[(r, j)] = v;
-                    }
-                } else if let Some(j) = input_cols.iter().position(|&ic| ic == col) {
-                    right[(r, j)] = v;
-                }
-            }
-        };
-        for (r, &i) in states.iter().enumerate() {
-            fill_row(self.ny + i, r, &mut a, &mut b);
-        }
-        for (r, row) in out_rows.iter().enumerate() {
-            match *row {
-                OutputRow::Row(row) => fill_row(row, r, &mut c, &mut d),
-                OutputRow::State(i) => {
-                    if let Some(j) = state_col[i] {
-                        c[(r, j)] = 1.0;
+        let x_rows: Vec<usize> = states.iter().map(|&i| self.ny + i).collect();
+        let d_rows: Vec<usize> = samples.iter().map(|&j| self.ny + self.nx + j).collect();
+        let d_cols: Vec<usize> = samples
+            .iter()
+            .map(|&j| self.first_sample_column + j)
+            .collect();
+        let dense = |rows: &[usize], columns: &[usize]| self.dense(rows, columns);
+        let output_block = |columns: &[usize], unit_for_state: bool| {
+            let mut m = nalgebra::DMatrix::zeros(out_rows.len(), columns.len());
+            for (r, row) in out_rows.iter().enumerate() {
+                match *row {
+                    OutputRow::Row(row) => m.row_mut(r).copy_from(&self.dense(&[row], columns)),
+                    OutputRow::State(i) => {
+                        if let Some(j) = columns.iter().position(|&c| c == i) {
+                            m[(r, j)] = if unit_for_state { 1.0 } else { 0.0 };
+                        }
                     }
                 }
             }
-        }
-        Ok(crate::linear::LinearModel {
-            a,
-            b,
-            c,
-            d,
-            state_names: states.iter().map(|&i| self.state_label(i)).collect(),
+            m
+        };
+        let blocks = crate::linear::SampledBlocks {
+            a: dense(&x_rows, &states),
+            a_d: dense(&x_rows, &d_cols),
+            b: dense(&x_rows, &input_cols),
+            g_x: dense(&d_rows, &states),
+            g_d: dense(&d_rows, &d_cols),
+            g_w: dense(&d_rows, &input_cols),
+            c_x: output_block(&states, true),
+            c_d: output_block(&d_cols, false),
+            d_w: output_block(&input_cols, false),
+        };
+        let mut state_names: Vec<String> = states.iter().map(|&i| self.state_label(i)).collect();
+        state_names.extend(samples.iter().map(|&j| self.sample_label(j)));
+        Ok(LinearBlocks {
+            blocks,
+            taus,
+            state_names,
             input_names,
             output_names,
         })
+    }
+
+    /// Entries `(rows, columns)` of the last full Jacobian evaluation, dense.
+    fn dense(&self, rows: &[usize], columns: &[usize]) -> nalgebra::DMatrix<f64> {
+        let mut m = nalgebra::DMatrix::zeros(rows.len(), columns.len());
+        let width = self.first_sample_column + self.nd;
+        let mut position = vec![None; width];
+        for (j, &c) in columns.iter().enumerate() {
+            position[c] = Some(j);
+        }
+        for (r, &row) in rows.iter().enumerate() {
+            for e in self.rows.row(row) {
+                if let Some(j) = position[self.rows.cols[e] as usize] {
+                    m[(r, j)] = self.values[e];
+                }
+            }
+        }
+        m
+    }
+
+    /// Exact linear model at `(t, x)` (no perturbation): A over the analysed states,
+    /// B for the named free inputs, C and D for the named outputs or states.
+    ///
+    /// Sample states take part as the continuous equivalent of their difference
+    /// equations, `d' = (g(x, d, u) - d) / tau` (the quick look: a sampler or hold
+    /// becomes a lag of time constant `tau`, a Tustin integrator an integrator, and
+    /// both vanish for dynamics much slower than `1/tau`); for the exact discrete
+    /// model use [`Model::linearize_sampled`]. Frozen states (signal generators) are
+    /// left out and listed with the reason.
+    pub fn linearize(
+        &mut self,
+        t: f64,
+        x: &[f64],
+        inputs: &[&str],
+        outputs: &[&str],
+    ) -> Result<crate::linear::LinearModel, ModelError> {
+        let LinearBlocks {
+            blocks: b,
+            taus,
+            state_names,
+            input_names,
+            output_names,
+        } = self.linear_blocks(t, x, inputs, outputs)?;
+        let (n, nd) = (b.a.nrows(), b.g_d.nrows());
+        let inverse_tau = nalgebra::DMatrix::from_diagonal(&nalgebra::DVector::from_iterator(
+            nd,
+            taus.iter().map(|&(_, tau)| 1.0 / tau),
+        ));
+        let identity = nalgebra::DMatrix::<f64>::identity(nd, nd);
+        let mut a = nalgebra::DMatrix::zeros(n + nd, n + nd);
+        a.view_mut((0, 0), (n, n)).copy_from(&b.a);
+        a.view_mut((0, n), (n, nd)).copy_from(&b.a_d);
+        a.view_mut((n, 0), (nd, n))
+            .copy_from(&(&inverse_tau * &b.g_x));
+        a.view_mut((n, n), (nd, nd))
+            .copy_from(&(&inverse_tau * (&b.g_d - identity)));
+        let m = b.b.ncols();
+        let mut input = nalgebra::DMatrix::zeros(n + nd, m);
+        input.view_mut((0, 0), (n, m)).copy_from(&b.b);
+        input
+            .view_mut((n, 0), (nd, m))
+            .copy_from(&(&inverse_tau * &b.g_w));
+        let p = b.c_x.nrows();
+        let mut c = nalgebra::DMatrix::zeros(p, n + nd);
+        c.view_mut((0, 0), (p, n)).copy_from(&b.c_x);
+        c.view_mut((0, n), (p, nd)).copy_from(&b.c_d);
+        Ok(crate::linear::LinearModel {
+            a,
+            b: input,
+            c,
+            d: b.d_w,
+            state_names,
+            input_names,
+            output_names,
+            frozen_states: self.frozen_names(),
+        })
+    }
+
+    /// The exact discrete-time linear model at `(t, x)` of a model with sample states
+    /// (see [`crate::linear::SampledLinearModel`]): the continuous part under a
+    /// zero-order hold over the sample interval, composed with the sample updates.
+    /// Every analysed sample state must run at one interval `tau`; free inputs are
+    /// held over each interval; outputs are taken just before each sample.
+    pub fn linearize_sampled(
+        &mut self,
+        t: f64,
+        x: &[f64],
+        inputs: &[&str],
+        outputs: &[&str],
+    ) -> Result<crate::linear::SampledLinearModel, ModelError> {
+        let LinearBlocks {
+            blocks,
+            taus,
+            state_names,
+            input_names,
+            output_names,
+        } = self.linear_blocks(t, x, inputs, outputs)?;
+        let Some(&(first, tau)) = taus.first() else {
+            return Err(ModelError::Sampling(
+                "the model has no (unfrozen) sample states: use `linearize`".to_string(),
+            ));
+        };
+        if let Some(&(other, other_tau)) = taus.iter().find(|&&(_, tau_k)| tau_k != tau) {
+            return Err(ModelError::Sampling(format!(
+                "{} samples every {tau} s but {} every {other_tau} s; a sampled-data \
+                 model needs one interval",
+                C::INSTANCES[first].name,
+                C::INSTANCES[other].name
+            )));
+        }
+        let mut model = crate::linear::SampledLinearModel::from_blocks(&blocks, tau);
+        model.state_names = state_names;
+        model.input_names = input_names;
+        model.output_names = output_names;
+        model.frozen_states = self.frozen_names();
+        Ok(model)
     }
 
     /// Apply an EASY5 auxiliary input file: each name is a parameter, free input or
@@ -978,6 +1393,36 @@ enum Kind {
 enum OutputRow {
     Row(usize),
     State(usize),
+}
+
+/// What [`Model::linear_blocks`] returns.
+struct LinearBlocks {
+    blocks: crate::linear::SampledBlocks,
+    /// Instance and interval of each analysed sample state.
+    taus: Vec<(usize, f64)>,
+    state_names: Vec<String>,
+    input_names: Vec<String>,
+    output_names: Vec<String>,
+}
+
+/// A linearisation point must fit the model and be finite.
+fn check_operating_point(nx: usize, t: f64, x: &[f64]) -> Result<(), ModelError> {
+    if x.len() != nx {
+        return Err(ModelError::OperatingPoint(format!(
+            "x has {} values but the model has {nx} states",
+            x.len()
+        )));
+    }
+    if !t.is_finite() {
+        return Err(ModelError::OperatingPoint(format!("t = {t} is not finite")));
+    }
+    match x.iter().position(|v| !v.is_finite()) {
+        Some(i) => Err(ModelError::OperatingPoint(format!(
+            "x[{i}] = {} is not finite",
+            x[i]
+        ))),
+        None => Ok(()),
+    }
 }
 
 /// A recorded quantity: some global outputs or states.
@@ -1293,45 +1738,110 @@ impl<C: Components> crate::ode::OdeSystem for Model<C> {
     }
 
     fn n_events(&self) -> usize {
-        self.s.len()
+        self.nz
+    }
+
+    fn event_directions(&self) -> Vec<Direction> {
+        C::INSTANCES
+            .iter()
+            .flat_map(|i| i.meta.directions.iter().copied())
+            .collect()
     }
 
     fn events(&mut self, t: f64, x: &[f64], g: &mut [f64]) {
         self.evaluate_outputs(t, x);
         for k in 0..C::INSTANCES.len() {
             let (s, xk, u, _) = self.slices(k, x);
-            let range = s.clone();
+            let z = self.offsets[k].z;
+            let range = z..z + C::INSTANCES[k].meta.ns();
             self.components
                 .zero_crossings(k, t, xk, &self.s[s], &self.u[u], &mut g[range]);
         }
     }
 
-    fn apply_events(&mut self, t: f64, x: &[f64], crossed: &[bool]) {
+    /// Every update of the round is computed from the values before it (outputs and
+    /// inputs evaluated once, at the pre-instant state), then all are written.
+    fn apply_events(
+        &mut self,
+        t: f64,
+        x: &mut [f64],
+        fired: &[bool],
+        sample: bool,
+    ) -> Result<(), SolveError> {
         self.evaluate_outputs(t, x);
+        self.s_new.copy_from_slice(&self.s);
+        self.x_new.copy_from_slice(x);
         for k in 0..C::INSTANCES.len() {
+            let meta = C::INSTANCES[k].meta;
             let (s, xk, u, _) = self.slices(k, x);
-            let updates: Vec<(usize, f64)> = s
-                .clone()
-                .filter(|&j| crossed[j])
-                .map(|j| {
-                    let local = j - s.start;
-                    (
-                        j,
-                        self.components.switch_update(
-                            k,
-                            local,
-                            t,
-                            xk,
-                            &self.s[s.clone()],
-                            &self.u[u.clone()],
-                        ),
-                    )
-                })
-                .collect();
-            for (j, v) in updates {
-                self.s[j] = v;
+            let xr = self.offsets[k].x..self.offsets[k].x + meta.nx();
+            let z = self.offsets[k].z;
+            let fired_here = fired.get(z..z + meta.ns()).unwrap_or(&[]);
+            if fired_here.iter().any(|&f| f) {
+                self.components.switch_updates(
+                    k,
+                    fired_here,
+                    t,
+                    xk,
+                    &self.s[s.clone()],
+                    &self.u[u.clone()],
+                    &mut self.s_new[s.clone()],
+                    &mut self.x_new[xr],
+                );
+            }
+            let due = self.clocks[k].filter(|c| sample && c.next() <= t);
+            if let Some(clock) = due {
+                self.components.sample_update(
+                    k,
+                    t,
+                    xk,
+                    &self.s[s.clone()],
+                    &self.u[u],
+                    &mut self.streams[k],
+                    &mut self.s_new[s],
+                );
+                // The interval in force at this sample sets the next one.
+                let [tau, _] = self.clock_at(k, t, x)?;
+                self.clocks[k] = Some(if tau == clock.tau {
+                    Clock {
+                        count: clock.count + 1,
+                        ..clock
+                    }
+                } else {
+                    Clock {
+                        anchor: t,
+                        count: 1,
+                        tau,
+                    }
+                });
             }
         }
+        if let Some(i) = crate::solve::events::first_non_finite(&self.x_new) {
+            return Err(SolveError::NonFinite {
+                t,
+                state: format!("{} (reset)", self.state_label(i)),
+                value: self.x_new[i],
+            });
+        }
+        if let Some(i) = crate::solve::events::first_non_finite(&self.s_new) {
+            return Err(SolveError::NonFinite {
+                t,
+                state: self.discrete_label(i),
+                value: self.s_new[i],
+            });
+        }
+        self.s.copy_from_slice(&self.s_new);
+        x.copy_from_slice(&self.x_new);
+        self.next_sample = self.earliest_sample();
+        Ok(())
+    }
+
+    fn next_sample(&self) -> Option<f64> {
+        self.next_sample
+    }
+
+    fn event_name(&self, i: usize) -> String {
+        self.switch_label(i)
     }
 
     fn state_name(&self, i: usize) -> String {
@@ -1425,11 +1935,31 @@ macro_rules! model {
                 let _ = index;
             }
 
-            fn switch_update(&self, k: usize, j: usize, t: f64, x: &[f64], s: &[f64], u: &[f64]) -> f64 {
+            #[allow(clippy::too_many_arguments)]
+            fn switch_updates(&self, k: usize, fired: &[bool], t: f64, x: &[f64], s: &[f64], u: &[f64], s_new: &mut [f64], x_new: &mut [f64]) {
                 let mut index = 0usize;
-                $(if k == index { return $crate::Component::switch_update(&self.$inst, j, t, x, s, u); } index += 1;)*
+                $(if k == index { return $crate::Component::switch_updates(&self.$inst, fired, t, x, s, u, s_new, x_new); } index += 1;)*
                 let _ = index;
-                f64::NAN
+            }
+
+            fn sample_clock(&self, k: usize, t: f64, x: &[f64], s: &[f64], u: &[f64]) -> [f64; 2] {
+                let mut index = 0usize;
+                $(if k == index { return $crate::Component::sample_clock(&self.$inst, t, x, s, u); } index += 1;)*
+                let _ = index;
+                [f64::INFINITY, 0.0]
+            }
+
+            #[allow(clippy::too_many_arguments)]
+            fn sample_update(&self, k: usize, t: f64, x: &[f64], s: &[f64], u: &[f64], rng: &mut $crate::random::Stream, s_new: &mut [f64]) {
+                let mut index = 0usize;
+                $(if k == index { return $crate::Component::sample_update(&self.$inst, t, x, s, u, rng, s_new); } index += 1;)*
+                let _ = index;
+            }
+
+            fn sample_jacobian(&self, k: usize, t: f64, x: &[f64], s: &[f64], u: &[f64], jac: $crate::SampleJacobianBlocks<'_>) {
+                let mut index = 0usize;
+                $(if k == index { return $crate::Component::sample_jacobian(&self.$inst, t, x, s, u, jac); } index += 1;)*
+                let _ = (index, jac);
             }
 
             fn set_parameter(&mut self, k: usize, name: &str, values: &[f64]) -> ::core::result::Result<(), $crate::ParameterError> {

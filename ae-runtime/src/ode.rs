@@ -1,7 +1,10 @@
-//! What an integrator sees of a model: a first-order system with an exact Jacobian and
-//! switch (zero-crossing) events.
+//! What an integrator sees of a model: a first-order system with an exact Jacobian,
+//! switch (zero-crossing) events and sample (time) events.
 
 use faer::MatMut;
+
+use crate::component::Direction;
+use crate::solve::SolveError;
 
 /// The structural non-zeros of a sparse `df/dx`, compressed by column: the rows of
 /// column `j` are `row_idx[col_ptr[j]..col_ptr[j + 1]]`, strictly increasing.
@@ -37,11 +40,33 @@ pub trait OdeSystem {
     fn n_events(&self) -> usize {
         0
     }
-    /// Zero-crossing functions at `(t, x)` under the current switch states.
+    /// The direction in which each zero-crossing function fires.
+    fn event_directions(&self) -> Vec<Direction> {
+        vec![Direction::Either; self.n_events()]
+    }
+    /// Zero-crossing functions at `(t, x)` under the current discrete states.
     fn events(&mut self, _t: f64, _x: &[f64], _g: &mut [f64]) {}
-    /// Apply the switch changes for the functions flagged in `crossed` at time `t`.
-    /// After it returns the right-hand side may be discontinuous at `t`.
-    fn apply_events(&mut self, _t: f64, _x: &[f64], _crossed: &[bool]) {}
+    /// One round of updates at the instant `t`, all computed from the values before
+    /// it and then applied together: the switches flagged in `fired`, the state resets
+    /// they carry (written into `x`), and, when `sample` is true, every sample whose
+    /// time has come. After it returns the right-hand side may be discontinuous at `t`.
+    fn apply_events(
+        &mut self,
+        _t: f64,
+        _x: &mut [f64],
+        _fired: &[bool],
+        _sample: bool,
+    ) -> Result<(), SolveError> {
+        Ok(())
+    }
+    /// The time of the next sample (a time event), if the system samples.
+    fn next_sample(&self) -> Option<f64> {
+        None
+    }
+    /// Human-readable name of zero-crossing function `i` (its switch), for errors.
+    fn event_name(&self, i: usize) -> String {
+        format!("event {i}")
+    }
     /// Human-readable name of state `i` (component and port), for error messages.
     fn state_name(&self, i: usize) -> String {
         format!("x[{i}]")

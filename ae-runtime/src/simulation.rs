@@ -2,7 +2,6 @@
 //! recorded outputs as a [`TimeHistory`].
 
 use crate::model::{Components, Model, ModelError, Signal};
-use crate::ode::OdeSystem;
 use crate::output::{OutputError, TimeHistory};
 use crate::solve::{simulate, RunSummary, SimOptions, SolveError};
 
@@ -15,8 +14,6 @@ pub enum SimulationError {
     Solve(#[from] SolveError),
     #[error(transparent)]
     Output(#[from] OutputError),
-    #[error("switch states did not settle at t = {t} s: {switch} keeps changing")]
-    SwitchesUnsettled { t: f64, switch: String },
 }
 
 /// The recorded outputs and what the run cost.
@@ -27,25 +24,16 @@ pub struct Simulation {
 }
 
 impl<C: Components> Model<C> {
-    /// Bring the switch states in line with the initial state: a switch whose
-    /// zero-crossing function is already >= 0 at the start changes, repeatedly, until
-    /// every function is negative (a gust starting at t = 0 is on from the start).
-    pub fn initialize_switches(&mut self, t: f64, x: &[f64]) -> Result<(), SimulationError> {
-        let n = self.n_events();
-        let mut g = vec![0.0; n];
-        for _ in 0..=4 * n {
-            self.events(t, x, &mut g);
-            let crossed: Vec<bool> = g.iter().map(|&v| v >= 0.0).collect();
-            if !crossed.iter().any(|&c| c) {
-                return Ok(());
-            }
-            self.apply_events(t, x, &crossed);
-        }
-        let first = g.iter().position(|&v| v >= 0.0).unwrap_or(0);
-        Err(SimulationError::SwitchesUnsettled {
-            t,
-            switch: self.switch_label(first),
-        })
+    /// Bring the discrete states in line with the state `x` at `t`, as a run starting
+    /// there does: everything discrete restarts ([`Model::reset_discrete`]), then the
+    /// start instant is resolved (samples due at `t`, and every switch whose function
+    /// is already past its threshold, cascading; see [`crate::solve::events`]).
+    /// Returns the state after the instant's resets (`x` itself when none applies).
+    pub fn initialize_switches(&mut self, t: f64, x: &[f64]) -> Result<Vec<f64>, SimulationError> {
+        self.reset_discrete(t, x)?;
+        let mut x = x.to_vec();
+        crate::solve::events::resolve_start(self, t, &mut x)?;
+        Ok(x)
     }
 
     /// Simulate from the initial state and record the named signals
@@ -75,9 +63,8 @@ impl<C: Components> Model<C> {
             }
             signals.push(signal);
         }
-        self.reset_switches();
         let x0 = self.initial_state().to_vec();
-        self.initialize_switches(options.t_start, &x0)?;
+        self.reset_discrete(options.t_start, &x0)?;
         let mut history = TimeHistory::new(names, units);
         let mut row = Vec::new();
         let mut failure = None;

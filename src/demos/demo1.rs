@@ -8,7 +8,7 @@ use crate::components::{
     Gust, LateralDerivatives, LinearLateral, LinearLongitudinal, LongitudinalDerivatives, Units,
 };
 use crate::runtime::io::{read_ax, read_matrix_file};
-use crate::runtime::Model;
+use crate::runtime::{Components, Model};
 
 use super::DemoError;
 
@@ -66,11 +66,19 @@ pub const DISPLAYS: [(&str, &str, &[&str]); 6] = [
 /// Table 2-4 from `demo1_gusts.ax`.
 pub fn build(data: &Path) -> Result<Model<Demo1>, DemoError> {
     let mut model = Demo1::default().build()?;
+    configure(&mut model, data)?;
+    Ok(model)
+}
+
+/// Give any model holding demo 1's instances (`lo`, `la`, `ll`, `ld`, `gu`, `gu11`,
+/// under those names) demo 1's data, as [`build`] does: a model that adds to demo 1
+/// (a controller, a sensor) starts from the tutorial's airframe this way.
+pub fn configure<C: Components>(model: &mut Model<C>, data: &Path) -> Result<(), DemoError> {
     let lo = read_matrix_file(&data.join("ae_derivatives_lo.V4x18"))?;
     model.set_parameter("lo", "cof", &lo.values)?;
     let la = read_matrix_file(&data.join("ae_derivatives_la.V4x16"))?;
     model.set_parameter("la", "cof", &la.values)?;
     model.apply_aux(&read_ax(&data.join("si3.ax"))?)?;
     model.apply_aux(&read_ax(&data.join("demo1_gusts.ax"))?)?;
-    Ok(model)
+    Ok(())
 }

@@ -184,8 +184,18 @@ impl<C: Component> Component for ComputedMatrices<C> {
     fn zero_crossings(&self, t: f64, x: &[f64], s: &[f64], u: &[f64], z: &mut [f64]) {
         self.0.zero_crossings(t, x, s, &Self::zeroed(u), z)
     }
-    fn switch_update(&self, k: usize, t: f64, x: &[f64], s: &[f64], u: &[f64]) -> f64 {
-        self.0.switch_update(k, t, x, s, &Self::zeroed(u))
+    fn switch_updates(
+        &self,
+        fired: &[bool],
+        t: f64,
+        x: &[f64],
+        s: &[f64],
+        u: &[f64],
+        s_new: &mut [f64],
+        x_new: &mut [f64],
+    ) {
+        self.0
+            .switch_updates(fired, t, x, s, &Self::zeroed(u), s_new, x_new)
     }
     fn set_parameter(&mut self, name: &str, values: &[f64]) -> Result<(), ParameterError> {
         self.0.set_parameter(name, values)
@@ -1059,8 +1069,9 @@ fn gust_starting_at_time_zero_is_on_from_the_start() {
             0.0
         }
     });
-    // The start is no crossing during the run: only the end at 2 s is.
-    assert_events("tst 0", &run, &[2.0]);
+    // The start is an instant too: the gust switches on there (its rising function
+    // is already at zero), and off at the end, 2 s.
+    assert_events("tst 0", &run, &[0.0, 2.0]);
     assert!(
         (run.wm[2][5] - 2.0).abs() < 1e-9,
         "quarter-way through: MAG/2"

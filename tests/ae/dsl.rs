@@ -1,12 +1,15 @@
 //! The `component!` DSL: every function and construct of the equation language, on
 //! small components defined here. Expected values are the same formulas written by
 //! hand in Rust (plain arithmetic, no macro); Jacobians are checked against central
-//! finite differences (`ae::runtime::check::component_jacobian`); sparsity patterns,
-//! metadata and parameter access against what the declarations say.
+//! finite differences (`ae::runtime::check::component_jacobian`, and
+//! `assert_sample_jacobian` below for the sample blocks); sparsity patterns, metadata
+//! and parameter access against what the declarations say; random draws against draws
+//! taken by hand from a `Stream` with the same seed.
 
 use ae::component;
 use ae::runtime::check::component_jacobian;
-use ae::runtime::{Component, ComponentMeta, ParameterError, Port, TableError};
+use ae::runtime::random::Stream;
+use ae::runtime::{Component, ComponentMeta, Direction, ParameterError, Port, TableError};
 
 // ---------------------------------------------------------------------------------
 // Helpers
@@ -42,6 +45,30 @@ fn crossings_of<C: Component>(c: &C, t: f64, x: &[f64], s: &[f64], u: &[f64]) ->
     let mut z = vec![f64::NAN; C::META.ns()];
     c.zero_crossings(t, x, s, u, &mut z);
     z
+}
+
+/// `(s_new, x_new)` after `switch_updates` with the switches `fired`, starting from NaN
+/// (the model starts from `s`, `x`) so that what the code writes, and only that, is seen.
+fn switch_updates_of<C: Component>(
+    c: &C,
+    fired: &[bool],
+    (t, x, s, u): (f64, &[f64], &[f64], &[f64]),
+) -> (Vec<f64>, Vec<f64>) {
+    let mut s_new = vec![f64::NAN; s.len()];
+    let mut x_new = vec![f64::NAN; x.len()];
+    c.switch_updates(fired, t, x, s, u, &mut s_new, &mut x_new);
+    (s_new, x_new)
+}
+
+/// `None`: left untouched (still NaN); `Some(v)`: written, equal to `v` to 1e-12.
+fn assert_written(actual: &[f64], expected: &[Option<f64>], what: &str) {
+    assert_eq!(actual.len(), expected.len(), "{what}: length");
+    for (k, (&a, e)) in actual.iter().zip(expected).enumerate() {
+        match e {
+            None => assert!(a.is_nan(), "{what}[{k}]: written ({a:e}) but should not be"),
+            Some(e) => assert_close(&[a], &[*e], &format!("{what}[{k}]")),
+        }
+    }
 }
 
 /// Outputs and derivatives of `c` at `(c, t, x, s, u)` against the hand-written values.
@@ -1038,6 +1065,17 @@ fn metadata_describes_the_declaration() {
 
     expect_port(&m.switches[0], "mode", (1, 1, 0), "-", "");
     assert_eq!(m.switch_initial, &[1.0]);
+    // a plain crossing fires both ways; no sample states, so no sample blocks
+    assert_eq!(m.directions, &[Direction::Either]);
+    assert_eq!((m.nd(), m.samples.len()), (0, 0));
+    assert!([m.dfdd, m.dydd, m.dgdx, m.dgdd, m.dgdu]
+        .iter()
+        .all(|p| p.is_empty()));
+    assert_eq!(
+        Described::default().sample_clock(0.0, m.state_initial, m.switch_initial, &[0.0; 9]),
+        [f64::INFINITY, 0.0],
+        "the default clock: never"
+    );
 
     let o = m.outputs;
     expect_port(&o[0], "pw", (1, 1, 0), "kg*m^2/s^3", "Power");
@@ -1099,7 +1137,11 @@ fn described_evaluates_and_differentiates() {
             &[x[0] - 10.0],
             "Described crossing",
         );
-        assert_eq!(c.switch_update(0, 0.0, &x, &s, &u), -s[0]);
+        let (s_new, x_new) = switch_updates_of(&c, &[true], (0.0, &x, &s, &u));
+        assert_written(&s_new, &[Some(-s[0])], "Described update");
+        assert_written(&x_new, &[None; 4], "Described resets (none)");
+        let (s_new, _) = switch_updates_of(&c, &[false], (0.0, &x, &s, &u));
+        assert_written(&s_new, &[None], "Described, not fired");
         assert_jacobian(&c, 0.0, &x, &s, &u);
     }
     // the model's defaults are what the generated code starts from
@@ -1171,12 +1213,11 @@ fn switch_states_cross_and_update() {
         &[0.8 - 1.0, 0.8 - 0.5, 0.3 - 5.0],
         "crossings",
     );
-    let updates: Vec<f64> = (0..3).map(|k| c.switch_update(k, t, &x, &s, &u)).collect();
+    let (updates, _) = switch_updates_of(&c, &[true; 3], (t, &x, &s, &u));
     assert_close(&updates, &[-1.0, 4.0, 5.0 + 5.0 + 0.3], "updates");
-    assert!(
-        c.switch_update(3, t, &x, &s, &u).is_nan(),
-        "no fourth switch"
-    );
+    // only the fired switches are written
+    let (updates, _) = switch_updates_of(&c, &[false, true, false], (t, &x, &s, &u));
+    assert_written(&updates, &[None, Some(4.0), None], "count[0] fired");
     assert_close(&derivatives_of(&c, t, &x, &s, &u), &[2.0], "moving forward");
     assert_close(&outputs_of(&c, t, &x, &s, &u), &[0.8 + 3.0], "y");
 
@@ -1189,7 +1230,7 @@ fn switch_states_cross_and_update() {
         &[-2.0 + 0.4, -0.4 - 1.0, 7.5 - 10.0],
         "crossings",
     );
-    let updates: Vec<f64> = (0..3).map(|k| c.switch_update(k, t, &x, &s, &u)).collect();
+    let (updates, _) = switch_updates_of(&c, &[true; 3], (t, &x, &s, &u));
     assert_close(&updates, &[1.0, 5.0, 10.0 + 5.0 + 2.0 * 7.5], "updates");
     assert_close(&derivatives_of(&c, t, &x, &s, &u), &[-2.0], "moving back");
     assert_close(&outputs_of(&c, t, &x, &s, &u), &[0.4 + 4.0], "y");
@@ -1209,11 +1250,577 @@ fn switch_states_cross_and_update() {
     }
 }
 
+// ---------------------------------------------------------------------------------
+// Directed crossings
+// ---------------------------------------------------------------------------------
+
+component! {
+    /// One switch per direction: `rising`, `falling` (on a vector switch) and plain.
+    struct Directed {
+        states {
+            x: f64 [m] = 0.0,
+        }
+        switches {
+            up: f64 [-] = 0.0,
+            down: [f64; 2] [-] = 0.0,
+            any: f64 [-] = 0.0,
+        }
+        outputs {
+            y: f64 [m],
+        }
+        equations {
+            der(x) = 1.0;
+            y = x;
+            crossing(up) = rising(x - 1.0);
+            update(up) = up + 1.0;
+            crossing(down) = falling([2.0 - x, 3.0 * up - x]);
+            update(down) = [down[0] + 1.0, down[1] + 1.0];
+            crossing(any) = x - 4.0;
+            update(any) = -any;
+        }
+    }
+}
+
+#[test]
+fn crossings_carry_their_direction() {
+    let m = Directed::META;
+    // one direction per switch scalar: the vector switch gives both elements its own
+    assert_eq!(
+        m.directions,
+        &[
+            Direction::Rising,
+            Direction::Falling,
+            Direction::Falling,
+            Direction::Either
+        ]
+    );
+    // the wrapper only gives the direction: the functions are the wrapped expressions
+    let c = Directed::default();
+    for (x, s) in [(0.3, [1.0, 0.0, 2.0, -1.0]), (2.5, [0.0, 1.0, 0.0, 1.0])] {
+        assert_close(
+            &crossings_of(&c, 0.0, &[x], &s, &[]),
+            &[x - 1.0, 2.0 - x, 3.0 * s[0] - x, x - 4.0],
+            "Directed crossings",
+        );
+    }
+}
+
+// ---------------------------------------------------------------------------------
+// State resets
+// ---------------------------------------------------------------------------------
+
+component! {
+    /// A ball bouncing on the floor, with a lap counter whose resets overlap the bounce's.
+    struct Ball {
+        parameters {
+            /// Coefficient of restitution
+            e: f64 [-] = 0.8,
+            g: f64 [m/s^2] = 9.81,
+        }
+        inputs {
+            kick: f64 [m/s] = 0.0,
+        }
+        states {
+            h: f64 [m] = 1.0,
+            v: f64 [m/s] = 0.0,
+            w: [f64; 2] [-] = 0.0,
+        }
+        switches {
+            bounce: f64 [-] = 0.0,
+            lap: f64 [-] = 0.0,
+            pair: [f64; 2] [-] = 0.0,
+        }
+        outputs {
+            y: f64 [m],
+        }
+        equations {
+            der(h) = v;
+            der(v) = -g;
+            der(w) = [h, v];
+            y = h;
+            crossing(bounce) = falling(h);
+            update(bounce) = bounce + 1.0;
+            reset(v, bounce) = -e * v + kick;
+            reset(h, bounce) = 0.0;
+            crossing(lap) = t - 1.0;
+            update(lap) = lap + 1.0;
+            // a vector state, from values before the event (h, bounce as they were)
+            reset(w, lap) = [v, h * bounce];
+            // v is reset by two switches: when both fire, lap (flat index 1) wins
+            reset(v, lap) = 2.0 * v - w[0];
+            crossing(pair) = [h - 0.5, v];
+            update(pair) = [pair[1], pair[0]];
+        }
+    }
+}
+
+#[test]
+fn resets_apply_with_their_switch_from_values_before_the_event() {
+    let c = Ball::default();
+    let (e, t) = (0.8, 1.0);
+    let (x, s, u) = ([0.2, -3.0, 0.7, -0.4], [2.0, 5.0, 7.0, 11.0], [0.5]);
+    let at = (t, &x[..], &s[..], &u[..]);
+    let (h, v, w0) = (x[0], x[1], x[2]);
+    let (bounce, lap) = (s[0], s[1]);
+    let none = [false; 4];
+
+    // nothing fired: nothing written
+    let (s_new, x_new) = switch_updates_of(&c, &none, at);
+    assert_written(&s_new, &[None; 4], "no switch");
+    assert_written(&x_new, &[None; 4], "no reset");
+
+    // the bounce: its update, and its resets of h and v only
+    let (s_new, x_new) = switch_updates_of(&c, &[true, false, false, false], at);
+    assert_written(&s_new, &[Some(bounce + 1.0), None, None, None], "bounce");
+    assert_written(
+        &x_new,
+        &[Some(0.0), Some(-e * v + u[0]), None, None],
+        "bounce resets",
+    );
+
+    // the lap: w from the values before the event, and v
+    let (s_new, x_new) = switch_updates_of(&c, &[false, true, false, false], at);
+    assert_written(&s_new, &[None, Some(lap + 1.0), None, None], "lap");
+    assert_written(
+        &x_new,
+        &[None, Some(2.0 * v - w0), Some(v), Some(h * bounce)],
+        "lap resets",
+    );
+
+    // both at once: every value from before the event (w[1] = h * bounce with the old
+    // h and bounce, not 0 and bounce + 1), and v reset by lap, the later switch
+    let (s_new, x_new) = switch_updates_of(&c, &[true, true, false, false], at);
+    assert_written(
+        &s_new,
+        &[Some(bounce + 1.0), Some(lap + 1.0), None, None],
+        "both",
+    );
+    assert_written(
+        &x_new,
+        &[Some(0.0), Some(2.0 * v - w0), Some(v), Some(h * bounce)],
+        "both resets",
+    );
+
+    // one element of a vector switch: the other keeps its value, no resets
+    let (s_new, x_new) = switch_updates_of(&c, &[false, false, true, false], at);
+    assert_written(&s_new, &[None, None, Some(s[3]), None], "pair[0]");
+    assert_written(&x_new, &[None; 4], "pair resets (none)");
+    let (s_new, _) = switch_updates_of(&c, &[false, false, true, true], at);
+    assert_written(
+        &s_new,
+        &[None, None, Some(s[3]), Some(s[2])],
+        "pair swapped",
+    );
+
+    assert_eq!(
+        Ball::META.directions,
+        &[
+            Direction::Falling,
+            Direction::Either,
+            Direction::Either,
+            Direction::Either
+        ]
+    );
+    // resets are not part of the continuous dynamics: the Jacobian is that of der()
+    assert_jacobian(&c, t, &x, &s, &u);
+}
+
+// ---------------------------------------------------------------------------------
+// Sample states
+// ---------------------------------------------------------------------------------
+
+component! {
+    /// Sample states read by every kind of equation, updated every `tau` from `tau / 2`.
+    struct Held {
+        parameters {
+            tau: f64 [s] = 0.1,
+            a: f64 [-] = 0.5,
+            k: [f64; 2] [-] = [1.0, -2.0],
+        }
+        inputs {
+            u: f64 [-] = 0.0,
+            w: [f64; 2] [-] = 0.0,
+        }
+        states {
+            x: f64 [-] = 0.0,
+        }
+        switches {
+            sw: f64 [-] = 0.0,
+        }
+        samples(tau, 0.5 * tau) {
+            /// Filtered input
+            d: f64 [-] = 0.25,
+            /// A held pair
+            #[frozen]
+            m: [f64; 2] [m] = [1.0, 2.0],
+        }
+        outputs {
+            y: f64 [-],
+            z: [f64; 2] [-],
+        }
+        equations {
+            der(x) = d * x - m[0] + sin(m[1]) * u;
+            y = d * d + x;
+            z = k * m[0] + w;
+            crossing(sw) = d - 1.0;
+            update(sw) = sw + m[1];
+            reset(x, sw) = d + m[0];
+            update(d) = a * d + u * x + sin(d);
+            update(m) = [m[0] * m[1] + x, exp(-m[0]) + w[1] * d];
+        }
+    }
+}
+
+/// The values of the five sample blocks, in the order of the META patterns (NaN where
+/// the generated code wrote nothing).
+fn sample_jacobian_of<C: Component>(
+    c: &C,
+    t: f64,
+    x: &[f64],
+    s: &[f64],
+    u: &[f64],
+) -> [Vec<f64>; 5] {
+    let m = C::META;
+    let mut values = [m.dfdd, m.dydd, m.dgdx, m.dgdd, m.dgdu].map(|p| vec![f64::NAN; p.len()]);
+    let [dfdd, dydd, dgdx, dgdd, dgdu] = &mut values;
+    c.sample_jacobian(
+        t,
+        x,
+        s,
+        u,
+        ae::runtime::SampleJacobianBlocks {
+            dfdd,
+            dydd,
+            dgdx,
+            dgdd,
+            dgdu,
+        },
+    );
+    values
+}
+
+/// The new sample states `s_new[ns..]` after one `sample_update` drawing from
+/// `Stream::new(seed, "test")`.
+fn sample_update_of<C: Component>(
+    c: &C,
+    seed: u64,
+    (t, x, s, u): (f64, &[f64], &[f64], &[f64]),
+) -> Vec<f64> {
+    let mut s_new = vec![f64::NAN; s.len()];
+    c.sample_update(t, x, s, u, &mut Stream::new(seed, "test"), &mut s_new);
+    assert!(
+        s_new[..C::META.ns()].iter().all(|v| v.is_nan()),
+        "sample_update writes switch states"
+    );
+    s_new[C::META.ns()..].to_vec()
+}
+
+/// The sample Jacobian blocks against central differences of the derivatives and
+/// outputs (with respect to the sample states) and of `sample_update` (with respect to
+/// states, sample states and inputs), every entry of each dense block compared, as
+/// `check::component_jacobian` does for the other four: step 1e-6 max(1, |v|), error
+/// relative to max(1, |analytic|), asserted below 1e-6. A sample update with draws is
+/// differenced with the same seed at every point, so its draws are constants, as the
+/// Jacobian takes them; returns the number of non-zero entries compared.
+fn assert_sample_jacobian<C: Component>(c: &C, t: f64, x: &[f64], s: &[f64], u: &[f64]) -> usize {
+    let m = C::META;
+    let (nx, nu, ny, ns, nd) = (m.nx(), m.nu(), m.ny(), m.ns(), m.nd());
+    let values = sample_jacobian_of(c, t, x, s, u);
+    let blocks = [
+        ("df/dd", m.dfdd, nx, nd),
+        ("dy/dd", m.dydd, ny, nd),
+        ("dg/dx", m.dgdx, nd, nx),
+        ("dg/dd", m.dgdd, nd, nd),
+        ("dg/du", m.dgdu, nd, nu),
+    ];
+    let dense = |k: usize| {
+        let (_, pattern, rows, cols) = blocks[k];
+        let mut d = vec![0.0; rows * cols];
+        for (&(i, j), &v) in pattern.iter().zip(&values[k]) {
+            d[i as usize * cols + j as usize] = v;
+        }
+        d
+    };
+    let eval_fy = |s: &[f64]| [derivatives_of(c, t, x, s, u), outputs_of(c, t, x, s, u)].concat();
+    let eval_g = |x: &[f64], s: &[f64], u: &[f64]| sample_update_of(c, 7, (t, x, s, u));
+    let central = |v: &[f64], j: usize, f: &dyn Fn(&[f64]) -> Vec<f64>| {
+        let h = 1e-6 * v[j].abs().max(1.0);
+        let (mut plus, mut minus) = (v.to_vec(), v.to_vec());
+        plus[j] += h;
+        minus[j] -= h;
+        let (up, down) = (f(&plus), f(&minus));
+        up.iter()
+            .zip(&down)
+            .map(|(a, b)| (a - b) / (2.0 * h))
+            .collect::<Vec<_>>()
+    };
+    let mut entries = 0;
+    let mut compare = |k: usize, column: usize, fd: &[f64]| {
+        let (name, _, rows, cols) = blocks[k];
+        let analytic = dense(k);
+        for (i, &fd) in fd.iter().enumerate().take(rows) {
+            let a = analytic[i * cols + column];
+            entries += usize::from(a != 0.0);
+            let error = (a - fd).abs() / a.abs().max(1.0);
+            assert!(
+                error < 1e-6,
+                "{} {name}({i},{column}): analytic {a:e}, finite difference {fd:e}",
+                m.type_name
+            );
+        }
+    };
+    for j in 0..nd {
+        let d = central(s, ns + j, &eval_fy);
+        compare(0, j, &d[..nx]);
+        compare(1, j, &d[nx..]);
+        compare(3, j, &central(s, ns + j, &|s| eval_g(x, s, u)));
+    }
+    for j in 0..nx {
+        compare(2, j, &central(x, j, &|x| eval_g(x, s, u)));
+    }
+    for j in 0..nu {
+        compare(4, j, &central(u, j, &|u| eval_g(x, s, u)));
+    }
+    entries
+}
+
+#[test]
+fn sample_states_are_declared_read_and_updated() {
+    let m = Held::META;
+    assert_eq!((m.nx(), m.nu(), m.ns(), m.nd(), m.ny()), (1, 3, 1, 3, 3));
+    // ports count their offsets from the first sample state; #[frozen] is kept
+    expect_port(&m.samples[0], "d", (1, 1, 0), "-", "Filtered input");
+    expect_port(&m.samples[1], "m", (2, 1, 1), "m", "A held pair");
+    assert_eq!(
+        m.samples.iter().map(|p| p.frozen).collect::<Vec<_>>(),
+        [false, true]
+    );
+    assert_eq!(m.sample_initial, &[0.25, 1.0, 2.0]);
+
+    let mut c = Held::default();
+    let (a, k) = (0.5, [1.0, -2.0]);
+    // s = [sw, d, m0, m1]: the switch first, then the sample states
+    let points = [
+        (0.3, [0.7], [1.0, 0.25, -1.5, 0.4], [0.6, 2.0, -0.3]),
+        (2.1, [-1.2], [-2.0, 1.3, 0.8, -2.2], [-0.9, -1.0, 1.7]),
+    ];
+    for (t, x, s, u) in points {
+        let (x0, sw, d, m0, m1) = (x[0], s[0], s[1], s[2], s[3]);
+        assert_evaluates(
+            (&c, t, &x, &s, &u),
+            &[d * d + x0, k[0] * m0 + u[1], k[1] * m0 + u[2]],
+            &[d * x0 - m0 + m1.sin() * u[0]],
+            "Held",
+        );
+        assert_close(
+            &crossings_of(&c, t, &x, &s, &u),
+            &[d - 1.0],
+            "Held crossing",
+        );
+        let (s_new, x_new) = switch_updates_of(&c, &[true], (t, &x, &s, &u));
+        assert_written(&s_new, &[Some(sw + m1), None, None, None], "Held update");
+        assert_written(&x_new, &[Some(d + m0)], "Held reset");
+        // no draws: the stream is left as it was
+        let mut rng = Stream::new(1, "held");
+        let mut s_new = vec![f64::NAN; 4];
+        c.sample_update(t, &x, &s, &u, &mut rng, &mut s_new);
+        assert_eq!(rng, Stream::new(1, "held"), "Held draws nothing");
+        assert_written(
+            &s_new,
+            &[
+                None,
+                Some(a * d + u[0] * x0 + d.sin()),
+                Some(m0 * m1 + x0),
+                Some((-m0).exp() + u[2] * d),
+            ],
+            "Held sample update",
+        );
+        // the continuous blocks hold the sample states constant; the sample blocks
+        assert_jacobian(&c, t, &x, &s, &u);
+        let entries = assert_sample_jacobian(&c, t, &x, &s, &u);
+        assert!(entries >= 12, "{entries} non-zero sample entries compared");
+    }
+    // the clock: period and offset as declared, read at run time
+    assert_eq!(
+        c.sample_clock(0.0, &[0.0], &[0.0; 4], &[0.0; 3]),
+        [0.1, 0.05]
+    );
+    c.set_parameter("tau", &[0.02]).unwrap();
+    assert_eq!(
+        c.sample_clock(0.0, &[0.0], &[0.0; 4], &[0.0; 3]),
+        [0.02, 0.01]
+    );
+}
+
+#[test]
+fn sample_jacobian_patterns_and_values_are_exact() {
+    let m = Held::META;
+    // der(x) = d x - m0 + sin(m1) u: on d, m0, m1
+    assert_eq!(m.dfdd, &[(0, 0), (0, 1), (0, 2)]);
+    // y = d^2 + x on d; z = k m0 + w on m0
+    assert_eq!(m.dydd, &[(0, 0), (1, 1), (2, 1)]);
+    // g_d = a d + u x + sin(d); g_m0 = m0 m1 + x; g_m1 = exp(-m0) + w1 d
+    assert_eq!(m.dgdx, &[(0, 0), (1, 0)]);
+    assert_eq!(m.dgdd, &[(0, 0), (1, 1), (1, 2), (2, 0), (2, 1)]);
+    assert_eq!(m.dgdu, &[(0, 0), (2, 2)]);
+    // and the continuous blocks do not see the sample states
+    assert_eq!(m.dfdx, &[(0, 0)]);
+    assert_eq!(m.dfdu, &[(0, 0)]);
+    assert_eq!(m.dydx, &[(0, 0)]);
+    assert_eq!(m.dydu, &[(1, 1), (2, 2)]);
+
+    let c = Held::default();
+    let (x, s, u) = ([0.7], [1.0, 0.25, -1.5, 0.4], [0.6, 2.0, -0.3]);
+    let (x0, d, m0, m1) = (x[0], s[1], s[2], s[3]);
+    let [fd, yd, gx, gd, gu] = sample_jacobian_of(&c, 0.0, &x, &s, &u);
+    // by hand, the same formulas differentiated
+    assert_close(&fd, &[x0, -1.0, m1.cos() * u[0]], "df/dd");
+    assert_close(&yd, &[2.0 * d, 1.0, -2.0], "dy/dd");
+    assert_close(&gx, &[u[0], 1.0], "dg/dx");
+    assert_close(&gd, &[0.5 + d.cos(), m1, m0, u[2], -(-m0).exp()], "dg/dd");
+    assert_close(&gu, &[x0, d], "dg/du");
+}
+
+// ---------------------------------------------------------------------------------
+// Random draws
+// ---------------------------------------------------------------------------------
+
+component! {
+    /// Two draws, as in the documentation of the draw order.
+    struct TwoDraws {
+        samples(1.0) {
+            a: f64 [-] = 0.0,
+            b: f64 [-] = 0.0,
+        }
+        equations {
+            update(a) = normal();
+            update(b) = uniform();
+        }
+    }
+}
+
+component! {
+    /// Draws in a `let`, in a vector, in a condition and in one branch of it.
+    struct Noisy {
+        parameters {
+            sigma: f64 [-] = 0.1,
+        }
+        inputs {
+            u: f64 [-] = 0.0,
+        }
+        states {
+            x: f64 [-] = 0.0,
+        }
+        samples(sigma, 1.0) {
+            a: f64 [-] = 0.0,
+            c: [f64; 2] [-] = 0.0,
+            e: f64 [-] = 0.0,
+        }
+        outputs {
+            y: f64 [-],
+        }
+        equations {
+            let r = normal();
+            der(x) = a - x;
+            y = a + c[1];
+            update(a) = normal() + normal();
+            update(c) = [r, r * c[0] + sigma * normal()];
+            update(e) = if uniform() < 0.5 { e + u } else { 2.0 * normal() + r };
+        }
+    }
+}
+
+#[test]
+fn draws_are_taken_in_site_order_once_per_sample() {
+    // update(a) = normal(); update(b) = uniform(): [s.normal(), s.uniform()]
+    let c = TwoDraws::default();
+    let at = (0.0, &[][..], &[0.0, 0.0][..], &[][..]);
+    let mut hand = Stream::new(42, "test");
+    let expected = [hand.normal(), hand.uniform()];
+    assert_eq!(sample_update_of(&c, 42, at), expected);
+    assert_eq!(sample_update_of(&c, 42, at), sample_update_of(&c, 42, at));
+    assert_ne!(
+        sample_update_of(&c, 43, at),
+        expected,
+        "another seed, other draws"
+    );
+    assert_eq!(TwoDraws::META.directions, &[] as &[Direction]);
+    assert_eq!(c.sample_clock(0.0, &[], &[0.0; 2], &[]), [1.0, 0.0]);
+
+    // Sites: r (0), the two in update(a) (1, 2), update(c) (3), the condition (4) and
+    // the branch (5): all six drawn at every sample whichever branch is taken, so the
+    // stream ends in the same place either way.
+    let c = Noisy::default();
+    let sigma = 0.1;
+    for seed in 0..40 {
+        let (x, s, u) = ([0.3], [0.2, -0.7, 0.9, 1.5], [0.4]);
+        let mut rng = Stream::new(seed, "test");
+        let mut s_new = vec![f64::NAN; 4];
+        c.sample_update(0.0, &x, &s, &u, &mut rng, &mut s_new);
+        let mut hand = Stream::new(seed, "test");
+        let r = [
+            hand.normal(),
+            hand.normal(),
+            hand.normal(),
+            hand.normal(),
+            hand.uniform(),
+            hand.normal(),
+        ];
+        assert_eq!(rng, hand, "seed {seed}: six draws, whatever the branch");
+        let e = if r[4] < 0.5 {
+            s[3] + u[0]
+        } else {
+            2.0 * r[5] + r[0]
+        };
+        let expected = [r[1] + r[2], r[0], r[0] * s[1] + sigma * r[3], e];
+        assert_eq!(s_new, expected, "seed {seed}");
+        // equal seeds, bit-identical updates
+        let again = sample_update_of(&c, seed, (0.0, &x, &s, &u));
+        let first = sample_update_of(&c, seed, (0.0, &x, &s, &u));
+        assert!(again
+            .iter()
+            .zip(&first)
+            .all(|(a, b)| a.to_bits() == b.to_bits()));
+    }
+    // both branches of update(e) were taken over the seeds (uniform() < 0.5 or not)
+    let branches: std::collections::HashSet<bool> = (0..40)
+        .map(|seed| {
+            let mut hand = Stream::new(seed, "test");
+            (0..4).for_each(|_| {
+                hand.normal();
+            });
+            hand.uniform() < 0.5
+        })
+        .collect();
+    assert_eq!(branches.len(), 2);
+}
+
+#[test]
+fn draws_are_constants_at_their_mean_in_the_sample_jacobian() {
+    let m = Noisy::META;
+    // g_c1 = r c0 + sigma n: on c0 (value r); g_e = select(uniform < 0.5, e + u, ...)
+    assert_eq!(m.dgdd, &[(2, 1), (3, 3)]);
+    assert_eq!(m.dgdu, &[(3, 0)]);
+    assert_eq!(m.dgdx, &[] as &[(u32, u32)]);
+    assert_eq!(m.dfdd, &[(0, 0)]);
+    assert_eq!(m.dydd, &[(0, 0), (0, 2)]);
+    let c = Noisy::default();
+    let (x, s, u) = ([0.3], [0.2, -0.7, 0.9, 1.5], [0.4]);
+    let [fd, yd, gx, gd, gu] = sample_jacobian_of(&c, 0.0, &x, &s, &u);
+    assert_eq!((fd, yd, gx), (vec![1.0], vec![1.0, 1.0], vec![]));
+    // r = normal() at its mean 0; uniform() at 1/2, so `uniform() < 0.5` is false and
+    // the branch without e and u is taken
+    assert_eq!((gd, gu), (vec![0.0, 0.0], vec![0.0]));
+    // the continuous blocks have no draws at all
+    assert_jacobian(&c, 0.0, &x, &s, &u);
+}
+
 mod documented_example {
     //! The syntax summary in `ae_macros::component`'s documentation, compiled as written.
     use ae::component;
     use ae::runtime::check::component_jacobian;
-    use ae::runtime::Component;
+    use ae::runtime::random::Stream;
+    use ae::runtime::{Component, Direction};
 
     component! {
         /// One-line description (doc comments become rustdoc, with tables of the items).
@@ -1223,20 +1830,24 @@ mod documented_example {
                          k: f64 [N/m] = 2.0,
                          m: [[f64; 3]; 3] [kg*m^2] = 0.0,
                          cof: Table<18> [-],
-                         grid: Table2<2> [-], }
+                         grid: Table2<2> [-],
+                         tau: f64 [s] = 0.1, }
             inputs     { u: [f64; 3] [m/s] = 0.0,
                          v: f64 [m/s], }
             states     { x: f64 [m] = 1.0,
-                         #[frozen] d: f64 [m] = 0.0, }
+                         #[frozen] dist: f64 [m] = 0.0, }
             switches   { sw: f64 [-] = 0.0, }
+            samples(tau) { d: f64 [-] = 0.0, }
             outputs    { y: f64 [N], }
             equations {
                 let a = m * u + cross(u, [1.0, 0.0, 0.0]);
                 der(x) = -k * x + a[0] + lookup(cof, v)[3] + lookup2(grid, v, x)[0];
-                der(d) = if sw == 1.0 { v } else { 0.0 };
-                y = k * x;
-                crossing(sw) = t - 1.0;
+                der(dist) = if sw == 1.0 { v } else { 0.0 };
+                y = k * x + d;
+                crossing(sw) = rising(t - 1.0);
                 update(sw) = sw + 1.0;
+                reset(x, sw) = 0.0;
+                update(d) = 0.5 * d + v + 0.1 * normal();
             }
         }
     }
@@ -1247,12 +1858,27 @@ mod documented_example {
         c.set_parameter("m", &[1.0, 2.0, 3.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0])
             .unwrap();
         // x' = -k x + (m u + u x e1)[0] at u = (1, 2, 3): (1 + 4 + 9) + 0 = 14, tables zero.
-        let (x, s, u) = ([0.5, 0.0], [1.0], [1.0, 2.0, 3.0, 7.0]);
+        // s = [sw, d].
+        let (x, s, u) = ([0.5, 0.0], [1.0, 0.25], [1.0, 2.0, 3.0, 7.0]);
         let mut dx = [0.0; 2];
         c.derivatives(0.0, &x, &s, &u, &mut dx);
         assert_eq!(dx, [-2.0 * 0.5 + 14.0, 7.0]);
-        assert!(Name::META.inputs[1].required && Name::META.states[1].frozen);
+        let mut y = [0.0];
+        c.outputs(0.0, &x, &s, &u, &mut y);
+        assert_eq!(y, [2.0 * 0.5 + 0.25]);
+        let m = Name::META;
+        assert!(m.inputs[1].required && m.states[1].frozen);
         let check = component_jacobian(&c, 0.0, &x, &s, &u);
         assert!(check.max_error < 1e-8, "{}", check.worst);
+        // The rising crossing, its update and reset, the clock and the noisy sample.
+        assert_eq!(m.directions, &[Direction::Rising]);
+        let (mut s_new, mut x_new) = (s.to_vec(), x.to_vec());
+        c.switch_updates(&[true], 1.0, &x, &s, &u, &mut s_new, &mut x_new);
+        assert_eq!((s_new, x_new), (vec![2.0, 0.25], vec![0.0, 0.0]));
+        assert_eq!(c.sample_clock(0.0, &x, &s, &u), [0.1, 0.0]);
+        let mut s_new = s.to_vec();
+        c.sample_update(0.0, &x, &s, &u, &mut Stream::new(3, "name"), &mut s_new);
+        let noise = Stream::new(3, "name").normal();
+        assert_eq!(s_new, [1.0, 0.5 * 0.25 + 7.0 + 0.1 * noise]);
     }
 }

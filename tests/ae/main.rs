@@ -6,6 +6,7 @@ mod compile_errors;
 mod components;
 mod demo1;
 mod dsl;
+mod hybrid;
 mod lookup2;
 mod model;
 mod sampled;

@@ -1,7 +1,7 @@
-//! Sample (discrete) states from switch states: a zero-order hold clocked at TAU is a
-//! pair of switches, a clock `next` and the held value, both changing when
-//! `t - next` reaches zero. This is how EASY5's samplers (and the sample states of
-//! BW, GA, WM) fit the hybrid machinery that GU uses.
+//! A zero-order hold written with switch states: a clock `next` and the held value,
+//! both changing when `t - next` reaches zero. Sample states (`samples(tau)`, see
+//! `hybrid.rs`) are the direct way; this checks that switch-clocked sampling, as a
+//! user may still write it, stays exact.
 
 use ae::component;
 use ae::runtime::{Method, SimOptions};
@@ -28,9 +28,9 @@ component! {
             y: f64 [-],
         }
         equations {
-            crossing(next) = t - next;
+            crossing(next) = rising(t - next);
             update(next) = next + tau;
-            crossing(held) = t - next;
+            crossing(held) = rising(t - next);
             update(held) = u;
             y = held;
         }
@@ -91,9 +91,9 @@ fn a_zero_order_hold_holds_the_sample_taken_at_each_tau() {
             k * tau
         );
     }
-    // The ticks inside the run after the one at t = 0 (taken when the switches are
-    // initialised): 0.05 .. 0.95, each located at its multiple of tau. (The tick at
-    // t_stop = 1 would take effect after the run.)
+    // The ticks: at the start instant t = 0, then 0.05 .. 0.95, each located at its
+    // multiple of tau. (The clock accumulates `next + tau`, so its twentieth tick
+    // falls a rounding error after t_stop = 1; sample states count their ticks.)
     let ticks: Vec<f64> = run
         .summary
         .events
@@ -101,8 +101,8 @@ fn a_zero_order_hold_holds_the_sample_taken_at_each_tau() {
         .filter(|e| e.index == 0)
         .map(|e| e.t)
         .collect();
-    assert_eq!(ticks.len(), 19, "{ticks:?}");
+    assert_eq!(ticks.len(), 20, "{ticks:?}");
     for (k, t) in ticks.iter().enumerate() {
-        assert!((t - (k + 1) as f64 * tau).abs() < 1e-10, "tick {k} at {t}");
+        assert!((t - k as f64 * tau).abs() < 1e-10, "tick {k} at {t}");
     }
 }

@@ -21,6 +21,7 @@
 //!     state_names: vec!["x".into(), "v".into()],
 //!     input_names: vec!["f".into()],
 //!     output_names: vec!["x".into()],
+//!     frozen_states: Vec::new(),
 //! };
 //! let modes = model.modes();
 //! assert_eq!(modes.len(), 1);
@@ -32,10 +33,12 @@
 
 mod format;
 mod modes;
+mod sampled;
 mod structure;
 
 pub use format::{easy5_number, format_matrix, fortran_g, mode_table_of};
 pub use modes::{EigenDecomposition, Mode};
+pub use sampled::{zero_order_hold, SampledBlocks, SampledLinearModel};
 pub use structure::{rank, rank_with_tolerance};
 
 use nalgebra::{Complex, DMatrix};
@@ -86,6 +89,8 @@ pub struct LinearModel {
     pub input_names: Vec<String>,
     /// p names; missing names are printed as `y<k>`.
     pub output_names: Vec<String>,
+    /// States left out of the analysis, each with the reason (printed in the report).
+    pub frozen_states: Vec<String>,
 }
 
 impl LinearModel {
@@ -205,6 +210,9 @@ impl LinearModel {
         let mut out = format!("LINEAR MODEL: {n} states, {m} inputs, {p} outputs\n");
         if let Err(err) = self.check() {
             out.push_str(&format!("WARNING: {err}\n"));
+        }
+        if !self.frozen_states.is_empty() {
+            out.push_str(&format!("FROZEN: {}\n", self.frozen_states.join(", ")));
         }
         out.push('\n');
         out.push_str(&format_matrix(

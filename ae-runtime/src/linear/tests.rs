@@ -12,6 +12,7 @@ fn model(a: DMatrix<f64>, b: DMatrix<f64>, c: DMatrix<f64>) -> LinearModel {
         state_names: Vec::new(),
         input_names: Vec::new(),
         output_names: Vec::new(),
+        frozen_states: Vec::new(),
     }
 }
 

@@ -11,7 +11,7 @@
 //! to converge or it is [`JACOBIAN_MAX_AGE`] steps old, and `I - c*J` is refactorised
 //! only after a new `J` or when `c` drifted by more than [`REFACTOR_CHANGE`].
 
-use super::events::{self, AcceptedStep, InitialStep, Monitor, NonFiniteTrial};
+use super::events::{self, AcceptedStep, AfterStep, InitialStep, Monitor, NonFiniteTrial, Restart};
 use super::newton::NewtonMatrix;
 use super::{RunSummary, SimOptions, SolveError, Stats};
 use crate::ode::OdeSystem;
@@ -69,8 +69,15 @@ pub fn bdf<S: OdeSystem>(
 
     let mut stats = Stats::default();
     let mut gear = Bdf::new(sys, options);
-    gear.start(sys, options.t_start, x0, options.h_initial, &mut stats)?;
-    let mut monitor = Monitor::start(sys, options, x0, &mut record);
+    let mut x_start = x0.to_vec();
+    let mut monitor = Monitor::start(sys, options, &mut x_start, &mut stats, &mut record)?;
+    gear.start(
+        sys,
+        options.t_start,
+        &x_start,
+        options.h_initial,
+        &mut stats,
+    )?;
 
     while gear.t < options.t_stop {
         if stats.steps >= options.max_steps {
@@ -79,8 +86,14 @@ pub fn bdf<S: OdeSystem>(
                 max_steps: options.max_steps,
             });
         }
-        gear.step(sys, &mut stats)?;
+        let limit = monitor.horizon(sys, options.t_stop);
+        gear.step(sys, limit, &mut stats)?;
         stats.steps += 1;
+        if sys.next_sample().is_some_and(|ts| ts <= gear.t) {
+            // The derivative before the sample, to see how far the sample moves it.
+            sys.rhs(gear.t, gear.differences.row(0), &mut gear.f_before);
+            stats.rhs_evaluations += 1;
+        }
 
         let interpolant = Interpolant {
             t_new: gear.t,
@@ -95,13 +108,20 @@ pub fn bdf<S: OdeSystem>(
             x_new: gear.differences.row(0),
             dense: &dense,
         };
-        match monitor.after_step(sys, accepted, &mut gear.x_event, &mut stats, &mut record) {
-            Some(t_event) => {
+        match monitor.after_step(sys, accepted, &mut gear.x_event, &mut stats, &mut record)? {
+            AfterStep::Restart {
+                t,
+                kind: Restart::Full,
+            } => {
                 let x_event = std::mem::take(&mut gear.x_event);
-                gear.start(sys, t_event, &x_event, None, &mut stats)?;
+                gear.start(sys, t, &x_event, None, &mut stats)?;
                 gear.x_event = x_event;
             }
-            None => gear.choose_order_and_step(),
+            AfterStep::Restart {
+                kind: Restart::AfterSample,
+                ..
+            } => gear.continue_after_sample(sys, &mut stats)?,
+            AfterStep::Continue => gear.choose_order_and_step(),
         }
     }
 
@@ -156,6 +176,12 @@ struct Bdf {
     delta: Vec<f64>,
     f: Vec<f64>,
     x_event: Vec<f64>,
+    /// `f` at the end of a step that a sample follows.
+    f_before: Vec<f64>,
+    /// For the history correction after a sample: `J^(j-1) (f_after - f_before)` for
+    /// `j = 1..=order`, then the correction's values at the last `order + 1` points.
+    jump_powers: Vec<f64>,
+    jump_values: Vec<f64>,
 }
 
 /// How the corrector iteration of one trial step ended.
@@ -198,6 +224,9 @@ impl Bdf {
             delta: zeros(),
             f: zeros(),
             x_event: zeros(),
+            f_before: zeros(),
+            jump_powers: vec![0.0; MAX_ORDER * n],
+            jump_values: vec![0.0; (MAX_ORDER + 1) * n],
         }
     }
 
@@ -239,6 +268,69 @@ impl Bdf {
         Ok(())
     }
 
+    /// Goes on after a sample at the end of the last step, which left the state as it
+    /// was but may have moved its derivative by `jump = f_after - f_before` (a held
+    /// input changed). The order, the step, the Jacobian and the Newton factors are
+    /// kept. The history is corrected to the continuation of the new trajectory: for
+    /// `x' = f` with `f` jumping by `jump` at `t_n`, the new solution differs from the
+    /// old one's continuation by `c(tau) = sum_j tau^j/j! J^(j-1) jump`
+    /// (`tau = t - t_n`; exact for a linear system with held inputs, to the order of
+    /// the formula), so the interpolating polynomial through the past points gets `c`
+    /// added at each of them. The error test judges what remains.
+    fn continue_after_sample<S: OdeSystem>(
+        &mut self,
+        sys: &mut S,
+        stats: &mut Stats,
+    ) -> Result<(), SolveError> {
+        let (n, t, order, h) = (self.n, self.t, self.order, self.h);
+        self.y_new.copy_from_slice(self.differences.row(0));
+        sys.rhs(t, &self.y_new, &mut self.f);
+        stats.rhs_evaluations += 1;
+        events::ensure_finite(sys, t, &self.f)?;
+        if self.f == self.f_before || n == 0 {
+            return Ok(());
+        }
+        // J^(j-1) jump, j = 1..=order.
+        let (first, _) = self.jump_powers.split_at_mut(n);
+        for ((p, &after), &before) in first.iter_mut().zip(&self.f).zip(&self.f_before) {
+            *p = after - before;
+        }
+        for j in 1..order {
+            let (done, rest) = self.jump_powers.split_at_mut(j * n);
+            self.newton
+                .multiply_jacobian(&done[(j - 1) * n..], &mut rest[..n]);
+        }
+        // c at t_n - m h, m = 0..=order (c = 0 at t_n).
+        for m in 0..=order {
+            let tau = -(m as f64) * h;
+            let values = &mut self.jump_values[m * n..(m + 1) * n];
+            values.fill(0.0);
+            let mut coefficient = 1.0;
+            for j in 1..=order {
+                coefficient *= tau / j as f64;
+                let power = &self.jump_powers[(j - 1) * n..j * n];
+                for (v, &p) in values.iter_mut().zip(power) {
+                    *v += coefficient * p;
+                }
+            }
+        }
+        // Backward differences of those values at t_n, added to the history rows.
+        for level in 1..=order {
+            for m in 0..=order - level {
+                let (low, high) = self.jump_values.split_at_mut((m + 1) * n);
+                for (a, &b) in low[m * n..].iter_mut().zip(&high[..n]) {
+                    *a -= b;
+                }
+            }
+            let difference = &self.jump_values[..n];
+            for (d, &c) in self.differences.row_mut(level).iter_mut().zip(difference) {
+                *d += c;
+            }
+        }
+        self.equal_steps = 0;
+        Ok(())
+    }
+
     fn evaluate_jacobian<S: OdeSystem>(
         &mut self,
         sys: &mut S,
@@ -261,7 +353,14 @@ impl Bdf {
 
     /// Takes one step from `t`, retrying with smaller steps until the corrector
     /// converges and the error test passes; updates `t`, `t_old` and the differences.
-    fn step<S: OdeSystem>(&mut self, sys: &mut S, stats: &mut Stats) -> Result<(), SolveError> {
+    /// Never steps past `limit` (the next sample or the stop time) and lands on it
+    /// exactly when it is within reach.
+    fn step<S: OdeSystem>(
+        &mut self,
+        sys: &mut S,
+        limit: f64,
+        stats: &mut Stats,
+    ) -> Result<(), SolveError> {
         let t = self.t;
         self.jacobian_fresh = false;
         if self.h > self.h_max {
@@ -274,7 +373,7 @@ impl Bdf {
             if self.h < events::min_step(t) {
                 return Err(events::step_too_small_error(sys, t, self.h, non_finite));
             }
-            let (h, t_new) = events::step_towards_stop(t, self.h, self.t_stop);
+            let (h, t_new) = events::step_towards_stop(t, self.h, limit);
             if h != self.h {
                 self.rescale_step(h / self.h);
             }

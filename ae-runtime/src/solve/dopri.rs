@@ -2,7 +2,7 @@
 //! fourth-order continuous extension for outputs and events (Hairer, Norsett & Wanner,
 //! "Solving ODEs I", II.4-II.6, and their code DOPRI5).
 
-use super::events::{self, AcceptedStep, InitialStep, Monitor, NonFiniteTrial};
+use super::events::{self, AcceptedStep, AfterStep, InitialStep, Monitor, NonFiniteTrial, Restart};
 use super::{RunSummary, SimOptions, SolveError, Stats};
 use crate::ode::OdeSystem;
 
@@ -73,9 +73,9 @@ pub fn dopri5<S: OdeSystem>(
     let mut w = Workspace::new(n);
     let mut t = options.t_start;
     w.x.copy_from_slice(x0);
+    let mut monitor = Monitor::start(sys, options, &mut w.x, &mut stats, &mut record)?;
     let h_initial = start_or_restart(sys, t, options, &mut w, &mut stats, true)?;
     let mut controller = Controller::new(h_initial, h_max);
-    let mut monitor = Monitor::start(sys, options, x0, &mut record);
 
     while t < options.t_stop {
         if stats.steps >= options.max_steps {
@@ -84,8 +84,9 @@ pub fn dopri5<S: OdeSystem>(
                 max_steps: options.max_steps,
             });
         }
+        let limit = monitor.horizon(sys, options.t_stop);
         let (h_used, t_new) =
-            advance_one_step(sys, t, options, &mut controller, &mut w, &mut stats)?;
+            advance_one_step(sys, t, limit, options, &mut controller, &mut w, &mut stats)?;
         stats.steps += 1;
         w.prepare_dense_output(h_used);
 
@@ -103,14 +104,29 @@ pub fn dopri5<S: OdeSystem>(
             x_new: &w.x_new,
             dense: &dense,
         };
-        match monitor.after_step(sys, accepted, &mut w.x_event, &mut stats, &mut record) {
-            Some(t_event) => {
+        match monitor.after_step(sys, accepted, &mut w.x_event, &mut stats, &mut record)? {
+            AfterStep::Restart {
+                t: t_event,
+                kind: Restart::Full,
+            } => {
                 t = t_event;
                 w.x.copy_from_slice(&w.x_event);
                 let h_restart = start_or_restart(sys, t, options, &mut w, &mut stats, false)?;
                 controller = Controller::new(h_restart, h_max);
             }
-            None => {
+            AfterStep::Restart {
+                t: t_event,
+                kind: Restart::AfterSample,
+            } => {
+                // The state is continuous across a sample: only the first stage is
+                // stale, and the step that was working is kept.
+                t = t_event;
+                w.x.copy_from_slice(&w.x_event);
+                sys.rhs(t, &w.x, &mut w.k[0]);
+                stats.rhs_evaluations += 1;
+                events::ensure_finite(sys, t, &w.k[0])?;
+            }
+            AfterStep::Continue => {
                 t = t_new;
                 std::mem::swap(&mut w.x, &mut w.x_new);
                 // First same as last: the last stage is the next step's first.
@@ -212,6 +228,7 @@ impl Controller {
 fn advance_one_step<S: OdeSystem>(
     sys: &mut S,
     t: f64,
+    limit: f64,
     options: &SimOptions,
     controller: &mut Controller,
     w: &mut Workspace,
@@ -225,7 +242,7 @@ fn advance_one_step<S: OdeSystem>(
         if h < events::min_step(t) {
             return Err(events::step_too_small_error(sys, t, h, non_finite));
         }
-        let (h_try, t_try) = events::step_towards_stop(t, h, options.t_stop);
+        let (h_try, t_try) = events::step_towards_stop(t, h, limit);
         w.evaluate_stages(sys, t, h_try, stats);
         if let Some(trial) = w.first_non_finite(t, h_try) {
             non_finite = Some(trial);

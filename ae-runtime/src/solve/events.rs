@@ -1,19 +1,28 @@
 //! What the three integrators share: option checks, the error norm, the initial step
-//! choice, the output schedule and the switch events (zero crossings) detected after
-//! each accepted step and located on that step's dense output.
+//! choice, the output schedule, and the hybrid rules: switch events (zero crossings)
+//! detected after each accepted step and located on its dense output, sample times
+//! that steps land on exactly, and the resolution of an instant to a fixed point.
 //!
-//! An integrator hands every accepted step to [`Monitor::after_step`] together with a
+//! An integrator never steps past `Monitor::horizon` (the next sample or the stop
+//! time) and hands every accepted step to `Monitor::after_step` together with a
 //! closure evaluating its dense output on `[t_old, t_new]`. The monitor records the
-//! output times the step covers and, when a zero-crossing function changed sign, locates
-//! the earliest crossing, applies the switch changes and tells the integrator to restart
-//! from the event.
+//! output times the step covers and, when a zero-crossing function crossed zero in its
+//! direction or a sample is due at the step's end, resolves the instant
+//! (`Monitor::resolve_instant`, whose rules the rustdoc of `component!` spells out) and tells the integrator how to restart from it.
 
 use super::{Event, SimOptions, SolveError, Stats};
+use crate::component::Direction;
 use crate::ode::OdeSystem;
 
-/// An event time counts as located once its bracket is narrower than this times
-/// `max(1, |t|)`.
-const EVENT_TIME_TOLERANCE: f64 = 1e-12;
+/// An event time counts as located once its bracket is at most this many ulps of `t`
+/// wide: the time returned is the bracket's upper end, within a few ulps of the root
+/// of the dense output.
+const EVENT_TIME_ULPS: f64 = 4.0;
+/// Rounds of updates one instant may take before its switches are declared to chatter.
+const MAX_INSTANT_ROUNDS: usize = 100;
+/// The smallest relative tolerance accepted: below about 100 machine epsilons the
+/// error estimates are rounding noise (CVODE and SciPy refuse such tolerances too).
+pub const MIN_RTOL: f64 = 100.0 * f64::EPSILON;
 /// Guard on the root finder; Illinois converges superlinearly, so only a pathological
 /// zero-crossing function gets anywhere near it.
 const MAX_LOCATE_ITERATIONS: usize = 200;
@@ -66,6 +75,13 @@ pub(super) fn check_tolerances_and_steps(options: &SimOptions) -> Result<(), Sol
     if !(options.rtol > 0.0 && options.rtol.is_finite()) {
         return bad(format!(
             "rtol must be positive and finite, got {}",
+            options.rtol
+        ));
+    }
+    if options.rtol < MIN_RTOL {
+        return bad(format!(
+            "rtol = {:e} is below 100 machine epsilons ({MIN_RTOL:e}): the error estimate \
+             would be rounding noise; use rtol >= {MIN_RTOL:e}",
             options.rtol
         ));
     }
@@ -122,7 +138,7 @@ pub(super) fn ensure_finite<S: OdeSystem>(
 }
 
 /// Index of the first NaN or infinite entry.
-pub(super) fn first_non_finite(values: &[f64]) -> Option<usize> {
+pub(crate) fn first_non_finite(values: &[f64]) -> Option<usize> {
     values.iter().position(|v| !v.is_finite())
 }
 
@@ -330,13 +346,6 @@ impl OutputSchedule {
     }
 }
 
-/// `g` crossed zero going from `g_from` to `g_to`: strictly left its sign, reaching zero
-/// or the other side. A function exactly zero at the start never counts, so a switch
-/// that leaves its function at zero is not triggered again.
-fn crossed(g_from: f64, g_to: f64) -> bool {
-    (g_from < 0.0 && g_to >= 0.0) || (g_from > 0.0 && g_to <= 0.0)
-}
-
 /// Which end of the bracket the last root-finding iteration kept.
 #[derive(Clone, Copy, PartialEq)]
 enum Kept {
@@ -346,31 +355,42 @@ enum Kept {
 
 /// Zero-crossing function values and the root finder's workspace.
 struct ZeroCrossings {
-    /// At the start of the current step (after any event applied there).
+    directions: Vec<Direction>,
+    /// At the start of the current step (after any instant resolved there).
     g_start: Vec<f64>,
     /// At the end of the current step.
     g_end: Vec<f64>,
     g_low: Vec<f64>,
     g_high: Vec<f64>,
     g_probe: Vec<f64>,
-    /// Which functions crossed at the located event.
-    crossed: Vec<bool>,
+    /// During an instant: each function's reference value, against which its sign
+    /// change is judged (its value before the instant, or after its own last update).
+    g_ref: Vec<f64>,
+    /// The functions firing in the current round of an instant.
+    fired: Vec<bool>,
+    /// The sign each function came from when it last fired in this instant (0: it
+    /// did not fire).
+    came_from: Vec<f64>,
 }
 
 impl ZeroCrossings {
-    fn new(n_events: usize) -> Self {
+    fn new(directions: Vec<Direction>) -> Self {
+        let n = directions.len();
         ZeroCrossings {
-            g_start: vec![0.0; n_events],
-            g_end: vec![0.0; n_events],
-            g_low: vec![0.0; n_events],
-            g_high: vec![0.0; n_events],
-            g_probe: vec![0.0; n_events],
-            crossed: vec![false; n_events],
+            directions,
+            g_start: vec![0.0; n],
+            g_end: vec![0.0; n],
+            g_low: vec![0.0; n],
+            g_high: vec![0.0; n],
+            g_probe: vec![0.0; n],
+            g_ref: vec![0.0; n],
+            fired: vec![false; n],
+            came_from: vec![0.0; n],
         }
     }
 
-    fn any_crossed(g_start: &[f64], g: &[f64]) -> bool {
-        g_start.iter().zip(g).any(|(&a, &b)| crossed(a, b))
+    fn any_crossed(&self, from: &[f64], to: &[f64]) -> bool {
+        (0..from.len()).any(|i| self.directions[i].crossed(from[i], to[i]))
     }
 
     /// Earliest secant (regula falsi) estimate over the functions that crossed within
@@ -378,7 +398,7 @@ impl ZeroCrossings {
     fn secant_guess(&self, t_low: f64, t_high: f64, w_low: f64, w_high: f64) -> f64 {
         let mut guess = t_high;
         for i in 0..self.g_start.len() {
-            if crossed(self.g_start[i], self.g_high[i]) {
+            if self.directions[i].crossed(self.g_start[i], self.g_high[i]) {
                 // g_low has g_start's strict sign and g_high the other or zero, so the
                 // fraction lies in (0, 1].
                 let low = w_low * self.g_low[i];
@@ -391,8 +411,10 @@ impl ZeroCrossings {
     }
 
     /// Locates the earliest crossing in `[t_old, t_new]` (known to hold one) with the
-    /// Illinois method on the dense output; returns the upper end of the final bracket,
-    /// where the crossing functions already have their new sign, and sets `crossed`.
+    /// Illinois method on the dense output, to a few ulps. Returns the upper end of
+    /// the final bracket, where the crossing functions already have their new sign;
+    /// leaves the values just before it in `g_low` and flags in `fired` the functions
+    /// that crossed.
     fn locate<S: OdeSystem>(
         &mut self,
         sys: &mut S,
@@ -407,7 +429,7 @@ impl ZeroCrossings {
         let (mut w_low, mut w_high) = (1.0, 1.0);
         let mut last_kept: Option<Kept> = None;
         for _ in 0..MAX_LOCATE_ITERATIONS {
-            let tolerance = EVENT_TIME_TOLERANCE * t_high.abs().max(1.0);
+            let tolerance = (EVENT_TIME_ULPS * f64::EPSILON * t_high.abs()).max(f64::MIN_POSITIVE);
             if t_high - t_low <= tolerance {
                 break;
             }
@@ -417,9 +439,12 @@ impl ZeroCrossings {
             let t_probe = self
                 .secant_guess(t_low, t_high, w_low, w_high)
                 .clamp(t_low + 0.5 * tolerance, t_high - 0.5 * tolerance);
+            if !(t_probe > t_low && t_probe < t_high) {
+                break;
+            }
             dense(t_probe, x_buf);
             sys.events(t_probe, x_buf, &mut self.g_probe);
-            if Self::any_crossed(&self.g_start, &self.g_probe) {
+            if self.any_crossed(&self.g_start, &self.g_probe) {
                 t_high = t_probe;
                 std::mem::swap(&mut self.g_high, &mut self.g_probe);
                 w_high = 1.0;
@@ -439,8 +464,8 @@ impl ZeroCrossings {
                 last_kept = Some(Kept::High);
             }
         }
-        for i in 0..self.crossed.len() {
-            self.crossed[i] = crossed(self.g_start[i], self.g_high[i]);
+        for i in 0..self.fired.len() {
+            self.fired[i] = self.directions[i].crossed(self.g_low[i], self.g_high[i]);
         }
         t_high
     }
@@ -455,49 +480,114 @@ pub(super) struct AcceptedStep<'a> {
     pub dense: &'a dyn Fn(f64, &mut [f64]),
 }
 
-/// Records outputs and detects, locates and applies events for one run.
+/// How an integrator restarts after an instant.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(super) enum Restart {
+    /// Only sample states changed: the state is continuous and only its derivative may
+    /// have jumped, so the integrator keeps what is still valid (step, order, Jacobian).
+    AfterSample,
+    /// Switches changed or states were reset: start afresh from the new state.
+    Full,
+}
+
+/// What the integrator does after an accepted step.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(super) enum AfterStep {
+    /// Go on from the step's end.
+    Continue,
+    /// An instant was resolved at `t`: go on from there with the state left in
+    /// `x_event`.
+    Restart { t: f64, kind: Restart },
+}
+
+/// Records outputs, and detects, locates and resolves instants for one run.
 pub(super) struct Monitor {
     schedule: OutputSchedule,
     zero_crossings: Option<ZeroCrossings>,
     x_buf: Vec<f64>,
+    x_before: Vec<f64>,
     events: Vec<Event>,
 }
 
 impl Monitor {
-    /// Sets up the run's monitor, records the output at `t_start` and evaluates the
-    /// zero-crossing functions there.
+    /// Sets up the run's monitor and resolves the instant `t_start` (samples due then,
+    /// switches already past their threshold), which may change `x`; records the
+    /// output at `t_start` after it.
     pub(super) fn start<S: OdeSystem>(
         sys: &mut S,
         options: &SimOptions,
-        x0: &[f64],
+        x: &mut [f64],
+        stats: &mut Stats,
         record: &mut impl FnMut(&mut S, f64, &[f64]),
-    ) -> Self {
-        let n_events = sys.n_events();
-        let mut monitor = Monitor {
-            schedule: OutputSchedule::new(options),
-            zero_crossings: (n_events > 0).then(|| ZeroCrossings::new(n_events)),
-            x_buf: vec![0.0; x0.len()],
-            events: Vec::new(),
-        };
-        if let Some(zc) = &mut monitor.zero_crossings {
-            sys.events(options.t_start, x0, &mut zc.g_start);
-        }
+    ) -> Result<Self, SolveError> {
+        let mut monitor = Monitor::new(sys, options, x.len());
+        monitor.start_instant(sys, options.t_start, x, stats)?;
         let no_dense = |_: f64, _: &mut [f64]| {};
         monitor.schedule.record_through(
             sys,
             options.t_start,
-            x0,
+            x,
             &no_dense,
             &mut monitor.x_buf,
             record,
         );
-        monitor
+        Ok(monitor)
     }
 
-    /// Handles an accepted step: records the output times it covers and looks for zero
-    /// crossings. On a crossing it records the outputs before it, writes the state at
-    /// the event into `x_event`, applies the switch changes and returns the event time,
-    /// from which the integrator must restart with `x_event`.
+    fn new<S: OdeSystem>(sys: &S, options: &SimOptions, n: usize) -> Self {
+        let n_events = sys.n_events();
+        Monitor {
+            schedule: OutputSchedule::new(options),
+            zero_crossings: (n_events > 0).then(|| ZeroCrossings::new(sys.event_directions())),
+            x_buf: vec![0.0; n],
+            x_before: vec![0.0; n],
+            events: Vec::new(),
+        }
+    }
+
+    /// The instant at the start of a run. Without a past, a function fires when it is
+    /// already at or past its threshold: at or above zero (rising), at or below
+    /// (falling), exactly zero (either direction).
+    fn start_instant<S: OdeSystem>(
+        &mut self,
+        sys: &mut S,
+        t: f64,
+        x: &mut [f64],
+        stats: &mut Stats,
+    ) -> Result<Option<Restart>, SolveError> {
+        if let Some(zc) = &mut self.zero_crossings {
+            sys.events(t, x, &mut zc.g_start);
+            zc.g_ref.copy_from_slice(&zc.g_start);
+            for (i, fired) in zc.fired.iter_mut().enumerate() {
+                let g = zc.g_start[i];
+                *fired = match zc.directions[i] {
+                    Direction::Rising => g >= 0.0,
+                    Direction::Falling => g <= 0.0,
+                    Direction::Either => g == 0.0,
+                };
+                // A function that fires is taken to come from the side before its
+                // threshold; the others are judged against their value now.
+                zc.g_ref[i] = match (*fired, zc.directions[i]) {
+                    (false, _) => g,
+                    (true, Direction::Falling) => 1.0,
+                    (true, _) => -1.0,
+                };
+            }
+        }
+        let sample = sys.next_sample().is_some_and(|ts| ts <= t);
+        self.resolve_instant(sys, t, x, sample, stats)
+    }
+
+    /// The earliest time the next step may reach: the next sample or `t_stop`.
+    pub(super) fn horizon<S: OdeSystem>(&self, sys: &S, t_stop: f64) -> f64 {
+        sys.next_sample().map_or(t_stop, |ts| ts.min(t_stop))
+    }
+
+    /// Handles an accepted step: records the output times it covers, looks for zero
+    /// crossings in it and for a sample due at its end. On either it records the
+    /// outputs before the instant, writes the state there into `x_event`, resolves the
+    /// instant and returns how the integrator must restart from it. An output time at
+    /// the instant itself is recorded after it, with the values it leaves.
     pub(super) fn after_step<S: OdeSystem>(
         &mut self,
         sys: &mut S,
@@ -505,16 +595,17 @@ impl Monitor {
         x_event: &mut [f64],
         stats: &mut Stats,
         record: &mut impl FnMut(&mut S, f64, &[f64]),
-    ) -> Option<f64> {
+    ) -> Result<AfterStep, SolveError> {
         let AcceptedStep {
             t_old,
             t_new,
             x_new,
             dense,
         } = step;
+        let sample_due = sys.next_sample().is_some_and(|ts| ts <= t_new);
         if let Some(zc) = &mut self.zero_crossings {
             sys.events(t_new, x_new, &mut zc.g_end);
-            if ZeroCrossings::any_crossed(&zc.g_start, &zc.g_end) {
+            if zc.any_crossed(&zc.g_start, &zc.g_end) {
                 let t_event = zc.locate(sys, t_old, t_new, dense, &mut self.x_buf);
                 self.schedule
                     .record_before(sys, t_event, dense, &mut self.x_buf, record);
@@ -523,25 +614,127 @@ impl Monitor {
                 } else {
                     dense(t_event, x_event);
                 }
-                sys.apply_events(t_event, x_event, &zc.crossed);
-                stats.events += 1;
-                let crossed_now = zc.crossed.iter().enumerate().filter(|(_, &c)| c);
-                self.events
-                    .extend(crossed_now.map(|(index, _)| Event { t: t_event, index }));
-                // The switch changes move the functions off zero; evaluating them again
-                // makes the new values the reference, so this crossing is not found
-                // again on the next step.
-                sys.events(t_event, x_event, &mut zc.g_start);
-                return Some(t_event);
+                zc.g_ref.copy_from_slice(&zc.g_low);
+                let sample = sample_due && t_event == t_new;
+                let kind = self.resolve_instant(sys, t_event, x_event, sample, stats)?;
+                let kind = kind.unwrap_or(Restart::Full);
+                return Ok(AfterStep::Restart { t: t_event, kind });
             }
             std::mem::swap(&mut zc.g_start, &mut zc.g_end);
         }
+        if sample_due {
+            self.schedule
+                .record_before(sys, t_new, dense, &mut self.x_buf, record);
+            x_event.copy_from_slice(x_new);
+            if let Some(zc) = &mut self.zero_crossings {
+                zc.g_ref.copy_from_slice(&zc.g_start);
+                zc.fired.fill(false);
+            }
+            let kind = self.resolve_instant(sys, t_new, x_event, true, stats)?;
+            let kind = kind.unwrap_or(Restart::AfterSample);
+            return Ok(AfterStep::Restart { t: t_new, kind });
+        }
         self.schedule
             .record_through(sys, t_new, x_new, dense, &mut self.x_buf, record);
-        None
+        Ok(AfterStep::Continue)
     }
 
-    /// Records `t_stop` if it is still pending (when the run ended on an event there)
+    /// Resolves the instant `t` to a fixed point. The first round applies the switches
+    /// flagged in `fired` (with the state resets they carry) and, if `sample`, every
+    /// sample due, all computed from the values before the instant. Then the
+    /// zero-crossing functions are evaluated again and compared with their reference
+    /// (their value before the instant, or after their own last update): those that
+    /// crossed in their direction fire in the next round, and so on until a round
+    /// fires nothing. A switch still firing after [`MAX_INSTANT_ROUNDS`] rounds
+    /// chatters, which is an error naming it.
+    ///
+    /// The reference for the next step is each function's value after the instant,
+    /// except that a function that fired and was left at zero or beyond it starts from
+    /// zero, so that it fires again only after it has left zero and crossed back.
+    /// Returns `None` when nothing happened, else how the integrator must restart.
+    fn resolve_instant<S: OdeSystem>(
+        &mut self,
+        sys: &mut S,
+        t: f64,
+        x: &mut [f64],
+        mut sample: bool,
+        stats: &mut Stats,
+    ) -> Result<Option<Restart>, SolveError> {
+        self.x_before.copy_from_slice(x);
+        let none: &mut [bool] = &mut [];
+        let mut switched = false;
+        let mut happened = false;
+        if let Some(zc) = &mut self.zero_crossings {
+            zc.came_from.fill(0.0);
+        }
+        for round in 0.. {
+            let fired = match &mut self.zero_crossings {
+                Some(zc) => &mut zc.fired[..],
+                None => &mut *none,
+            };
+            let any_fired = fired.iter().any(|&f| f);
+            if !any_fired && !sample {
+                break;
+            }
+            if round == MAX_INSTANT_ROUNDS {
+                let i = fired.iter().position(|&f| f).unwrap_or(0);
+                return Err(SolveError::Chattering {
+                    t,
+                    switch: sys.event_name(i),
+                    rounds: MAX_INSTANT_ROUNDS,
+                });
+            }
+            sys.apply_events(t, x, fired, sample)?;
+            happened = true;
+            if sample {
+                stats.samples += 1;
+            }
+            sample = false;
+            let Some(zc) = &mut self.zero_crossings else {
+                continue;
+            };
+            if any_fired {
+                if !switched {
+                    stats.events += 1;
+                }
+                switched = true;
+                let fired_now = zc.fired.iter().enumerate().filter(|(_, &f)| f);
+                self.events
+                    .extend(fired_now.map(|(index, _)| Event { t, index }));
+            }
+            sys.events(t, x, &mut zc.g_probe);
+            for i in 0..zc.fired.len() {
+                if zc.fired[i] {
+                    zc.came_from[i] = zc.g_ref[i].signum();
+                    zc.g_ref[i] = zc.g_probe[i];
+                }
+            }
+            for i in 0..zc.fired.len() {
+                zc.fired[i] = zc.directions[i].crossed(zc.g_ref[i], zc.g_probe[i]);
+            }
+        }
+        if let Some(zc) = &mut self.zero_crossings {
+            if happened {
+                zc.g_start.copy_from_slice(&zc.g_probe);
+            }
+            for i in 0..zc.g_start.len() {
+                if zc.came_from[i] != 0.0 && zc.g_start[i] * zc.came_from[i] <= 0.0 {
+                    zc.g_start[i] = 0.0;
+                }
+            }
+        }
+        if !happened {
+            return Ok(None);
+        }
+        let reset = x != &self.x_before[..];
+        Ok(Some(if switched || reset {
+            Restart::Full
+        } else {
+            Restart::AfterSample
+        }))
+    }
+
+    /// Records `t_stop` if it is still pending (when the run ended on an instant there)
     /// and returns the located events.
     pub(super) fn finish<S: OdeSystem>(
         mut self,
@@ -555,4 +748,23 @@ impl Monitor {
             .record_through(sys, t_stop, x_stop, &no_dense, &mut self.x_buf, record);
         self.events
     }
+}
+
+/// Resolves the instant at the start of a run on `sys` at `(t, x)`, as every run does
+/// before its first step, without integrating: what a model does to bring its discrete
+/// states in line with its initial state before a linearisation.
+pub fn resolve_start<S: OdeSystem>(
+    sys: &mut S,
+    t: f64,
+    x: &mut [f64],
+) -> Result<Stats, SolveError> {
+    let options = SimOptions {
+        t_start: t,
+        t_stop: t,
+        ..SimOptions::default()
+    };
+    let mut stats = Stats::default();
+    let mut monitor = Monitor::new(sys, &options, x.len());
+    monitor.start_instant(sys, t, x, &mut stats)?;
+    Ok(stats)
 }

@@ -1,10 +1,13 @@
 //! Integrators: variable-step variable-order BDF ("Gear", the default, as in EASY5),
 //! Dormand-Prince 5(4) and fixed-step RK4, all with switch-state events located on
-//! their dense output and output at a fixed time increment.
+//! their dense output, sample times stepped to exactly, and output at a fixed time
+//! increment. The hybrid rules all three share live in [`events`].
 
 mod bdf;
 mod dopri;
-mod events;
+pub mod events;
+#[cfg(test)]
+mod hybrid_tests;
 mod newton;
 pub mod problems;
 mod rk4;
@@ -92,7 +95,10 @@ pub struct Stats {
     pub factorizations: usize,
     pub newton_iterations: usize,
     pub newton_failures: usize,
+    /// Instants at which switches fired (each instant counted once).
     pub events: usize,
+    /// Instants at which sample states were updated.
+    pub samples: usize,
 }
 
 /// Why a run stopped early.
@@ -106,6 +112,19 @@ pub enum SolveError {
     TooManySteps { t: f64, max_steps: usize },
     #[error("invalid options: {0}")]
     BadOptions(String),
+    #[error(
+        "switch {switch} chatters at t = {t} s: it still fires after {rounds} rounds of \
+         updates at that instant"
+    )]
+    Chattering {
+        t: f64,
+        switch: String,
+        rounds: usize,
+    },
+    #[error(
+        "{instance}: sample interval tau = {tau} at t = {t} s; it must be positive and finite"
+    )]
+    SampleInterval { t: f64, instance: String, tau: f64 },
 }
 
 /// A switch event: the zero-crossing function `index` changed sign at `t`.

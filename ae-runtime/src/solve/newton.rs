@@ -43,6 +43,7 @@ struct Dense {
 
 struct Sparse {
     /// `J` in the system's pattern.
+    pattern: SparsityPattern,
     jacobian: Vec<f64>,
     /// Pattern of `I - c*J`: the Jacobian's plus the diagonal.
     matrix: SymbolicSparseColMat<usize>,
@@ -98,6 +99,25 @@ impl NewtonMatrix {
             Backend::Sparse(s) => s.factor(c),
         }
         self.c_factored = Some(c);
+    }
+
+    /// `out = J v` with the Jacobian last evaluated.
+    pub(super) fn multiply_jacobian(&self, v: &[f64], out: &mut [f64]) {
+        match &self.backend {
+            Backend::Dense(d) => {
+                for (i, o) in out.iter_mut().enumerate() {
+                    *o = (0..v.len()).map(|j| d.jacobian[(i, j)] * v[j]).sum();
+                }
+            }
+            Backend::Sparse(s) => {
+                out.fill(0.0);
+                for (j, &vj) in v.iter().enumerate() {
+                    for e in s.pattern.col_ptr[j]..s.pattern.col_ptr[j + 1] {
+                        out[s.pattern.row_idx[e]] += s.jacobian[e] * vj;
+                    }
+                }
+            }
+        }
     }
 
     /// Overwrite `rhs` with `(I - c*J)^-1 rhs`; NaN if the matrix was singular, so that
@@ -203,6 +223,7 @@ impl Sparse {
         let matrix = SymbolicSparseColMat::new_checked(n, n, col_ptr, None, row_idx);
         let symbolic = SymbolicLu::try_new(matrix.as_ref()).ok()?;
         Some(Sparse {
+            pattern: pattern.clone(),
             jacobian: vec![0.0; pattern.row_idx.len()],
             matrix,
             values: vec![0.0; nnz],

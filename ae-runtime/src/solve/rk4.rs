@@ -1,7 +1,7 @@
 //! Classical fourth-order Runge-Kutta with a fixed step, cubic Hermite dense output for
 //! outputs and events.
 
-use super::events::{self, AcceptedStep, Monitor};
+use super::events::{self, AcceptedStep, AfterStep, Monitor};
 use super::{RunSummary, SimOptions, SolveError, Stats};
 use crate::ode::OdeSystem;
 
@@ -34,8 +34,8 @@ pub fn rk4<S: OdeSystem>(
     let mut w = Workspace::new(n);
     w.x.copy_from_slice(x0);
     let mut t = options.t_start;
+    let mut monitor = Monitor::start(sys, options, &mut w.x, &mut stats, &mut record)?;
     evaluate_rhs(sys, t, &w.x, &mut w.f, &mut stats)?;
-    let mut monitor = Monitor::start(sys, options, x0, &mut record);
 
     // Grid times are `grid_start + k*step`, computed rather than accumulated.
     let mut grid_start = t;
@@ -47,7 +47,7 @@ pub fn rk4<S: OdeSystem>(
                 max_steps: options.max_steps,
             });
         }
-        let t_next = next_grid_time(grid_start, k, step, options.t_stop);
+        let t_next = next_grid_time(grid_start, k, step, monitor.horizon(sys, options.t_stop));
         take_step(sys, t, t_next - t, &mut w, &mut stats)?;
         stats.steps += 1;
 
@@ -66,16 +66,16 @@ pub fn rk4<S: OdeSystem>(
             x_new: &w.x_new,
             dense: &dense,
         };
-        match monitor.after_step(sys, accepted, &mut w.x_event, &mut stats, &mut record) {
-            Some(t_event) => {
+        match monitor.after_step(sys, accepted, &mut w.x_event, &mut stats, &mut record)? {
+            AfterStep::Restart { t: t_event, .. } => {
                 t = t_event;
                 w.x.copy_from_slice(&w.x_event);
-                // The switch changes make the old derivative stale.
+                // The instant's updates make the old derivative stale.
                 evaluate_rhs(sys, t, &w.x, &mut w.f, &mut stats)?;
                 grid_start = t;
                 k = 0;
             }
-            None => {
+            AfterStep::Continue => {
                 t = t_next;
                 std::mem::swap(&mut w.x, &mut w.x_new);
                 std::mem::swap(&mut w.f, &mut w.f_new);

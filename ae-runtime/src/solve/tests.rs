@@ -103,10 +103,17 @@ impl OdeSystem for Switch {
             .get(self.phase)
             .map_or(-1.0, |t_switch| t - t_switch);
     }
-    fn apply_events(&mut self, _t: f64, _x: &[f64], crossed: &[bool]) {
+    fn apply_events(
+        &mut self,
+        _t: f64,
+        _x: &mut [f64],
+        crossed: &[bool],
+        _sample: bool,
+    ) -> Result<(), SolveError> {
         if crossed[0] {
             self.phase += 1;
         }
+        Ok(())
     }
 }
 
@@ -595,8 +602,15 @@ impl OdeSystem for GrowThenDecay {
     fn events(&mut self, _t: f64, x: &[f64], g: &mut [f64]) {
         g[0] = if self.decaying { -1.0 } else { x[0] - 2.0 };
     }
-    fn apply_events(&mut self, _t: f64, _x: &[f64], crossed: &[bool]) {
+    fn apply_events(
+        &mut self,
+        _t: f64,
+        _x: &mut [f64],
+        crossed: &[bool],
+        _sample: bool,
+    ) -> Result<(), SolveError> {
         self.decaying |= crossed[0];
+        Ok(())
     }
 }
 
@@ -659,8 +673,15 @@ fn simultaneous_crossings_are_reported_together() {
             g[0] = if fired { 1.0 } else { t - 0.3 };
             g[1] = if fired { -1.0 } else { 0.3 - t };
         }
-        fn apply_events(&mut self, _t: f64, _x: &[f64], crossed: &[bool]) {
+        fn apply_events(
+            &mut self,
+            _t: f64,
+            _x: &mut [f64],
+            crossed: &[bool],
+            _sample: bool,
+        ) -> Result<(), SolveError> {
             self.applied.push(crossed.to_vec());
+            Ok(())
         }
     }
     for method in [
