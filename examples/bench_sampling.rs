@@ -167,14 +167,15 @@ fn main() {
     let (t_sampled, s_sampled, r_sampled) = time(&mut sampled, runs);
     let (t_switched, s_switched, r_switched) = time(&mut switched, runs);
     println!(
-        "{:<38} {:>8} {:>10} {:>8} {:>8} {:>10} {:>8}",
-        "model", "steps", "steps/T05", "jacs", "LUs", "median ms", "ratio"
+        "{:<38} {:>8} {:>9} {:>10} {:>7} {:>7} {:>10} {:>7}",
+        "model", "steps", "rejected", "steps/T05", "jacs", "LUs", "median ms", "ratio"
     );
     let row = |name: &str, wall: f64, stats: &Stats| {
         println!(
-            "{:<38} {:>8} {:>10.2} {:>8} {:>8} {:>10.3} {:>8.2}",
+            "{:<38} {:>8} {:>9} {:>10.2} {:>7} {:>7} {:>10.3} {:>7.2}",
             name,
             stats.steps,
+            stats.rejected_steps,
             stats.steps as f64 / intervals,
             stats.jacobian_evaluations,
             stats.factorizations,

@@ -79,7 +79,7 @@ pub fn bdf<S: OdeSystem>(
         &mut stats,
     )?;
 
-    while gear.t < options.t_stop {
+    while !events::reached(gear.t, options.t_stop) {
         if stats.steps >= options.max_steps {
             return Err(SolveError::TooManySteps {
                 t: gear.t,
@@ -120,7 +120,11 @@ pub fn bdf<S: OdeSystem>(
             AfterStep::Restart {
                 kind: Restart::AfterSample,
                 ..
-            } => gear.continue_after_sample(sys, &mut stats)?,
+            } => {
+                // The step that landed on the sample chooses the next as any step does.
+                gear.choose_order_and_step();
+                gear.continue_after_sample(sys, &mut stats)?;
+            }
             AfterStep::Continue => gear.choose_order_and_step(),
         }
     }
@@ -150,6 +154,9 @@ struct Bdf {
     t_old: f64,
     /// Step size the differences are scaled to.
     h: f64,
+    /// The step the controller chose, before any shortening to land on a sample or
+    /// the stop time: the next interval starts from it, not from the landing step.
+    h_wanted: f64,
     order: usize,
     /// Steps taken with the current order and step size; order changes wait for
     /// `order + 1` of them, so the differences reflect the current step size.
@@ -208,6 +215,7 @@ impl Bdf {
             t: options.t_start,
             t_old: options.t_start,
             h: 0.0,
+            h_wanted: 0.0,
             order: 1,
             equal_steps: 0,
             differences: Differences::new(n),
@@ -262,6 +270,7 @@ impl Bdf {
                 events::initial_step(sys, input, &mut self.y_new, &mut self.delta, stats)
             }
         };
+        self.h_wanted = self.h;
         self.differences.reset(x, &self.f, self.h);
         self.order = 1;
         self.equal_steps = 0;
@@ -327,7 +336,9 @@ impl Bdf {
                 *d += c;
             }
         }
-        self.equal_steps = 0;
+        // The differences above the order, which the order selection reads, span the
+        // jump: wait for one step after it.
+        self.equal_steps = self.equal_steps.min(order);
         Ok(())
     }
 
@@ -344,10 +355,12 @@ impl Bdf {
         self.jacobian_fresh = true;
     }
 
-    /// Changes the step size by `ratio`, rescaling the differences to it.
+    /// Changes the step size by `ratio`, rescaling the differences to it; this is the
+    /// controller's choice from now on.
     fn rescale_step(&mut self, ratio: f64) {
         self.differences.rescale(self.order, ratio);
         self.h *= ratio;
+        self.h_wanted = self.h;
         self.equal_steps = 0;
     }
 
@@ -358,7 +371,7 @@ impl Bdf {
     fn step<S: OdeSystem>(
         &mut self,
         sys: &mut S,
-        limit: f64,
+        limit: events::Horizon,
         stats: &mut Stats,
     ) -> Result<(), SolveError> {
         let t = self.t;
@@ -366,6 +379,7 @@ impl Bdf {
         if self.h > self.h_max {
             self.rescale_step(self.h_max / self.h);
         }
+        self.h_wanted = self.h_wanted.min(self.h_max);
         // Non-finite values in any trial of this step make that the reported cause if
         // the step size collapses.
         let mut non_finite: Option<NonFiniteTrial> = None;
@@ -373,9 +387,19 @@ impl Bdf {
             if self.h < events::min_step(t) {
                 return Err(events::step_too_small_error(sys, t, self.h, non_finite));
             }
-            let (h, t_new) = events::step_towards_stop(t, self.h, limit);
+            let (h, t_new) = events::step_towards(t, self.h_wanted, limit);
             if h != self.h {
-                self.rescale_step(h / self.h);
+                // Shortened to land (or back from a landing): the controller's choice
+                // stays what it was.
+                let (wanted, equal_steps) = (self.h_wanted, self.equal_steps);
+                let ratio = h / self.h;
+                self.rescale_step(ratio);
+                self.h_wanted = wanted;
+                // Landing on successive samples changes the step by rounding only:
+                // that must not hold back the order and step selection.
+                if (ratio - 1.0).abs() < 1e-9 {
+                    self.equal_steps = equal_steps;
+                }
             }
             self.predict();
             match self.solve_corrector(sys, t_new, stats) {

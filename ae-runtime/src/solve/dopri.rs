@@ -77,7 +77,7 @@ pub fn dopri5<S: OdeSystem>(
     let h_initial = start_or_restart(sys, t, options, &mut w, &mut stats, true)?;
     let mut controller = Controller::new(h_initial, h_max);
 
-    while t < options.t_stop {
+    while !events::reached(t, options.t_stop) {
         if stats.steps >= options.max_steps {
             return Err(SolveError::TooManySteps {
                 t,
@@ -228,7 +228,7 @@ impl Controller {
 fn advance_one_step<S: OdeSystem>(
     sys: &mut S,
     t: f64,
-    limit: f64,
+    limit: events::Horizon,
     options: &SimOptions,
     controller: &mut Controller,
     w: &mut Workspace,
@@ -242,7 +242,7 @@ fn advance_one_step<S: OdeSystem>(
         if h < events::min_step(t) {
             return Err(events::step_too_small_error(sys, t, h, non_finite));
         }
-        let (h_try, t_try) = events::step_towards_stop(t, h, limit);
+        let (h_try, t_try) = events::step_towards(t, h, limit);
         w.evaluate_stages(sys, t, h_try, stats);
         if let Some(trial) = w.first_non_finite(t, h_try) {
             non_finite = Some(trial);

@@ -181,12 +181,39 @@ pub(super) fn min_step(t: f64) -> f64 {
     (1e-14 * t.abs()).max(10.0 * ulp)
 }
 
+/// The run has reached `t_stop` from `t`: what is left is less than the smallest step
+/// (an instant a rounding error before `t_stop` leaves such a sliver), so the state at
+/// `t` stands for the state at `t_stop`.
+pub(super) fn reached(t: f64, t_stop: f64) -> bool {
+    t_stop - t < min_step(t)
+}
+
+/// Where the next step may end at the latest, and whether that is a sample time.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(super) struct Horizon {
+    pub t: f64,
+    pub sample: bool,
+}
+
 /// The step to take from `t` when the controller proposes `h`, and where it ends: `h`,
-/// or the rest of the span when that is less than (or barely more than) `h`, in which
-/// case the step ends exactly on `t_stop`.
-pub(super) fn step_towards_stop(t: f64, h: f64, t_stop: f64) -> (f64, f64) {
-    if t + STRETCH_TO_STOP * h >= t_stop {
-        (t_stop - t, t_stop)
+/// or the rest of the way to the horizon when that is less than (or barely more than)
+/// `h`, in which case the step ends exactly on it. Towards a sample the way is split
+/// into equal steps no longer than `h`, so that the step that lands is not a sliver
+/// and the next interval starts from the step that was working.
+pub(super) fn step_towards(t: f64, h: f64, horizon: Horizon) -> (f64, f64) {
+    let rest = horizon.t - t;
+    if t + STRETCH_TO_STOP * h >= horizon.t {
+        (rest, horizon.t)
+    } else if horizon.sample {
+        // As in landing, a step may stretch by 1 %: so that rounding in `rest` cannot
+        // turn n equal steps into n + 1.
+        let pieces = (rest / (STRETCH_TO_STOP * h)).ceil();
+        let h_even = rest / pieces;
+        if pieces <= 1.0 {
+            (rest, horizon.t)
+        } else {
+            (h_even, t + h_even)
+        }
     } else {
         (h, t + h)
     }
@@ -578,9 +605,18 @@ impl Monitor {
         self.resolve_instant(sys, t, x, sample, stats)
     }
 
-    /// The earliest time the next step may reach: the next sample or `t_stop`.
-    pub(super) fn horizon<S: OdeSystem>(&self, sys: &S, t_stop: f64) -> f64 {
-        sys.next_sample().map_or(t_stop, |ts| ts.min(t_stop))
+    /// The latest time the next step may reach: the next sample or `t_stop`.
+    pub(super) fn horizon<S: OdeSystem>(&self, sys: &S, t_stop: f64) -> Horizon {
+        match sys.next_sample() {
+            Some(ts) if ts < t_stop => Horizon {
+                t: ts,
+                sample: true,
+            },
+            _ => Horizon {
+                t: t_stop,
+                sample: false,
+            },
+        }
     }
 
     /// Handles an accepted step: records the output times it covers, looks for zero

@@ -356,3 +356,49 @@ fn samples_land_exactly_and_the_state_matches_the_exact_discretisation() {
         assert!(worst < tolerance, "{method:?}: {worst:e}");
     }
 }
+
+/// `x' = 1`: its crossing function `x - c` crosses at `t = c`, exactly representable.
+struct Ramp {
+    c: f64,
+}
+
+impl OdeSystem for Ramp {
+    fn len(&self) -> usize {
+        1
+    }
+    fn rhs(&mut self, _t: f64, _x: &[f64], dx: &mut [f64]) {
+        dx[0] = 1.0;
+    }
+    fn jacobian(&mut self, _t: f64, _x: &[f64], mut jac: MatMut<'_, f64>) {
+        jac[(0, 0)] = 0.0;
+    }
+    fn n_events(&self) -> usize {
+        1
+    }
+    fn events(&mut self, _t: f64, x: &[f64], g: &mut [f64]) {
+        g[0] = x[0] - self.c;
+    }
+}
+
+#[test]
+fn crossings_are_located_to_a_few_ulps() {
+    // Expected: the root of the dense output (exact for x = t) at t = c, to at most
+    // 4 ulps of c (issue 5: the bracket's far end used to be 1e-12 relative away).
+    for method in [
+        Method::Gear,
+        Method::DormandPrince,
+        Method::Rk4 { step: 0.07 },
+    ] {
+        for c in [0.3, 1.7, 123.456] {
+            let opts = SimOptions {
+                t_stop: 2.0 * c,
+                method,
+                ..SimOptions::default()
+            };
+            let summary = simulate(&mut Ramp { c }, &[0.0], &opts, |_, _, _| {}).unwrap();
+            let t = summary.events[0].t;
+            let ulps = (t - c).abs() / (c * f64::EPSILON);
+            assert!(ulps <= 4.0, "{method:?}, c = {c}: t = {t} ({ulps} ulps)");
+        }
+    }
+}

@@ -40,14 +40,14 @@ pub fn rk4<S: OdeSystem>(
     // Grid times are `grid_start + k*step`, computed rather than accumulated.
     let mut grid_start = t;
     let mut k = 0usize;
-    while t < options.t_stop {
+    while !events::reached(t, options.t_stop) {
         if stats.steps >= options.max_steps {
             return Err(SolveError::TooManySteps {
                 t,
                 max_steps: options.max_steps,
             });
         }
-        let t_next = next_grid_time(grid_start, k, step, monitor.horizon(sys, options.t_stop));
+        let t_next = next_grid_time(grid_start, k, step, monitor.horizon(sys, options.t_stop).t);
         take_step(sys, t, t_next - t, &mut w, &mut stats)?;
         stats.steps += 1;
 

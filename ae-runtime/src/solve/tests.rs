@@ -428,7 +428,7 @@ fn non_finite_derivative_is_reported_by_all_methods() {
 
 #[test]
 fn bad_options_are_rejected_with_the_option_named() {
-    let cases: [(SimOptions, &str); 6] = [
+    let cases: [(SimOptions, &str); 7] = [
         (
             SimOptions {
                 t_stop: -1.0,
@@ -449,6 +449,15 @@ fn bad_options_are_rejected_with_the_option_named() {
                 ..SimOptions::default()
             },
             "rtol",
+        ),
+        (
+            // Below 100 machine epsilons (2.2e-14) the error estimate is rounding noise:
+            // one such run took 3 million steps before this check.
+            SimOptions {
+                rtol: 1e-16,
+                ..SimOptions::default()
+            },
+            "rtol = 1e-16 is below 100 machine epsilons",
         ),
         (
             SimOptions {
