@@ -17,7 +17,7 @@ use ae::components::{
     Gust, LateralDerivatives, LinearLateral, LinearLongitudinal, LongitudinalDerivatives, Units,
 };
 use ae::demos::{data_dir, demo1};
-use ae::runtime::{Components, Method, Model, SimOptions, Stats};
+use ae::runtime::{Method, Model, Part, SimOptions, Stats};
 use clap::Parser;
 
 component! {
@@ -136,7 +136,7 @@ fn options() -> SimOptions {
 }
 
 /// Median wall time (s) over `runs` runs, the statistics of one, and the final yaw rate.
-fn time<C: Components>(model: &mut Model<C>, runs: usize) -> (f64, Stats, f64) {
+fn time<C: Part>(model: &mut Model<C>, runs: usize) -> (f64, Stats, f64) {
     let mut walls = Vec::with_capacity(runs);
     let mut last = None;
     for _ in 0..runs {

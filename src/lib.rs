@@ -14,8 +14,7 @@
 #![doc = include_str!("../README.md")]
 
 pub use ae_components as components;
-pub use ae_macros::component;
+pub use ae_macros::{component, model};
 pub use ae_runtime as runtime;
-pub use ae_runtime::model;
 
 pub mod demos;

@@ -5,13 +5,13 @@
 use proc_macro2::{Literal, TokenStream};
 use quote::{format_ident, quote, ToTokens};
 
-use crate::ast::{key, Component, Item, Section, Shape};
+use crate::ast::{integer_description, key, Component, Item, Range, RangeKind, Section, Shape};
 use crate::graph::{Cmp, Draw, Func, Func2, Graph, Id, Leaf, Node};
 use crate::lower::{default_values, Lowered};
 
 /// Path of the runtime crate as the calling crate names it: `::ae_runtime` when it
 /// depends on `ae-runtime`, `::ae::runtime` when it depends on the facade `ae`.
-fn runtime() -> TokenStream {
+pub(crate) fn runtime() -> TokenStream {
     use proc_macro_crate::{crate_name, FoundCrate};
     let named = |name: &str| {
         let ident = format_ident!("{}", name.replace('-', "_"));
@@ -297,7 +297,7 @@ pub fn parameter_struct(component: &Component) -> TokenStream {
         .collect();
     let fields = params.iter().map(|item| {
         let field = &item.name;
-        let ty = rust_type(item.shape);
+        let ty = rust_type(item);
         let doc = item_doc(item);
         quote!(#[doc = #doc] pub #field: #ty,)
     });
@@ -325,9 +325,12 @@ pub fn parameter_struct(component: &Component) -> TokenStream {
     }
 }
 
-fn rust_type(shape: Shape) -> TokenStream {
+fn rust_type(item: &Item) -> TokenStream {
     let rt = runtime();
-    match shape {
+    if item.integer {
+        return quote!(i64);
+    }
+    match item.shape {
         Shape::Real { rows: 1, cols: 1 } => quote!(f64),
         Shape::Real { rows, cols: 1 } => quote!([f64; #rows]),
         Shape::Real { rows, cols } => quote!([[f64; #cols]; #rows]),
@@ -344,6 +347,10 @@ fn default_expr(item: &Item) -> TokenStream {
         .and_then(|d| default_values(item, d).ok())
         .unwrap_or_else(|| vec![0.0; item.shape.len().max(1)]);
     let lit = |v: &f64| Literal::f64_suffixed(*v);
+    if item.integer {
+        let v = Literal::i64_suffixed(values[0] as i64);
+        return quote!(#v);
+    }
     match item.shape {
         Shape::Real { rows: 1, cols: 1 } => {
             let v = lit(&values[0]);
@@ -374,7 +381,20 @@ fn default_expr(item: &Item) -> TokenStream {
 
 fn item_doc(item: &Item) -> String {
     let text = item.docs.join(" ");
-    format!(" {text} [{}]", item.unit)
+    match range_doc(item) {
+        Some(range) => format!(" {text} [{}] ({range})", item.unit),
+        None => format!(" {text} [{}]", item.unit),
+    }
+}
+
+/// What an item's values may be, for rustdoc: `> 0`, `integer in 1..=12`,
+/// `integer, one of 1, 2, 3`, `integer` (`None` for a plain `f64` item).
+fn range_doc(item: &Item) -> Option<String> {
+    match (&item.range, item.integer) {
+        (None, false) => None,
+        (Some(range), false) => Some(range.describe()),
+        (range, true) => Some(integer_description(range.as_ref()).replacen("an ", "", 1)),
+    }
 }
 
 fn ports(component: &Component, section: Section) -> TokenStream {
@@ -432,8 +452,15 @@ fn doc_tables(component: &Component) -> String {
             }
             _ => String::new(),
         };
+        // A column of ranges only where an item has one (or is an integer).
+        let ranged = items.iter().any(|item| range_doc(item).is_some());
+        let (range_head, range_rule) = if ranged {
+            (" range |", "---|")
+        } else {
+            ("", "")
+        };
         text.push_str(&format!(
-            "# {title}\n\n{clock}| name | size | unit | default | description |\n|---|---|---|---|---|\n"
+            "# {title}\n\n{clock}| name | size | unit | default |{range_head} description |\n|---|---|---|---|{range_rule}---|\n"
         ));
         for item in items {
             let size = match item.shape {
@@ -453,8 +480,13 @@ fn doc_tables(component: &Component) -> String {
                 None if *section == Section::Inputs => "(must be connected)".to_string(),
                 None => "0".to_string(),
             };
+            let range = if ranged {
+                format!(" {} |", range_doc(item).unwrap_or_default())
+            } else {
+                String::new()
+            };
             text.push_str(&format!(
-                "| `{}` | {size} | {} | {default} | {} |\n",
+                "| `{}` | {size} | {} | {default} |{range} {} |\n",
                 item.name,
                 item.unit,
                 item.docs.join(" ")
@@ -488,6 +520,36 @@ fn set_arm(item: &Item, type_name: &str) -> TokenStream {
         },
         Shape::Real { rows, cols } => {
             let len = rows * cols;
+            let range = item.range.as_ref().map(|range| {
+                let allowed = range.describe();
+                let test = range_test(range, quote!(value));
+                quote! {
+                    for &value in values {
+                        if !(#test) {
+                            return ::core::result::Result::Err(#rt::ParameterError::OutOfRange {
+                                component: #type_name, name: name.to_string(), value, allowed: #allowed,
+                            });
+                        }
+                    }
+                }
+            });
+            if item.integer {
+                let allowed = integer_description(item.range.as_ref());
+                return quote! {
+                    #key => {
+                        #rt::component::check_values(#type_name, name, values, 1)?;
+                        let value = values[0];
+                        if value.fract() != 0.0 || !(value.abs() < 9223372036854775808.0) {
+                            return ::core::result::Result::Err(#rt::ParameterError::OutOfRange {
+                                component: #type_name, name: name.to_string(), value, allowed: #allowed,
+                            });
+                        }
+                        #range
+                        self.#field = value as i64;
+                        ::core::result::Result::Ok(())
+                    }
+                };
+            }
             let store = match (rows, cols) {
                 (1, 1) => quote!(self.#field = values[0];),
                 (_, 1) => quote!(self.#field.copy_from_slice(values);),
@@ -500,6 +562,7 @@ fn set_arm(item: &Item, type_name: &str) -> TokenStream {
             quote! {
                 #key => {
                     #rt::component::check_values(#type_name, name, values, #len)?;
+                    #range
                     #store
                     ::core::result::Result::Ok(())
                 }
@@ -508,9 +571,55 @@ fn set_arm(item: &Item, type_name: &str) -> TokenStream {
     }
 }
 
+/// `value` (an f64) is in the range.
+fn range_test(range: &Range, value: TokenStream) -> TokenStream {
+    let lit = |v: f64| Literal::f64_suffixed(if v == 0.0 { 0.0 } else { v });
+    match &range.kind {
+        RangeKind::Above { bound, inclusive } => {
+            let b = lit(*bound);
+            if *inclusive {
+                quote!(#value >= #b)
+            } else {
+                quote!(#value > #b)
+            }
+        }
+        RangeKind::Below { bound, inclusive } => {
+            let b = lit(*bound);
+            if *inclusive {
+                quote!(#value <= #b)
+            } else {
+                quote!(#value < #b)
+            }
+        }
+        RangeKind::Between {
+            low,
+            high,
+            inclusive,
+        } => {
+            let (l, h) = (lit(*low), lit(*high));
+            if *inclusive {
+                quote!(#value >= #l && #value <= #h)
+            } else {
+                quote!(#value >= #l && #value < #h)
+            }
+        }
+        RangeKind::OneOf(values) if values.is_empty() => quote!(false),
+        RangeKind::OneOf(values) => {
+            let tests = values.iter().map(|v| {
+                let v = lit(*v);
+                quote!(#value == #v)
+            });
+            quote!(#(#tests)||*)
+        }
+    }
+}
+
 fn get_arm(item: &Item) -> TokenStream {
     let field = &item.name;
     let key = key(&item.name).to_ascii_lowercase();
+    if item.integer {
+        return quote!(#key => ::core::option::Option::Some(::std::vec![self.#field as f64]),);
+    }
     let value = match item.shape {
         Shape::Table { .. } => quote!(self.#field.data().to_vec()),
         Shape::Table2 { .. } => quote!(self.#field.to_flat()),
@@ -661,6 +770,9 @@ fn node_code(graph: &Graph, emit: &Emit, id: Id) -> TokenStream {
             Leaf::Param { param, element } => {
                 let item = params[param];
                 let field = &item.name;
+                if item.integer {
+                    return quote!(self.#field as f64);
+                }
                 match item.shape {
                     Shape::Real { rows: 1, cols: 1 } => quote!(self.#field),
                     Shape::Real { cols: 1, .. } => quote!(self.#field[#element]),

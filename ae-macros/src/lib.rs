@@ -13,6 +13,7 @@ mod ast;
 mod expand;
 mod graph;
 mod lower;
+mod model;
 
 use proc_macro::TokenStream;
 
@@ -24,7 +25,8 @@ use proc_macro::TokenStream;
 ///     pub struct Name {
 ///         code "XX";                                    // optional EASY5 code
 ///         parameters { /// doc
-///                      k: f64 [N/m] = 2.0,               // fields of the struct
+///                      k: f64 [N/m] = 2.0 where > 0.0,   // fields of the struct; a range
+///                      n: i64 [-] = 2 where in [1, 2, 3], // an integer option
 ///                      m: [[f64; 3]; 3] [kg*m^2] = 0.0,  // a number broadcasts
 ///                      cof: Table<18> [-],               // rows [x, y1..y17], set at run time
 ///                      grid: Table2<2> [-],              // 2 functions of 2 variables
@@ -39,9 +41,10 @@ use proc_macro::TokenStream;
 ///         outputs    { y: f64 [N], }
 ///         equations {
 ///             let a = m * u + cross(u, [1.0, 0.0, 0.0]);  // vectors expand element-wise
+///             let (b, c) = (det(m), solve(m, u)[2]);      // a tuple `let`; m^-1 u
 ///             der(x) = -k * x + a[0] + lookup(cof, v)[3] + lookup2(grid, v, x)[0];
 ///             der(dist) = if sw == 1.0 { v } else { 0.0 };
-///             y = k * x + d;
+///             y = k * x + d + n * b * c;
 ///             crossing(sw) = rising(t - 1.0);         // sw changes when this rises through 0
 ///             update(sw) = sw + 1.0;                  // ... to this value
 ///             reset(x, sw) = 0.0;                     // ... and x is set to this
@@ -52,12 +55,30 @@ use proc_macro::TokenStream;
 /// ```
 ///
 /// Functions: `sin cos tan asin acos atan atan2 sqrt exp ln abs powi powf hypot min max
-/// dot cross norm sum transpose qmul lookup lookup2` (also as methods, `x.sin()`), with
-/// `PI` and the time `t`; random draws `normal() uniform()` (see below). The generated
-/// type implements `ae_runtime::Component`: outputs, derivatives, zero crossings, switch
-/// updates and resets, the sample clock and update, and the exact Jacobian blocks with
-/// their sparsity patterns.
+/// dot cross norm sum transpose qmul det inv solve lookup lookup2` (also as methods,
+/// `x.sin()`), with `PI` and the time `t`; random draws `normal() uniform()` (see below).
+/// The generated type implements `ae_runtime::Component`: outputs, derivatives, zero
+/// crossings, switch updates and resets, the sample clock and update, and the exact
+/// Jacobian blocks with their sparsity patterns.
 ///
+/// - **Small matrices**: `det(m)`, `inv(m)` and `solve(a, b)` (`inv(a) * b`, for a
+///   vector or matrix `b`) of 1x1, 2x2 and 3x3 matrices, written out symbolically
+///   (cofactors, the adjugate over the determinant), so their Jacobians are exact.
+///   Larger or non-square matrices are a compile error.
+/// - **Ranges**: a parameter's default may be followed by `where > a`, `where >= a`,
+///   `where < a`, `where <= a`, `where a..=b` (inclusive), `where a..b` (half-open) or,
+///   for an `i64`, `where in [a, b, c]`, with number literals. `set_parameter` checks
+///   every element and refuses a value outside with `ParameterError::OutOfRange`, whose
+///   `allowed` is the range as written back (`"> 0"`, `"1..=12"`, `"one of 1, 2, 3"`);
+///   a default outside its own range is a compile error. The range is shown in rustdoc.
+/// - **Integer parameters**: `eul: i64 [-] = 6 where 1..=12,` (scalars only) is an `i64`
+///   field. `set_parameter` takes it as an f64 that must be an integer (otherwise
+///   `OutOfRange` with `allowed` `"an integer ..."`) and `parameter` returns it as an
+///   f64. In equations it reads as a number, so `eul == 3` is exact; like every
+///   parameter it is never differentiated.
+/// - **Tuple `let`**: `let (a, b) = (x + 1.0, 2.0 * y);` binds as many names (or `_`) as
+///   the tuple on the right has values, all computed before any is bound (so
+///   `let (a, b) = (b, a);` swaps).
 /// - **Switches**: `crossing(sw) = g;` fires `sw` when `g` crosses zero either way;
 ///   `rising(g)` only from below, `falling(g)` only from above (the wrapper takes the
 ///   whole right side, and a vector switch gives every element that direction).
@@ -132,4 +153,36 @@ pub fn component(input: TokenStream) -> TokenStream {
             tokens.into()
         }
     }
+}
+
+/// Declare a model: a struct of parts (components, submodels, arrays of them) and the
+/// connections between them. See `ae_runtime::Part` and the `ae` crate's README.
+///
+/// ```text
+/// ae::model! {
+///     pub struct Airframe {
+///         lo: LongitudinalDerivatives,    // a component or a submodel (a model)
+///         en: [Engine; 4],                // a fixed array of parts
+///         fleet: Vec<Airframe2>,          // an array sized at run time
+///     }
+///     connect {
+///         lo => ll;                       // every output of lo into the same-named input of ll
+///         gu.wm => ll.wm;                 // one port into one port
+///         ap.uvw[2] => x.w;               // one element of a vector port (counted from 0)
+///         en[k] => xf[k];                 // element-wise, for every k of `en`
+///         lon.ll.q => lat.ld.q;           // paths through submodels
+///     }
+/// }
+/// let model = Airframe::default().build()?;
+/// ```
+///
+/// Instances are named by their paths (`lon.ll`, `en[2]`, `fleet[17].gu`), in signals,
+/// parameters, files and errors. A link between two component fields whose port is
+/// unknown or whose sizes differ, a field the model does not have, and a port with two
+/// sources are compile errors on your token; links through submodels are checked when
+/// the model is built.
+#[proc_macro]
+pub fn model(input: TokenStream) -> TokenStream {
+    let model = syn::parse_macro_input!(input as model::ModelDecl);
+    model::expand(&model).into()
 }

@@ -8,7 +8,9 @@ use proc_macro2::Span;
 use syn::spanned::Spanned;
 use syn::{BinOp, Expr, Ident, Lit, UnOp};
 
-use crate::ast::{key, Component, Direction, Equation, Item, Section, Shape};
+use quote::ToTokens;
+
+use crate::ast::{key, Component, Direction, Equation, Item, RangeKind, Section, Shape};
 use crate::graph::{Cmp, Draw, Func, Func2, Graph, Id, Leaf};
 
 /// A value during lowering: a rows x cols block of scalar nodes (row-major).
@@ -239,10 +241,21 @@ impl Lowering<'_> {
                         self.error(item.shape_span, "a table needs at least 2 columns: the independent variable and one value");
                     }
                 }
+                let range_fits = self.check_range(*section, item);
+                if let (true, None, Some(range)) = (range_fits, &item.default, &item.range) {
+                    if !range.contains(0.0) {
+                        self.errors.push(range.error(format!(
+                            "`{}` has no default, so it starts at 0, which is out of this range; \
+                             give it a default in the range",
+                            key(&item.name)
+                        )));
+                    }
+                }
                 if let Some(default) = &item.default {
                     match default_values(item, default) {
                         Err(e) => self.errors.push(e),
                         Ok(values) => {
+                            self.check_default(item, default, &values, range_fits);
                             if let Shape::Table { cols } = item.shape {
                                 let xs: Vec<f64> =
                                     values.iter().step_by(cols.max(1)).copied().collect();
@@ -273,31 +286,184 @@ impl Lowering<'_> {
         }
     }
 
+    /// A range fits its item: a scalar or array parameter, a set only on an `i64`
+    /// (of integers), not empty. Whether the item has a range that fits.
+    fn check_range(&mut self, section: Section, item: &Item) -> bool {
+        let Some(range) = &item.range else {
+            return false;
+        };
+        let errors = self.errors.len();
+        let name = key(&item.name);
+        if section != Section::Parameters {
+            self.errors.push(range.error(format!(
+                "a range (`where ...`) is for parameters, checked when they are set; `{name}` is under `{}`",
+                section.keyword()
+            )));
+        } else if !matches!(item.shape, Shape::Real { .. }) {
+            self.errors.push(range.error(
+                "a table parameter takes no range (`where ...`): its rows are checked as a table",
+            ));
+        } else if matches!(range.kind, RangeKind::OneOf(_)) && !item.integer {
+            self.errors.push(range.error(format!(
+                "a set of values (`where in [...]`) is for `i64` parameters; `{name}` is an `f64`: \
+                 use `where a..=b` or a bound such as `where >= a`"
+            )));
+        } else if let RangeKind::OneOf(values) = &range.kind {
+            let mut fractional = false;
+            for (value, span) in values.iter().zip(&range.value_spans) {
+                if value.fract() != 0.0 {
+                    self.error(
+                        *span,
+                        format!("`{name}` is an `i64`: its values are integers"),
+                    );
+                    fractional = true;
+                }
+            }
+            if !fractional && range.is_empty() {
+                self.errors
+                    .push(range.error("the set is empty: `where in [...]` needs a value"));
+            }
+        } else if range.is_empty() {
+            self.errors.push(range.error(format!(
+                "the range `{}` is empty: no value of `{name}` would be accepted",
+                range.describe()
+            )));
+        }
+        self.errors.len() == errors
+    }
+
+    /// An `i64` default is an integer, and every default is in its range (if the range
+    /// fits the item: one that does not is reported already).
+    fn check_default(&mut self, item: &Item, default: &Expr, values: &[f64], range_fits: bool) {
+        let name = key(&item.name);
+        if item.integer {
+            if let Some(&v) = values.iter().find(|v| v.fract() != 0.0) {
+                self.errors.push(syn::Error::new_spanned(
+                    default,
+                    format!("`{name}` is an `i64`: its default must be an integer, not {v}"),
+                ));
+                return;
+            }
+            if let Some(&v) = values.iter().find(|v| v.abs() >= 9223372036854775808.0) {
+                self.errors.push(syn::Error::new_spanned(
+                    default,
+                    format!("`{name}` is an `i64`: its default {v:e} does not fit one"),
+                ));
+                return;
+            }
+        }
+        let Some(range) = item.range.as_ref().filter(|_| range_fits) else {
+            return;
+        };
+        let outside = values
+            .iter()
+            .enumerate()
+            .find(|(_, v)| !range.contains(**v));
+        if let Some((k, &v)) = outside {
+            let which = if values.len() > 1 && !values.iter().all(|x| *x == v) {
+                format!(" (element {k})")
+            } else {
+                String::new()
+            };
+            self.errors.push(syn::Error::new_spanned(
+                default,
+                format!(
+                    "the default of `{name}`, {}{which}, is out of its range: {}",
+                    crate::ast::show(v),
+                    range.describe()
+                ),
+            ));
+        }
+    }
+
+    /// A `let` name is not `t` and not a declared item (reported before its value).
+    fn check_let_name(&mut self, name: &Ident) {
+        if key(name) == "t" {
+            self.error(
+                name.span(),
+                "`t` is the simulation time; a `let` needs another name",
+            );
+        } else if self.declared.contains_key(&key(name)) {
+            self.error(
+                name.span(),
+                format!("`{name}` is declared above; a `let` needs a new name"),
+            );
+        }
+    }
+
+    /// Bind a `let` name to its value, or mark it poisoned when its value had an error.
+    fn bind(&mut self, name: &Ident, value: Option<Value>) {
+        match value {
+            Some(v) => {
+                self.poisoned.remove(&key(name));
+                self.locals.insert(key(name), v);
+            }
+            None => {
+                self.locals.remove(&key(name));
+                self.poisoned.insert(key(name));
+            }
+        }
+    }
+
+    /// `let (a, b) = (x, y);`: every value from the names as they were, then all bound.
+    fn let_tuple(&mut self, names: &[Option<Ident>], pattern: &syn::PatTuple, value: &Expr) {
+        let arity = names.len();
+        let mut seen = std::collections::HashSet::new();
+        for name in names.iter().flatten() {
+            self.check_let_name(name);
+            if !seen.insert(key(name)) {
+                self.error(
+                    name.span(),
+                    format!("`{name}` is bound twice in this `let`"),
+                );
+            }
+        }
+        let values: Vec<Option<Value>> = match value {
+            Expr::Tuple(tuple) if tuple.elems.len() == arity => {
+                tuple.elems.iter().map(|e| self.expr(e)).collect()
+            }
+            Expr::Tuple(tuple) => {
+                self.error(
+                    value.span(),
+                    format!(
+                        "`let {}` binds {arity} names, but the right side has {} values",
+                        pattern.to_token_stream(),
+                        tuple.elems.len()
+                    ),
+                );
+                vec![None; arity]
+            }
+            other => {
+                self.error(
+                    other.span(),
+                    format!(
+                        "`let {} = ...;` needs a tuple of {arity} values on the right, such as `({})`",
+                        pattern.to_token_stream(),
+                        vec!["..."; arity].join(", ")
+                    ),
+                );
+                vec![None; arity]
+            }
+        };
+        for (name, value) in names.iter().zip(values) {
+            if let Some(name) = name {
+                self.bind(name, value);
+            }
+        }
+    }
+
     fn equation(&mut self, equation: &Equation, targets: &mut Targets) {
         match equation {
             Equation::Let { name, value } => {
-                if key(name) == "t" {
-                    self.error(
-                        name.span(),
-                        "`t` is the simulation time; a `let` needs another name",
-                    );
-                } else if self.declared.contains_key(&key(name)) {
-                    self.error(
-                        name.span(),
-                        format!("`{name}` is declared above; a `let` needs a new name"),
-                    );
-                }
-                match self.expr(value) {
-                    Some(v) => {
-                        self.poisoned.remove(&key(name));
-                        self.locals.insert(key(name), v);
-                    }
-                    None => {
-                        self.locals.remove(&key(name));
-                        self.poisoned.insert(key(name));
-                    }
-                }
+                self.check_let_name(name);
+                let value = self.expr(value);
+                self.bind(name, value);
             }
+            Equation::LetTuple {
+                names,
+                pattern,
+                value,
+            } => self.let_tuple(names, pattern, value),
             Equation::Output { name, value } => {
                 let Some(declared) = self.lookup_declared(
                     name,
@@ -998,17 +1164,17 @@ impl Lowering<'_> {
             "normal" | "uniform" => 0,
             "rising" | "falling" => 1,
             _ if unary.is_some() => 1,
-            "norm" | "sum" | "transpose" => 1,
+            "norm" | "sum" | "transpose" | "det" | "inv" => 1,
             _ if binary.is_some() => 2,
-            "powi" | "dot" | "cross" | "qmul" | "lookup" => 2,
+            "powi" | "dot" | "cross" | "qmul" | "lookup" | "solve" => 2,
             "lookup2" => 3,
             _ => {
                 self.error(
                     name.span(),
                     format!(
                         "unknown function `{fname}`: available are sin cos tan asin acos atan atan2 sqrt exp \
-                         ln abs powi powf hypot min max dot cross norm sum transpose qmul lookup lookup2 \
-                         normal uniform"
+                         ln abs powi powf hypot min max dot cross norm sum transpose qmul det inv solve lookup \
+                         lookup2 normal uniform"
                     ),
                 );
                 return None;
@@ -1147,6 +1313,7 @@ impl Lowering<'_> {
             "qmul" if vector(&values[0], Some(4)) && vector(&values[1], Some(4)) => {
                 Some(self.quaternion_product(&values[0].ids, &values[1].ids))
             }
+            "det" | "inv" | "solve" => self.small_matrix(&fname, args, &values),
             _ => {
                 let shapes: Vec<String> = values.iter().map(Value::shape).collect();
                 self.error(
@@ -1157,6 +1324,113 @@ impl Lowering<'_> {
                     ),
                 );
                 None
+            }
+        }
+    }
+
+    /// `det(m)`, `inv(m)` and `solve(a, b)` of a 1x1, 2x2 or 3x3 matrix, written out
+    /// with cofactors: `inv(m) = adj(m) / det(m)`, `solve(a, b) = (adj(a) b) / det(a)`.
+    fn small_matrix(&mut self, fname: &str, args: &[&Expr], values: &[Value]) -> Option<Value> {
+        let m = &values[0];
+        let square = if m.rows != m.cols {
+            self.error(
+                args[0].span(),
+                format!(
+                    "`{fname}` needs a square matrix (1x1, 2x2 or 3x3), found {}",
+                    m.shape()
+                ),
+            );
+            false
+        } else if m.rows > 3 {
+            self.error(
+                args[0].span(),
+                format!(
+                    "`{fname}` is written out by cofactors for 1x1, 2x2 and 3x3 matrices, found {}",
+                    m.shape()
+                ),
+            );
+            false
+        } else {
+            true
+        };
+        let rhs = values.get(1);
+        if let Some(b) = rhs {
+            // As `inv(a) * b`: a scalar `a` divides any `b`.
+            if square && m.rows > 1 && b.rows != m.rows {
+                self.error(
+                    args[1].span(),
+                    format!(
+                        "`solve(a, b)` needs b with {} rows, as a is {}, but b is {}",
+                        m.rows,
+                        m.shape(),
+                        b.shape()
+                    ),
+                );
+                return None;
+            }
+        }
+        if !square {
+            return None;
+        }
+        let n = m.rows;
+        let (cofactors, det) = self.cofactors(&m.ids, n);
+        match (fname, rhs) {
+            ("det", _) => Some(Value::scalar(det)),
+            ("inv", _) => {
+                let ids = (0..n * n)
+                    .map(|k| self.graph.div(cofactors[(k % n) * n + k / n], det))
+                    .collect();
+                Some(Value { ids, ..m.clone() })
+            }
+            (_, Some(b)) if n == 1 => Some(self.map(b, |g, x| g.div(x, det))),
+            (_, Some(b)) => {
+                // x[i][c] = sum_j adj[i][j] b[j][c] / det, adj[i][j] = C[j][i]
+                let mut ids = Vec::with_capacity(b.ids.len());
+                for i in 0..n {
+                    for c in 0..b.cols {
+                        let mut sum = self.graph.constant(0.0);
+                        for j in 0..n {
+                            let p = self.graph.mul(cofactors[j * n + i], b.ids[j * b.cols + c]);
+                            sum = self.graph.add(sum, p);
+                        }
+                        ids.push(self.graph.div(sum, det));
+                    }
+                }
+                Some(Value { ids, ..b.clone() })
+            }
+            _ => unreachable!("solve has two arguments"),
+        }
+    }
+
+    /// The signed cofactors `C[i][j]` (row-major) of an n x n matrix (n <= 3) and its
+    /// determinant, expanded along the first row.
+    fn cofactors(&mut self, m: &[Id], n: usize) -> (Vec<Id>, Id) {
+        let g = &mut self.graph;
+        match n {
+            1 => (vec![g.constant(1.0)], m[0]),
+            2 => {
+                let (a, b, c, d) = (m[0], m[1], m[2], m[3]);
+                let (nb, nc) = (g.neg(b), g.neg(c));
+                let (ad, bc) = (g.mul(a, d), g.mul(b, c));
+                (vec![d, nc, nb, a], g.sub(ad, bc))
+            }
+            _ => {
+                // With cyclic indices the 2x2 minors carry their signs.
+                let at = |i: usize, j: usize| m[(i % 3) * 3 + j % 3];
+                let mut cofactors = Vec::with_capacity(9);
+                for i in 0..3 {
+                    for j in 0..3 {
+                        let p = g.mul(at(i + 1, j + 1), at(i + 2, j + 2));
+                        let q = g.mul(at(i + 1, j + 2), at(i + 2, j + 1));
+                        cofactors.push(g.sub(p, q));
+                    }
+                }
+                let mut det = g.constant(0.0);
+                for j in 0..3 {
+                    let term = g.mul(m[j], cofactors[j]);
+                    det = g.add(det, term);
+                }
+                (cofactors, det)
             }
         }
     }

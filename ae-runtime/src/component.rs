@@ -192,6 +192,14 @@ pub enum ParameterError {
         name: String,
         source: TableError,
     },
+    #[error("{component} parameter `{name}` = {value} is out of range: {allowed}")]
+    OutOfRange {
+        component: &'static str,
+        name: String,
+        value: f64,
+        /// The declared range, as written (`> 0.0`, `1..=12`, `one of 1, 2, 3`).
+        allowed: &'static str,
+    },
     #[error("{component} parameter `{name}` element {index} is not finite ({value})")]
     NotFinite {
         component: &'static str,

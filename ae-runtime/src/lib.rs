@@ -16,10 +16,10 @@ pub mod table;
 pub use component::{
     Component, ComponentMeta, Direction, JacobianBlocks, ParameterError, Port, SampleJacobianBlocks,
 };
-pub use model::{Components, Link, Model, ModelError, Signal};
+pub use model::{Instance, Link, Model, ModelError, Part, Signal, Step};
 pub use ode::{OdeSystem, SparsityPattern};
 pub use simulation::{Simulation, SimulationError};
-pub use solve::{simulate, LinearSolver, Method, SimOptions, SolveError, Stats};
+pub use solve::{simulate, Event, LinearSolver, Method, RunSummary, SimOptions, SolveError, Stats};
 pub use table::{Segment, Segment2, Table1, Table2, TableError};
 
 /// Re-exported for the code `component!` generates.

@@ -1,7 +1,7 @@
 //! Running a model: consistent switch states at the start, the integrator, and the
 //! recorded outputs as a [`TimeHistory`].
 
-use crate::model::{Components, Model, ModelError, Signal};
+use crate::model::{Model, ModelError, Part, Signal};
 use crate::output::{OutputError, TimeHistory};
 use crate::solve::{simulate, RunSummary, SimOptions, SolveError};
 
@@ -23,7 +23,7 @@ pub struct Simulation {
     pub summary: RunSummary,
 }
 
-impl<C: Components> Model<C> {
+impl<C: Part> Model<C> {
     /// Bring the discrete states in line with the state `x` at `t`, as a run starting
     /// there does: everything discrete restarts ([`Model::reset_discrete`]), then the
     /// start instant is resolved (samples due at `t`, and every switch whose function
@@ -55,6 +55,10 @@ impl<C: Components> Model<C> {
                 Signal::States(indices) => indices
                     .iter()
                     .map(|&i| (self.state_label(i), self.state_unit(i)))
+                    .collect(),
+                Signal::Samples(indices) => indices
+                    .iter()
+                    .map(|&j| (self.sample_label(j), self.sample_unit(j)))
                     .collect(),
             };
             for (label, unit) in labelled {

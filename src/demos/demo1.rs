@@ -8,7 +8,7 @@ use crate::components::{
     Gust, LateralDerivatives, LinearLateral, LinearLongitudinal, LongitudinalDerivatives, Units,
 };
 use crate::runtime::io::{read_ax, read_matrix_file};
-use crate::runtime::{Components, Model};
+use crate::runtime::{Model, Part};
 
 use super::DemoError;
 
@@ -73,7 +73,7 @@ pub fn build(data: &Path) -> Result<Model<Demo1>, DemoError> {
 /// Give any model holding demo 1's instances (`lo`, `la`, `ll`, `ld`, `gu`, `gu11`,
 /// under those names) demo 1's data, as [`build`] does: a model that adds to demo 1
 /// (a controller, a sensor) starts from the tutorial's airframe this way.
-pub fn configure<C: Components>(model: &mut Model<C>, data: &Path) -> Result<(), DemoError> {
+pub fn configure<C: Part>(model: &mut Model<C>, data: &Path) -> Result<(), DemoError> {
     let lo = read_matrix_file(&data.join("ae_derivatives_lo.V4x18"))?;
     model.set_parameter("lo", "cof", &lo.values)?;
     let la = read_matrix_file(&data.join("ae_derivatives_la.V4x16"))?;

@@ -23,7 +23,7 @@ use ae::components::{
 };
 use ae::runtime::io::read_matrix_file;
 use ae::runtime::linear::LinearModel;
-use ae::runtime::{Components, Model};
+use ae::runtime::{Model, Part};
 use nalgebra::DMatrix;
 use serde::Deserialize;
 
@@ -177,7 +177,7 @@ fn lateral_derivatives(n: &Nondimensional) -> [(&'static str, f64); 15] {
 }
 
 /// Flight condition, dimensions and dynamic pressure of LL and LD (instances `ll`, `ld`).
-fn set_flight_condition<C: Components>(model: &mut Model<C>, case: &Case) {
+fn set_flight_condition<C: Part>(model: &mut Model<C>, case: &Case) {
     let (fc, dims) = (&case.fc_si, &case.dims_si);
     let ll = [
         ("mas", fc.m),
@@ -210,7 +210,7 @@ fn set_flight_condition<C: Components>(model: &mut Model<C>, case: &Case) {
 }
 
 /// A over (ll.st, ld.sta) and B over (ll.de, ll.dp, ld.da, ld.dr) at the trim point.
-fn linear_model<C: Components>(model: &mut Model<C>) -> LinearModel {
+fn linear_model<C: Part>(model: &mut Model<C>) -> LinearModel {
     let x0 = model.initial_state().to_vec();
     let lin = model
         .linearize(0.0, &x0, &["ll.de", "ll.dp", "ld.da", "ld.dr"], &[])

@@ -316,8 +316,8 @@ fn signals_can_be_named_as_in_easy5() {
     assert_eq!(by_easy5.b, by_path.b);
     assert_eq!(by_easy5.c, by_path.c);
     assert_eq!(by_easy5.output_names, ["ll.q", "ld.phi"]);
-    assert!(matches!(
-        model.signal("QXX"),
-        Err(ae::runtime::ModelError::UnknownName { .. })
-    ));
+    assert_eq!(
+        model.signal("QXX").unwrap_err().to_string(),
+        "`QXX` is not an output, a state or a sample state of any instance"
+    );
 }

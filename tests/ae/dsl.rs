@@ -1815,6 +1815,585 @@ fn draws_are_constants_at_their_mean_in_the_sample_jacobian() {
     assert_jacobian(&c, 0.0, &x, &s, &u);
 }
 
+// ---------------------------------------------------------------------------------
+// Small matrices: det, inv, solve
+// ---------------------------------------------------------------------------------
+
+component! {
+    /// Euler's equations through the inverse inertia, as the rigid body needs them,
+    /// and `det`, `inv` and `solve` of matrices that depend on states and inputs.
+    struct SmallMatrices {
+        parameters {
+            /// Inertia matrix
+            j: [[f64; 3]; 3] [kg*m^2] = [[2.0, 0.1, -0.2], [0.1, 3.0, 0.3], [-0.2, 0.3, 4.0]],
+        }
+        inputs {
+            /// Moment
+            m: [f64; 3] [N*m] = 0.0,
+            /// A 2x2 matrix
+            a: [[f64; 2]; 2] [-] = [[1.0, 2.0], [3.0, 4.0]],
+        }
+        states {
+            w: [f64; 3] [rad/s] = 0.0,
+            k: [[f64; 3]; 3] [-] = [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]],
+            z: f64 [-] = 2.0,
+        }
+        outputs {
+            dj: f64 [kg^3*m^6],
+            ji: [[f64; 3]; 3] [1/(kg*m^2)],
+            dk: f64 [-],
+            ki: [[f64; 3]; 3] [-],
+            kb: [[f64; 2]; 3] [-],
+            da: f64 [-],
+            ai: [[f64; 2]; 2] [-],
+            xa: [f64; 2] [-],
+            sc: f64 [-],
+        }
+        equations {
+            der(w) = solve(j, m - cross(w, j * w));
+            der(k) = 0.1 * k.inv() - k;
+            der(z) = det(a) * z;
+            dj = det(j);
+            ji = inv(j);
+            dk = k.det();
+            ki = inv(k);
+            kb = solve(k, [[w[0], z], [w[1], 1.0], [w[2], -z]]);
+            da = det(a);
+            ai = inv(a);
+            xa = a.solve([m[0], m[1]]);
+            sc = inv(z) + det(2.0 * z) + solve(z, [1.0, m[2]])[1];
+        }
+    }
+}
+
+/// x = a^-1 b by Gauss-Jordan elimination with partial pivoting: a method independent
+/// of the cofactors the macro writes out.
+fn gauss_solve(a: &[Vec<f64>], b: &[Vec<f64>]) -> Vec<Vec<f64>> {
+    let n = a.len();
+    let mut rows: Vec<Vec<f64>> = a
+        .iter()
+        .zip(b)
+        .map(|(r, s)| [&r[..], &s[..]].concat())
+        .collect();
+    for col in 0..n {
+        let pivot = (col..n)
+            .max_by(|&i, &k| rows[i][col].abs().total_cmp(&rows[k][col].abs()))
+            .unwrap();
+        rows.swap(col, pivot);
+        let pivot_row = rows[col].clone();
+        for (i, row) in rows.iter_mut().enumerate() {
+            if i != col {
+                let f = row[col] / pivot_row[col];
+                for (v, p) in row.iter_mut().zip(&pivot_row).skip(col) {
+                    *v -= f * p;
+                }
+            }
+        }
+    }
+    rows.iter()
+        .enumerate()
+        .map(|(i, row)| row[n..].iter().map(|v| v / row[i]).collect())
+        .collect()
+}
+
+fn identity(n: usize) -> Vec<Vec<f64>> {
+    (0..n)
+        .map(|i| (0..n).map(|k| f64::from(u8::from(i == k))).collect())
+        .collect()
+}
+
+/// Rule of Sarrus (not the first-row cofactor expansion of the macro).
+fn det3(m: &M3) -> f64 {
+    m[0][0] * m[1][1] * m[2][2] + m[0][1] * m[1][2] * m[2][0] + m[0][2] * m[1][0] * m[2][1]
+        - m[0][2] * m[1][1] * m[2][0]
+        - m[0][1] * m[1][0] * m[2][2]
+        - m[0][0] * m[1][2] * m[2][1]
+}
+
+fn rows(m: &M3) -> Vec<Vec<f64>> {
+    m.iter().map(|r| r.to_vec()).collect()
+}
+
+struct MatrixPoint {
+    w: V3,
+    k: M3,
+    z: f64,
+    m: V3,
+    a: [[f64; 2]; 2],
+}
+
+impl MatrixPoint {
+    fn x(&self) -> Vec<f64> {
+        [&self.w[..], &flat(&self.k)[..], &[self.z][..]].concat()
+    }
+    fn u(&self) -> Vec<f64> {
+        [&self.m[..], &self.a[0][..], &self.a[1][..]].concat()
+    }
+}
+
+fn matrix_points() -> Vec<MatrixPoint> {
+    vec![
+        MatrixPoint {
+            w: [0.3, -0.2, 0.5],
+            k: [[1.2, 0.3, -0.1], [0.2, 0.9, 0.4], [-0.3, 0.1, 1.5]],
+            z: 2.0,
+            m: [1.0, -2.0, 0.5],
+            a: [[1.0, 2.0], [3.0, 4.0]],
+        },
+        MatrixPoint {
+            w: [-1.1, 0.7, 0.25],
+            k: [[0.5, -0.8, 0.2], [0.6, 0.4, -0.9], [0.3, 0.7, 0.8]],
+            z: -0.7,
+            m: [0.0, 0.3, -1.7],
+            a: [[-0.5, 1.5], [0.8, 0.6]],
+        },
+        MatrixPoint {
+            w: [2.0, 1.5, -0.8],
+            k: [[-2.0, 0.4, 0.3], [0.1, 1.1, -0.6], [0.9, -0.2, 0.7]],
+            z: 1.3,
+            m: [-3.0, 0.2, 0.9],
+            a: [[2.5, -0.4], [0.3, 1.2]],
+        },
+    ]
+}
+
+/// The outputs and derivatives of `SmallMatrices` by Gauss-Jordan elimination, the
+/// rule of Sarrus and `ad - bc`.
+fn small_matrices_by_hand(p: &SmallMatrices, at: &MatrixPoint) -> (Vec<f64>, Vec<f64>) {
+    let (j, w, k, z, m, a) = (&p.j, &at.w, &at.k, at.z, &at.m, &at.a);
+    let a_rows: Vec<Vec<f64>> = a.iter().map(|r| r.to_vec()).collect();
+    let det_a = a[0][0] * a[1][1] - a[0][1] * a[1][0];
+    let k_inv = gauss_solve(&rows(k), &identity(3));
+    let mut outputs = vec![det3(j)];
+    outputs.extend(gauss_solve(&rows(j), &identity(3)).concat());
+    outputs.push(det3(k));
+    outputs.extend(k_inv.concat());
+    let b = vec![vec![w[0], z], vec![w[1], 1.0], vec![w[2], -z]];
+    outputs.extend(gauss_solve(&rows(k), &b).concat());
+    outputs.push(det_a);
+    outputs.extend(gauss_solve(&a_rows, &identity(2)).concat());
+    outputs.extend(gauss_solve(&a_rows, &[vec![m[0]], vec![m[1]]]).concat());
+    outputs.push(1.0 / z + 2.0 * z + m[2] / z);
+
+    let gyro = cross(w, &matvec(j, w));
+    let rhs: Vec<Vec<f64>> = (0..3).map(|i| vec![m[i] - gyro[i]]).collect();
+    let mut derivatives = gauss_solve(&rows(j), &rhs).concat();
+    for (r, row) in k_inv.iter().enumerate() {
+        derivatives.extend(row.iter().zip(&k[r]).map(|(ki, kv)| 0.1 * ki - kv));
+    }
+    derivatives.push(det_a * z);
+    (outputs, derivatives)
+}
+
+#[test]
+fn det_inv_solve_match_hand_computed_values() {
+    let c = SmallMatrices::default();
+    let m = SmallMatrices::META;
+    assert_eq!((m.nx(), m.nu(), m.ny()), (13, 7, 34));
+    // At the defaults with m = (5, 6, 0): numbers worked out by hand.
+    // det(j) = 2 (3*4 - 0.3^2) - 0.1 (0.1*4 + 0.3*0.2) - 0.2 (0.1*0.3 + 3*0.2) = 23.648;
+    // a = [[1, 2], [3, 4]]: det -2, inverse [[-2, 1], [1.5, -0.5]], solve(a, (5, 6)) =
+    // (-4, 4.5) (check: 1*-4 + 2*4.5 = 5, 3*-4 + 4*4.5 = 6), all exact in binary;
+    // k = I: det 1, inverse I; z = 2: 1/2 + 4 + 0/2.
+    let mut u = m.input_defaults.to_vec();
+    u[..2].copy_from_slice(&[5.0, 6.0]);
+    let y = outputs_of(&c, 0.0, m.state_initial, &[], &u);
+    assert_close(&y[..1], &[23.648], "det(j)");
+    assert_eq!(y[10], 1.0, "det(I)");
+    assert_eq!(
+        y[11..20],
+        [1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0],
+        "inv(I)"
+    );
+    assert_eq!(y[26], -2.0, "det(a)");
+    assert_eq!(y[27..31], [-2.0, 1.0, 1.5, -0.5], "inv(a)");
+    assert_eq!(y[31..33], [-4.0, 4.5], "solve(a, b)");
+    assert_eq!(y[33], 4.5, "inv, det and solve of scalars");
+    // inv(j) j = I to rounding.
+    let ji: Vec<f64> = y[1..10].to_vec();
+    for r in 0..3 {
+        for col in 0..3 {
+            let v: f64 = (0..3).map(|q| ji[r * 3 + q] * c.j[q][col]).sum();
+            let expected = if r == col { 1.0 } else { 0.0 };
+            assert!((v - expected).abs() < 1e-15, "inv(j) j [{r}][{col}] = {v}");
+        }
+    }
+    // At three points, against Gauss-Jordan elimination and the rule of Sarrus.
+    for at in matrix_points() {
+        let (out, der) = small_matrices_by_hand(&c, &at);
+        assert_evaluates(
+            (&c, 0.0, &at.x(), &[], &at.u()),
+            &out,
+            &der,
+            "SmallMatrices",
+        );
+    }
+}
+
+#[test]
+fn det_inv_solve_jacobian_matches_finite_differences() {
+    let mut c = SmallMatrices::default();
+    for at in matrix_points() {
+        let entries = assert_jacobian(&c, 0.0, &at.x(), &[], &at.u());
+        assert!(entries > 200, "{entries} non-zero entries compared");
+    }
+    // A full inertia, set by name: every element of der(w) depends on every w.
+    c.set_parameter("j", &[3.0, -0.4, 0.25, -0.4, 2.0, 0.6, 0.25, 0.6, 5.0])
+        .unwrap();
+    let at = &matrix_points()[2];
+    let (out, der) = small_matrices_by_hand(&c, at);
+    assert_evaluates(
+        (&c, 0.0, &at.x(), &[], &at.u()),
+        &out,
+        &der,
+        "SmallMatrices, new j",
+    );
+    assert_jacobian(&c, 0.0, &at.x(), &[], &at.u());
+    let m = SmallMatrices::META;
+    for i in 0..3 {
+        for k in 0..3 {
+            assert!(m.dfdx.contains(&(i, k)), "der(w)[{i}] / w[{k}]");
+        }
+        // der(w) does not depend on k or z, nor on the 2x2 input
+        assert!(!m.dfdx.iter().any(|&(r, col)| r == i && col >= 3));
+        assert!(!m.dfdu.iter().any(|&(r, col)| r == i && col >= 3));
+    }
+}
+
+// ---------------------------------------------------------------------------------
+// Parameter ranges and integer parameters
+// ---------------------------------------------------------------------------------
+
+component! {
+    /// Parameters with ranges, and integer options.
+    struct Ranged {
+        parameters {
+            /// Mass
+            mas: f64 [kg] = 288460.0 where > 0.0,
+            /// A ratio
+            ratio: f64 [-] = 0.5 where 0.0..=1.0,
+            /// A fraction below one
+            frac: f64 [-] = 0.0 where 0.0..1.0,
+            lo: f64 [-] = 0.0 where >= -1.0,
+            hi: f64 [-] = 0.0 where < 10.0,
+            hie: f64 [-] = 10.0 where <= 10.0,
+            /// Gains, each positive
+            gains: [f64; 3] [-] = [1.0, 2.0, 3.0] where > 0.0,
+            /// Euler angle sequence
+            eul: i64 [-] = 6 where 1..=12,
+            /// Axis: 1 = X, 2 = Y, 3 = Z
+            axs: i64 [-] = 3 where in [1, 2, 3],
+            /// An integer without a range
+            count: i64 [-] = -2,
+            half: i64 [-] = 0 where 0..4,
+        }
+        inputs {
+            u: f64 [-] = 0.0,
+        }
+        states {
+            x: f64 [-] = 1.0,
+        }
+        outputs {
+            y: f64 [-],
+            axis: [f64; 3] [-],
+            n: f64 [-],
+        }
+        equations {
+            y = if eul == 3 { mas * x } else { ratio * x } + count * u;
+            axis = [
+                if axs == 1 { 1.0 } else { 0.0 },
+                if axs == 2 { 1.0 } else { 0.0 },
+                if axs == 3 { 1.0 } else { 0.0 },
+            ];
+            n = eul + 10.0 * count + half / 4.0;
+            der(x) = -gains[0] * x + axs * u;
+        }
+    }
+}
+
+#[test]
+fn integer_parameters_are_stored_as_i64_and_read_as_numbers() {
+    let mut c = Ranged::default();
+    let (eul, axs, count, half): (i64, i64, i64, i64) = (c.eul, c.axs, c.count, c.half);
+    assert_eq!((eul, axs, count, half), (6, 3, -2, 0));
+    assert_eq!(c.parameter("EUL"), Some(vec![6.0]));
+    assert_eq!(c.parameter("count"), Some(vec![-2.0]));
+    let p = port(Ranged::META.parameters, "eul");
+    assert_eq!((p.rows, p.cols), (1, 1));
+    // eul = 6: y = ratio x + count u; axis Z; n = 6 + 10 (-2) + 0 / 4
+    let (x, u) = ([0.75], [2.0]);
+    assert_eq!(
+        outputs_of(&c, 0.0, &x, &[], &u),
+        [0.5 * 0.75 - 2.0 * 2.0, 0.0, 0.0, 1.0, 6.0 - 20.0]
+    );
+    assert_eq!(derivatives_of(&c, 0.0, &x, &[], &u), [-0.75 + 3.0 * 2.0]);
+    // set through f64 values, as from an .ax file; comparisons are exact
+    c.set_parameter("eul", &[3.0]).unwrap();
+    c.set_parameter("axs", &[1.0]).unwrap();
+    c.set_parameter("count", &[7.0]).unwrap();
+    c.set_parameter("half", &[3.0]).unwrap();
+    assert_eq!((c.eul, c.axs, c.count, c.half), (3, 1, 7, 3));
+    assert_eq!(c.parameter("axs"), Some(vec![1.0]));
+    assert_eq!(
+        outputs_of(&c, 0.0, &x, &[], &u),
+        [
+            288460.0 * 0.75 + 7.0 * 2.0,
+            1.0,
+            0.0,
+            0.0,
+            3.0 + 70.0 + 0.75
+        ]
+    );
+    assert_eq!(derivatives_of(&c, 0.0, &x, &[], &u), [-0.75 + 2.0]);
+    // an integer parameter is never differentiated: the Jacobian is that of the numbers
+    assert_jacobian(&c, 0.0, &x, &[], &u);
+    let (fx, fu, yx, yu) = {
+        let [fx, fu, yx, yu] = jacobian_of(&c, 0.0, &x, &[], &u);
+        (fx, fu, yx, yu)
+    };
+    assert_eq!((fx, fu), (vec![-1.0], vec![1.0]));
+    assert_eq!((yx, yu), (vec![288460.0], vec![7.0]));
+    assert_eq!(Ranged::META.dydx, &[(0, 0)]);
+}
+
+#[test]
+fn ranges_accept_values_inside_and_at_inclusive_ends() {
+    let mut c = Ranged::default();
+    for (name, values) in [
+        ("mas", &[1e-9][..]),
+        ("ratio", &[0.0]),
+        ("ratio", &[1.0]),
+        ("frac", &[0.0]),
+        ("frac", &[0.999]),
+        ("lo", &[-1.0]),
+        ("hi", &[9.5]),
+        ("hi", &[-1e6]),
+        ("hie", &[10.0]),
+        ("gains", &[0.5, 1e-3, 7.0]),
+        ("eul", &[1.0]),
+        ("eul", &[12.0]),
+        ("axs", &[2.0]),
+        ("count", &[-1e15]),
+        ("half", &[0.0]),
+        ("Half", &[3.0]),
+    ] {
+        assert_eq!(c.set_parameter(name, values), Ok(()), "{name} = {values:?}");
+        assert_eq!(c.parameter(name), Some(values.to_vec()), "{name}");
+    }
+    assert_eq!(
+        (c.mas, c.gains, c.count),
+        (1e-9, [0.5, 1e-3, 7.0], -1_000_000_000_000_000)
+    );
+}
+
+#[test]
+fn ranges_refuse_values_outside_with_the_range_in_the_message() {
+    let mut c = Ranged::default();
+    c.set_parameter("eul", &[2.0]).unwrap();
+    let before = c.clone();
+    let cases: &[(&str, &[f64], f64, &str, &str)] = &[
+        (
+            "mas",
+            &[0.0],
+            0.0,
+            "> 0",
+            "Ranged parameter `mas` = 0 is out of range: > 0",
+        ),
+        (
+            "MAS",
+            &[-288460.0],
+            -288460.0,
+            "> 0",
+            "Ranged parameter `MAS` = -288460 is out of range: > 0",
+        ),
+        (
+            "ratio",
+            &[1.5],
+            1.5,
+            "0..=1",
+            "Ranged parameter `ratio` = 1.5 is out of range: 0..=1",
+        ),
+        (
+            "ratio",
+            &[-0.1],
+            -0.1,
+            "0..=1",
+            "Ranged parameter `ratio` = -0.1 is out of range: 0..=1",
+        ),
+        (
+            "frac",
+            &[1.0],
+            1.0,
+            "0..1",
+            "Ranged parameter `frac` = 1 is out of range: 0..1",
+        ),
+        (
+            "lo",
+            &[-1.5],
+            -1.5,
+            ">= -1",
+            "Ranged parameter `lo` = -1.5 is out of range: >= -1",
+        ),
+        (
+            "hi",
+            &[10.0],
+            10.0,
+            "< 10",
+            "Ranged parameter `hi` = 10 is out of range: < 10",
+        ),
+        (
+            "hie",
+            &[10.5],
+            10.5,
+            "<= 10",
+            "Ranged parameter `hie` = 10.5 is out of range: <= 10",
+        ),
+        // every element is checked: the first outside is reported
+        (
+            "gains",
+            &[1.0, -2.0, 0.0],
+            -2.0,
+            "> 0",
+            "Ranged parameter `gains` = -2 is out of range: > 0",
+        ),
+        (
+            "eul",
+            &[13.0],
+            13.0,
+            "1..=12",
+            "Ranged parameter `eul` = 13 is out of range: 1..=12",
+        ),
+        (
+            "eul",
+            &[0.0],
+            0.0,
+            "1..=12",
+            "Ranged parameter `eul` = 0 is out of range: 1..=12",
+        ),
+        (
+            "eul",
+            &[2.5],
+            2.5,
+            "an integer in 1..=12",
+            "Ranged parameter `eul` = 2.5 is out of range: an integer in 1..=12",
+        ),
+        (
+            "axs",
+            &[4.0],
+            4.0,
+            "one of 1, 2, 3",
+            "Ranged parameter `axs` = 4 is out of range: one of 1, 2, 3",
+        ),
+        (
+            "axs",
+            &[1.5],
+            1.5,
+            "an integer, one of 1, 2, 3",
+            "Ranged parameter `axs` = 1.5 is out of range: an integer, one of 1, 2, 3",
+        ),
+        (
+            "count",
+            &[0.5],
+            0.5,
+            "an integer",
+            "Ranged parameter `count` = 0.5 is out of range: an integer",
+        ),
+        (
+            "count",
+            &[1e19],
+            1e19,
+            "an integer",
+            "Ranged parameter `count` = 10000000000000000000 is out of range: an integer",
+        ),
+        (
+            "half",
+            &[4.0],
+            4.0,
+            "0..4",
+            "Ranged parameter `half` = 4 is out of range: 0..4",
+        ),
+    ];
+    for &(name, values, value, allowed, message) in cases {
+        let error = c.set_parameter(name, values).unwrap_err();
+        assert_eq!(
+            error,
+            ParameterError::OutOfRange {
+                component: "Ranged",
+                name: name.to_string(),
+                value,
+                allowed,
+            }
+        );
+        assert_eq!(error.to_string(), message);
+    }
+    assert_eq!(
+        c, before,
+        "a refused value leaves the parameters as they were"
+    );
+    // the length and finiteness are checked first, as for every parameter
+    assert!(matches!(
+        c.set_parameter("eul", &[1.0, 2.0]),
+        Err(ParameterError::WrongLength {
+            expected: 1,
+            given: 2,
+            ..
+        })
+    ));
+    assert!(matches!(
+        c.set_parameter("axs", &[f64::NAN]),
+        Err(ParameterError::NotFinite { index: 0, .. })
+    ));
+}
+
+// ---------------------------------------------------------------------------------
+// Tuple let
+// ---------------------------------------------------------------------------------
+
+component! {
+    struct Tupled {
+        inputs {
+            u: f64 [-] = 0.0,
+        }
+        states {
+            x: f64 [-] = 1.0,
+            y: f64 [-] = 2.0,
+        }
+        outputs {
+            p: f64 [-],
+            q: f64 [-],
+            r: [f64; 2] [-],
+        }
+        equations {
+            let (a, b) = (x + 1.0, 2.0 * y);
+            // every value is taken before any name is bound: this swaps a and b
+            let (a, b) = (b, a);
+            let (v, _, w) = ([a, b], u, a * b + u);
+            p = a;
+            q = b;
+            r = v * w;
+            der(x) = a - x;
+            der(y) = b * u;
+        }
+    }
+}
+
+#[test]
+fn tuple_let_binds_all_names_from_the_values_before_it() {
+    let c = Tupled::default();
+    for (x, y, u) in [(1.0, 2.0, 0.5), (-0.3, 1.7, -2.0), (2.5, -0.25, 3.0)] {
+        // by hand: a = 2y, b = x + 1 after the swap; w = a b + u
+        let (a, b) = (2.0 * y, x + 1.0);
+        let w = a * b + u;
+        assert_evaluates(
+            (&c, 0.0, &[x, y], &[], &[u]),
+            &[a, b, a * w, b * w],
+            &[a - x, b * u],
+            "Tupled",
+        );
+        assert_jacobian(&c, 0.0, &[x, y], &[], &[u]);
+    }
+}
+
 mod documented_example {
     //! The syntax summary in `ae_macros::component`'s documentation, compiled as written.
     use ae::component;
@@ -1827,7 +2406,8 @@ mod documented_example {
         pub struct Name {
             code "XX";
             parameters { /// doc
-                         k: f64 [N/m] = 2.0,
+                         k: f64 [N/m] = 2.0 where > 0.0,
+                         n: i64 [-] = 2 where in [1, 2, 3],
                          m: [[f64; 3]; 3] [kg*m^2] = 0.0,
                          cof: Table<18> [-],
                          grid: Table2<2> [-],
@@ -1841,9 +2421,10 @@ mod documented_example {
             outputs    { y: f64 [N], }
             equations {
                 let a = m * u + cross(u, [1.0, 0.0, 0.0]);
+                let (b, c) = (det(m), solve(m, u)[2]);
                 der(x) = -k * x + a[0] + lookup(cof, v)[3] + lookup2(grid, v, x)[0];
                 der(dist) = if sw == 1.0 { v } else { 0.0 };
-                y = k * x + d;
+                y = k * x + d + n * b * c;
                 crossing(sw) = rising(t - 1.0);
                 update(sw) = sw + 1.0;
                 reset(x, sw) = 0.0;
@@ -1863,9 +2444,18 @@ mod documented_example {
         let mut dx = [0.0; 2];
         c.derivatives(0.0, &x, &s, &u, &mut dx);
         assert_eq!(dx, [-2.0 * 0.5 + 14.0, 7.0]);
+        // det(m) = 1 (triangular, unit diagonal); m^-1 u = (-12, 2, 3), so c = 3.
         let mut y = [0.0];
         c.outputs(0.0, &x, &s, &u, &mut y);
-        assert_eq!(y, [2.0 * 0.5 + 0.25]);
+        assert_eq!(y, [2.0 * 0.5 + 0.25 + 2.0 * 1.0 * 3.0]);
+        assert_eq!(
+            c.set_parameter("k", &[0.0]).unwrap_err().to_string(),
+            "Name parameter `k` = 0 is out of range: > 0"
+        );
+        assert_eq!(
+            c.set_parameter("n", &[4.0]).unwrap_err().to_string(),
+            "Name parameter `n` = 4 is out of range: one of 1, 2, 3"
+        );
         let m = Name::META;
         assert!(m.inputs[1].required && m.states[1].frozen);
         let check = component_jacobian(&c, 0.0, &x, &s, &u);

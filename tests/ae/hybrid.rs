@@ -143,7 +143,7 @@ fn the_bouncing_ball_written_the_obvious_way_bounces_at_the_closed_form_times() 
             .map(|r| r[0])
             .fold(f64::MAX, f64::min);
         check_bounces(&times, lowest, &format!("{method:?}, either"));
-        assert_eq!(model.switch_states(), &[10.0]);
+        assert_eq!(model.switch_states(), [10.0]);
 
         let mut model = BouncingDown::default().build().unwrap();
         let run = model.simulate(&opts, &["ball.height"]).unwrap();
@@ -335,7 +335,8 @@ fn a_three_mode_actuator_follows_its_piecewise_closed_form() {
             .fold(0.0, f64::max);
         println!("actuator {method:?}: worst |x - exact| = {worst:e}");
         assert!(worst < 1e-8, "{method:?}: {worst:e}");
-        assert_eq!(model.switch_states(), &[2.0, 1.0], "final mode and command");
+        assert_eq!(model.switch_states(), [2.0], "final mode");
+        assert_eq!(model.sample_states(), [1.0], "final command");
     }
 }
 
@@ -563,6 +564,11 @@ fn the_sampled_data_model_of_a_plant_behind_a_hold_is_the_zoh_discretisation() {
     // Outputs just before a sample: the plant's position and the held value.
     let expected_c = DMatrix::from_row_slice(2, 3, &[1.0, 0.0, 0.0, 0.0, 0.0, 1.0]);
     assert_eq!(sampled.c, expected_c);
+    // The held value is overwritten at every sample: its z eigenvalue is exactly 0
+    // (deadbeat), and it has no s-plane mode.
+    let z = sampled.z_eigenvalues();
+    assert_eq!(z.iter().filter(|z| z.norm() == 0.0).count(), 1, "{z:?}");
+    assert_eq!(sampled.modes().len(), 1, "the oscillator's pair only");
 
     // The quick look keeps the sampled output's row of C (issue 5: it was zero).
     let quick = model.linearize(0.0, &x, &["hold.w"], &["hold.u"]).unwrap();
@@ -684,5 +690,75 @@ fn a_sample_interval_that_is_not_positive_is_an_error_naming_the_instance() {
     assert_eq!(
         message,
         "clock: sample interval tau = 0 at t = 0 s; it must be positive and finite"
+    );
+}
+
+component! {
+    /// A relay with hysteresis on a source that no state follows: on when
+    /// `u = sin t` rises through `hi`, off when it falls through `lo`.
+    pub struct Relay {
+        parameters {
+            hi: f64 [-] = 0.5,
+            lo: f64 [-] = -0.5,
+        }
+        switches {
+            /// 1 when on
+            on: f64 [-] = 0.0,
+        }
+        outputs {
+            /// The relay's state
+            y: f64 [-],
+        }
+        equations {
+            let u = sin(t);
+            crossing(on) = rising(if on == 0.0 { u - hi } else { lo - u });
+            update(on) = 1.0 - on;
+            y = on;
+        }
+    }
+}
+
+ae::model! {
+    struct Relayed { relay: Relay }
+    connect {}
+}
+
+#[test]
+fn a_relay_without_states_sees_every_crossing() {
+    // Expected (closed form): on at pi/6 and 13 pi/6 (sin t rising through 0.5), off
+    // at 7 pi/6 and 19 pi/6 (falling through -0.5). With no state to control the step,
+    // steps are held to dt_out (0.1 s here), shorter than each excursion.
+    use std::f64::consts::PI;
+    let expected = [PI / 6.0, 7.0 * PI / 6.0, 13.0 * PI / 6.0, 19.0 * PI / 6.0];
+    for method in [Method::Gear, Method::DormandPrince] {
+        let mut model = Relayed::default().build().unwrap();
+        let run = model
+            .simulate(&options(method, 10.5, 0.1), &["relay.y"])
+            .unwrap();
+        let times: Vec<f64> = run.summary.events.iter().map(|e| e.t).collect();
+        assert_eq!(times.len(), 4, "{method:?}: {times:?}");
+        for (t, e) in times.iter().zip(expected) {
+            assert!((t - e).abs() < 1e-12, "{method:?}: {times:?}");
+        }
+    }
+}
+
+#[test]
+fn sample_states_are_signals_with_settable_initial_values() {
+    // Expected: the hold's sample state is recorded like an output, under its path;
+    // its initial value, set by name, is what the first sample overwrites (the sample
+    // at t = 0 takes w = 0.25), so the record at t = 0 shows 0.25 (after the instant).
+    let mut model = HeldPlant::default().build().unwrap();
+    model.set_initial("hold.held", &[3.0]).unwrap();
+    model.set_input("hold.w", &[0.25]).unwrap();
+    let run = model
+        .simulate(&options(Method::Gear, 0.2, 0.1), &["hold.held"])
+        .unwrap();
+    assert_eq!(run.history.names, ["hold.held"]);
+    assert_eq!(run.history.rows[0], [0.25]);
+    let error = model.signal("hold.nothing").unwrap_err();
+    assert_eq!(
+        error.to_string(),
+        "`hold.nothing` is not an output, a state or a sample state of any instance"
     );
 }

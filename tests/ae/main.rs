@@ -10,3 +10,4 @@ mod hybrid;
 mod lookup2;
 mod model;
 mod sampled;
+mod structure;

@@ -86,19 +86,26 @@ ae::model! {
     connect { un => ll; }
 }
 
+// Links between two component fields are checked at compile time (tests/ui/model_*);
+// links through a submodel are checked when the model is built.
 ae::model! {
-    struct WrongSize { lag: Lag, needy: Needy }
-    connect { lag.y => needy.v; }
+    struct LagInside { lag: Lag }
+    connect {}
 }
 
 ae::model! {
-    struct UnknownPort { lag: Lag, gain: Gain }
-    connect { lag.z => gain.u; }
+    struct WrongSize { inner: LagInside, needy: Needy }
+    connect { inner.lag.y => needy.v; }
 }
 
 ae::model! {
-    struct UnknownInstance { lag: Lag }
-    connect { lag => nobody; }
+    struct UnknownPort { inner: LagInside, gain: Gain }
+    connect { inner.lag.z => gain.u; }
+}
+
+ae::model! {
+    struct UnknownInstance { inner: LagInside, gain: Gain }
+    connect { inner.nobody => gain; }
 }
 
 ae::model! {
@@ -196,17 +203,17 @@ fn wiring_mistakes_are_refused_with_names() {
     let e = error_of(WrongSize::default().build());
     assert_eq!(
         e.to_string(),
-        "cannot connect lag.y (1 values) to needy.v (3 values)"
+        "cannot connect inner.lag.y (1 values) to needy.v (3 values)"
     );
 
     let e = error_of(UnknownPort::default().build());
     assert_eq!(
         e.to_string(),
-        "component `lag` (Lag) has no output named `z`"
+        "component `inner.lag` (Lag) has no output named `z`"
     );
 
     let e = error_of(UnknownInstance::default().build());
-    assert_eq!(e.to_string(), "no component instance named `nobody`");
+    assert_eq!(e.to_string(), "no component instance named `inner.nobody`");
 }
 
 #[test]

@@ -20,7 +20,7 @@
 
 use nalgebra::{Complex, DMatrix};
 
-use super::format::{format_matrix, mode_table_of};
+use super::format::{easy5_number, format_matrix, mode_table_of};
 use super::modes::{self, Mode};
 
 /// `z[k+1] = F z[k] + G w[k]`, `y[k] = C z[k] + D w[k]` at sample interval `tau`; the
@@ -111,15 +111,29 @@ impl SampledLinearModel {
     }
 
     /// Eigenvalues of F (the z plane), in the order of [`super::LinearModel::eigenvalues`]
-    /// applied to F; empty if the decomposition fails.
+    /// applied to F; empty if the decomposition fails. An eigenvalue within rounding
+    /// of zero (below `1e-12` of the largest) is exactly zero: a state the samples
+    /// overwrite, whose mode dies in one sample (deadbeat).
     pub fn z_eigenvalues(&self) -> Vec<Complex<f64>> {
-        modes::decompose(&self.f)
+        let values = modes::decompose(&self.f)
             .map(|e| e.values)
-            .unwrap_or_default()
+            .unwrap_or_default();
+        let largest = values.iter().map(|z| z.norm()).fold(0.0, f64::max);
+        values
+            .into_iter()
+            .map(|z| {
+                if z.norm() <= 1e-12 * largest {
+                    Complex::new(0.0, 0.0)
+                } else {
+                    z
+                }
+            })
+            .collect()
     }
 
     /// The z eigenvalues mapped to the s plane, `ln(z) / tau` (principal logarithm:
-    /// imaginary parts within `+-pi/tau`; a zero eigenvalue maps to `-inf`).
+    /// imaginary parts within `+-pi/tau`; a zero eigenvalue, deadbeat, maps to `-inf`
+    /// and has no mode).
     pub fn s_eigenvalues(&self) -> Vec<Complex<f64>> {
         self.z_eigenvalues()
             .into_iter()
@@ -193,13 +207,14 @@ impl SampledLinearModel {
             &outputs,
             &inputs,
         ));
-        out.push_str("\nZ-PLANE EIGENVALUES\n");
+        out.push_str("\nZ-PLANE EIGENVALUES\n           REAL      IMAGINARY            |Z|\n");
         for z in self.z_eigenvalues() {
+            let deadbeat = if z.norm() == 0.0 { "  (deadbeat)" } else { "" };
             out.push_str(&format!(
-                "  {:>14.6E} {:>14.6E}  |z| = {:.6}\n",
-                z.re,
-                z.im,
-                z.norm()
+                "  {:>13} {:>14} {:>14}{deadbeat}\n",
+                easy5_number(z.re),
+                easy5_number(z.im),
+                easy5_number(z.norm())
             ));
         }
         out.push_str("\nEQUIVALENT S-PLANE MODES (ln z / TAU)\n");

@@ -209,7 +209,7 @@ impl Bdf {
             n,
             rtol,
             atol: options.atol,
-            h_max: options.h_max.unwrap_or(f64::INFINITY),
+            h_max: events::largest_step(sys, options),
             t_stop: options.t_stop,
             newton_tol: (10.0 * f64::EPSILON / rtol).max(rtol.sqrt().min(0.03)),
             t: options.t_start,

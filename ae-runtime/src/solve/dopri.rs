@@ -68,7 +68,7 @@ pub fn dopri5<S: OdeSystem>(
     events::check_adaptive_start(sys, options, x0)?;
 
     let n = x0.len();
-    let h_max = options.h_max.unwrap_or(f64::INFINITY);
+    let h_max = events::largest_step(sys, options);
     let mut stats = Stats::default();
     let mut w = Workspace::new(n);
     let mut t = options.t_start;
@@ -157,7 +157,7 @@ fn start_or_restart<S: OdeSystem>(
     sys.rhs(t, &w.x, &mut w.k[0]);
     stats.rhs_evaluations += 1;
     events::ensure_finite(sys, t, &w.k[0])?;
-    let h_max = options.h_max.unwrap_or(f64::INFINITY);
+    let h_max = events::largest_step(sys, options);
     if let (true, Some(h)) = (at_start, options.h_initial) {
         return Ok(h.min(h_max));
     }

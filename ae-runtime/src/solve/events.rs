@@ -188,6 +188,20 @@ pub(super) fn reached(t: f64, t_stop: f64) -> bool {
     t_stop - t < min_step(t)
 }
 
+/// The largest step of a run: `h_max`, or unlimited. A system with zero-crossing
+/// functions but no continuous state gives the step controller nothing to measure, so
+/// its steps are held to `dt_out`: a crossing function that leaves zero and comes back
+/// within one step is not seen (as in CVODE and Simulink), and only the steps' length
+/// bounds that.
+pub(super) fn largest_step<S: OdeSystem>(sys: &S, options: &SimOptions) -> f64 {
+    let h_max = options.h_max.unwrap_or(f64::INFINITY);
+    if sys.is_empty() && sys.n_events() > 0 {
+        h_max.min(options.dt_out)
+    } else {
+        h_max
+    }
+}
+
 /// Where the next step may end at the latest, and whether that is a sample time.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub(super) struct Horizon {

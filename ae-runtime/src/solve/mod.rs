@@ -58,7 +58,11 @@ pub struct SimOptions {
     /// Relative and absolute local error tolerances.
     pub rtol: f64,
     pub atol: f64,
-    /// Largest step; `None` means unlimited.
+    /// Largest step; `None` means unlimited (but `dt_out` for a system with switches
+    /// and no continuous state). Zero crossings are looked for at the end of each step:
+    /// a crossing function that leaves zero and comes back within one step is not seen,
+    /// so a model whose switches watch a signal no state follows (a relay on a source
+    /// `sin(t)`) needs `h_max` below the shortest excursion it must catch.
     pub h_max: Option<f64>,
     /// Initial step; `None` chooses one from the derivatives.
     pub h_initial: Option<f64>,

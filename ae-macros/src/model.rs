@@ -1,0 +1,658 @@
+//! The `model!` macro: a struct of parts (components, submodels, arrays of either) and
+//! its connections, with an implementation of `ae_runtime::Part` that dispatches by
+//! route (one `match` per level of nesting) and compile-time checks of the links whose
+//! ends are components.
+//!
+//! ```text
+//! pub struct Name {
+//!     lo: LongitudinalDerivatives,    // a component or a submodel
+//!     en: [Engine; 4],                // an array of a fixed size
+//!     fleet: Vec<Airframe>,           // an array sized at run time
+//! }
+//! connect {
+//!     lo => ll;                       // all same-named ports
+//!     gu.wm => ll.wm;                 // one port to one port
+//!     ap.uvw[2] => x.w;               // one element of a vector port (0-based)
+//!     en[k] => xf[k];                 // element-wise, for every k of `en`
+//!     lon.ll.q => lat.ld.q;           // paths through submodels
+//! }
+//! ```
+
+use proc_macro2::{Span, TokenStream};
+use quote::{quote, quote_spanned};
+use syn::parse::{Parse, ParseStream};
+use syn::{braced, bracketed, Attribute, Ident, Token, Type, Visibility};
+
+use crate::expand::runtime;
+
+/// How a field holds its parts.
+enum Holding {
+    One,
+    /// `[T; N]` or `Vec<T>`: indexed, iterated.
+    Many,
+}
+
+struct Field {
+    attrs: Vec<Attribute>,
+    name: Ident,
+    ty: Type,
+    /// The part type (the element type of an array).
+    part: Type,
+    holding: Holding,
+}
+
+/// An index in an endpoint: a number, or a loop variable meaning "every k".
+enum Index {
+    Fixed(syn::LitInt),
+    Each(Ident),
+}
+
+struct Segment {
+    name: Ident,
+    index: Option<Index>,
+}
+
+struct Endpoint {
+    segments: Vec<Segment>,
+}
+
+struct LinkDecl {
+    from: Endpoint,
+    to: Endpoint,
+}
+
+pub struct ModelDecl {
+    attrs: Vec<Attribute>,
+    vis: Visibility,
+    name: Ident,
+    fields: Vec<Field>,
+    links: Vec<LinkDecl>,
+}
+
+fn key(ident: &Ident) -> String {
+    crate::ast::key(ident)
+}
+
+impl Parse for Field {
+    fn parse(input: ParseStream) -> syn::Result<Self> {
+        let attrs = input.call(Attribute::parse_outer)?;
+        let name: Ident = input.parse()?;
+        input.parse::<Token![:]>()?;
+        let ty: Type = input.parse()?;
+        let (part, holding) = match &ty {
+            Type::Array(array) => ((*array.elem).clone(), Holding::Many),
+            Type::Path(path) => match path.path.segments.last() {
+                Some(last) if last.ident == "Vec" => match &last.arguments {
+                    syn::PathArguments::AngleBracketed(args) if args.args.len() == 1 => {
+                        match args.args.first() {
+                            Some(syn::GenericArgument::Type(inner)) => {
+                                (inner.clone(), Holding::Many)
+                            }
+                            _ => (ty.clone(), Holding::One),
+                        }
+                    }
+                    _ => (ty.clone(), Holding::One),
+                },
+                _ => (ty.clone(), Holding::One),
+            },
+            _ => (ty.clone(), Holding::One),
+        };
+        Ok(Field {
+            attrs,
+            name,
+            ty,
+            part,
+            holding,
+        })
+    }
+}
+
+impl Parse for Segment {
+    fn parse(input: ParseStream) -> syn::Result<Self> {
+        let name = input.call(<Ident as syn::ext::IdentExt>::parse_any)?;
+        let index = if input.peek(syn::token::Bracket) {
+            let content;
+            bracketed!(content in input);
+            if content.peek(syn::LitInt) {
+                Some(Index::Fixed(content.parse()?))
+            } else {
+                Some(Index::Each(content.parse()?))
+            }
+        } else {
+            None
+        };
+        Ok(Segment { name, index })
+    }
+}
+
+impl Parse for Endpoint {
+    fn parse(input: ParseStream) -> syn::Result<Self> {
+        let mut segments = vec![input.parse::<Segment>()?];
+        while input.peek(Token![.]) {
+            input.parse::<Token![.]>()?;
+            segments.push(input.parse()?);
+        }
+        Ok(Endpoint { segments })
+    }
+}
+
+impl Parse for ModelDecl {
+    fn parse(input: ParseStream) -> syn::Result<Self> {
+        let attrs = input.call(Attribute::parse_outer)?;
+        let vis: Visibility = input.parse()?;
+        input.parse::<Token![struct]>()?;
+        let name: Ident = input.parse()?;
+        let body;
+        braced!(body in input);
+        let fields = body
+            .parse_terminated(Field::parse, Token![,])?
+            .into_iter()
+            .collect();
+        let keyword: Ident = input.parse()?;
+        if keyword != "connect" {
+            return Err(syn::Error::new(
+                keyword.span(),
+                "expected `connect { ... }` after the model's fields",
+            ));
+        }
+        let content;
+        braced!(content in input);
+        let mut links = Vec::new();
+        while !content.is_empty() {
+            let from: Endpoint = content.parse()?;
+            content.parse::<Token![=>]>()?;
+            let to: Endpoint = content.parse()?;
+            links.push(LinkDecl { from, to });
+            if content.is_empty() {
+                break;
+            }
+            content.parse::<Token![;]>()?;
+        }
+        Ok(ModelDecl {
+            attrs,
+            vis,
+            name,
+            fields,
+            links,
+        })
+    }
+}
+
+impl Endpoint {
+    fn span(&self) -> Span {
+        self.segments[0].name.span()
+    }
+
+    fn loop_variable(&self) -> Option<&Ident> {
+        self.segments.iter().find_map(|s| match &s.index {
+            Some(Index::Each(k)) => Some(k),
+            _ => None,
+        })
+    }
+
+    /// Code building the endpoint's path under `path`, with the loop variable in scope.
+    fn path_code(&self) -> TokenStream {
+        let mut format = String::new();
+        let mut args = Vec::new();
+        for (i, segment) in self.segments.iter().enumerate() {
+            if i > 0 {
+                format.push('.');
+            }
+            format.push_str(&key(&segment.name));
+            match &segment.index {
+                Some(Index::Fixed(n)) => format.push_str(&format!("[{}]", n.base10_digits())),
+                Some(Index::Each(k)) => {
+                    format.push_str("[{}]");
+                    args.push(quote!(#k));
+                }
+                None => {}
+            }
+        }
+        quote!(::std::format!(#format #(, #args)*))
+    }
+}
+
+impl ModelDecl {
+    fn field(&self, name: &Ident) -> Option<(usize, &Field)> {
+        self.fields
+            .iter()
+            .enumerate()
+            .find(|(_, f)| key(&f.name).eq_ignore_ascii_case(&key(name)))
+    }
+
+    /// Errors found before any code is generated: unknown fields, loop variables that
+    /// do not index a field array, two links into one port.
+    fn check(&self) -> Vec<syn::Error> {
+        let mut errors = Vec::new();
+        let mut targets: Vec<(String, Span)> = Vec::new();
+        for link in &self.links {
+            for end in [&link.from, &link.to] {
+                let first = &end.segments[0];
+                match self.field(&first.name) {
+                    None => errors.push(syn::Error::new(
+                        first.name.span(),
+                        format!(
+                            "`{}` is not a field of this model; its fields are {}",
+                            key(&first.name),
+                            self.fields
+                                .iter()
+                                .map(|f| format!("`{}`", key(&f.name)))
+                                .collect::<Vec<_>>()
+                                .join(", ")
+                        ),
+                    )),
+                    Some((_, field)) => {
+                        if first.index.is_some() && matches!(field.holding, Holding::One) {
+                            errors.push(syn::Error::new(
+                                first.name.span(),
+                                format!(
+                                    "`{}` is not an array: it takes no index",
+                                    key(&first.name)
+                                ),
+                            ));
+                        }
+                    }
+                }
+                for later in &end.segments[1..] {
+                    if let Some(Index::Each(k)) = &later.index {
+                        if !matches!(end.segments[0].index, Some(Index::Each(ref k0)) if k0 == k) {
+                            errors.push(syn::Error::new(
+                                k.span(),
+                                format!(
+                                    "the loop index `{k}` must index the first name of the path \
+                                     (an array field of this model), e.g. `en[{k}].port`"
+                                ),
+                            ));
+                        }
+                    }
+                }
+            }
+            if let (Some(a), Some(b)) = (link.from.loop_variable(), link.to.loop_variable()) {
+                if a != b {
+                    errors.push(syn::Error::new(
+                        b.span(),
+                        format!("both ends of an element-wise link use one index: `{a}` or `{b}`"),
+                    ));
+                }
+            }
+            if link.from.loop_variable().is_none() && link.to.loop_variable().is_some() {
+                let k = link
+                    .to
+                    .loop_variable()
+                    .map(|k| k.to_string())
+                    .unwrap_or_default();
+                errors.push(syn::Error::new(
+                    link.to.span(),
+                    format!("the index `{k}` runs over the array on the left of `=>`; index it there too"),
+                ));
+            }
+            // A port written on the right, the same twice: two sources (same-name links
+            // are checked when the model is built, when their ports are known).
+            if link.to.segments.len() >= 2 && link.from.loop_variable().is_none() {
+                let text = link
+                    .to
+                    .segments
+                    .iter()
+                    .map(|s| {
+                        let index = match &s.index {
+                            Some(Index::Fixed(n)) => format!("[{}]", n.base10_digits()),
+                            _ => String::new(),
+                        };
+                        format!("{}{index}", key(&s.name).to_ascii_lowercase())
+                    })
+                    .collect::<Vec<_>>()
+                    .join(".");
+                if let Some((_, first)) = targets.iter().find(|(t, _)| *t == text) {
+                    let mut error = syn::Error::new(
+                        link.to.span(),
+                        format!("`{text}` has two sources: a port takes one connection"),
+                    );
+                    error.combine(syn::Error::new(
+                        *first,
+                        format!("`{text}` first connected here"),
+                    ));
+                    errors.push(error);
+                } else {
+                    targets.push((text, link.to.span()));
+                }
+            }
+        }
+        errors
+    }
+
+    /// Const assertions, spanned on the user's tokens, for the ports of links between
+    /// two fields that are components (`Part::META` is `None` for a submodel, whose
+    /// links are checked when the model is built).
+    fn port_checks(&self, rt: &TokenStream) -> TokenStream {
+        let mut checks = Vec::new();
+        for link in &self.links {
+            let side = |end: &Endpoint| -> Option<(Type, Option<PortRef>)> {
+                if end.segments.len() > 2 {
+                    return None;
+                }
+                let (_, field) = self.field(&end.segments[0].name)?;
+                let port = end.segments.get(1).map(|s| {
+                    let element = match &s.index {
+                        Some(Index::Fixed(n)) => Some(n.base10_digits().to_string()),
+                        _ => None,
+                    };
+                    (key(&s.name), s.name.span(), element)
+                });
+                Some((field.part.clone(), port))
+            };
+            let (Some((from_ty, from_port)), Some((to_ty, to_port))) =
+                (side(&link.from), side(&link.to))
+            else {
+                continue;
+            };
+            let from_name = key(&link.from.segments[0].name);
+            let to_name = key(&link.to.segments[0].name);
+            // Only between two components: through a submodel, `a.b` may name an
+            // instance inside it rather than a port.
+            let both = quote! {
+                (<#from_ty as #rt::Part>::META.is_some() && <#to_ty as #rt::Part>::META.is_some())
+            };
+            let mut length = |ty: &Type,
+                              port: &Option<(String, Span, Option<String>)>,
+                              kind: &str,
+                              owner: &str| {
+                let (name, span, element) = port.as_ref()?;
+                let message = format!("`{owner}` has no {kind} port `{name}`");
+                checks.push(quote_spanned! {*span=>
+                    const _: () = ::core::assert!(
+                        !#both || #rt::model::checks::has_port(<#ty as #rt::Part>::META, #kind, #name),
+                        #message
+                    );
+                });
+                if let Some(element) = element {
+                    let element: usize = element.parse().unwrap_or(0);
+                    let message = format!(
+                        "`{owner}.{name}[{element}]`: the port has no element {element} (elements count from 0)"
+                    );
+                    checks.push(quote_spanned! {*span=>
+                        const _: () = ::core::assert!(
+                            match #rt::model::checks::port_len(<#ty as #rt::Part>::META, #kind, #name) {
+                                ::core::option::Option::Some(len) => #element < len,
+                                ::core::option::Option::None => true,
+                            },
+                            #message
+                        );
+                    });
+                }
+                let len = match element {
+                    Some(_) => quote!(::core::option::Option::Some(1usize)),
+                    None => {
+                        quote!(#rt::model::checks::port_len(<#ty as #rt::Part>::META, #kind, #name))
+                    }
+                };
+                Some(len)
+            };
+            // A port named on one side only is the same-named port on the other.
+            let from_port_or = from_port
+                .clone()
+                .or_else(|| to_port.clone().map(|(n, s, _)| (n, s, None)));
+            let to_port_or = to_port
+                .clone()
+                .or_else(|| from_port.clone().map(|(n, s, _)| (n, s, None)));
+            if from_port_or.is_none() {
+                continue;
+            }
+            let from_len = length(&from_ty, &from_port_or, "output", &from_name);
+            let to_len = length(&to_ty, &to_port_or, "input", &to_name);
+            if let (Some(a), Some(b), Some((_, span, _))) = (from_len, to_len, to_port_or.as_ref())
+            {
+                let message = format!(
+                    "size mismatch: `{}` and `{}` hold different numbers of values",
+                    endpoint_text(&link.from),
+                    endpoint_text(&link.to)
+                );
+                checks.push(quote_spanned! {*span=>
+                    const _: () = ::core::assert!(
+                        match (#a, #b) {
+                            (::core::option::Option::Some(a), ::core::option::Option::Some(b)) => a == b,
+                            _ => true,
+                        },
+                        #message
+                    );
+                });
+            }
+        }
+        quote!(#(#checks)*)
+    }
+}
+
+/// A port named in a link: its name, where it was written, its element if any.
+type PortRef = (String, Span, Option<String>);
+
+fn endpoint_text(end: &Endpoint) -> String {
+    end.segments
+        .iter()
+        .map(|s| {
+            let index = match &s.index {
+                Some(Index::Fixed(n)) => format!("[{}]", n.base10_digits()),
+                Some(Index::Each(k)) => format!("[{k}]"),
+                None => String::new(),
+            };
+            format!("{}{index}", key(&s.name))
+        })
+        .collect::<Vec<_>>()
+        .join(".")
+}
+
+pub fn expand(model: &ModelDecl) -> TokenStream {
+    let rt = runtime();
+    let errors = model.check();
+    let ModelDecl {
+        attrs,
+        vis,
+        name,
+        fields,
+        links,
+    } = model;
+    let field_defs = fields.iter().map(|f| {
+        let (attrs, name, ty) = (&f.attrs, &f.name, &f.ty);
+        quote!(#(#attrs)* pub #name: #ty)
+    });
+    let structure = quote! {
+        #(#attrs)*
+        #[derive(Debug, Clone, Default)]
+        #vis struct #name { #(#field_defs),* }
+    };
+    // On an error the links are left out and everything else is emitted, so that the
+    // uses of the model do not add errors of their own.
+    let links: &[LinkDecl] = if errors.is_empty() { links } else { &[] };
+    let errors = errors.iter().map(syn::Error::to_compile_error);
+
+    let instances = fields.iter().enumerate().map(|(i, f)| {
+        let (field, label, index) = (&f.name, key(&f.name), i as u32);
+        match f.holding {
+            Holding::One => quote! {
+                route.push(#rt::Step { field: #index, element: 0 });
+                #rt::Part::instances(&self.#field, &#rt::model::join_path(path, #label), route, out);
+                route.pop();
+            },
+            Holding::Many => quote! {
+                for (element, part) in self.#field.iter().enumerate() {
+                    route.push(#rt::Step { field: #index, element: element as u32 });
+                    let name = ::std::format!("{}[{}]", #rt::model::join_path(path, #label), element);
+                    #rt::Part::instances(part, &name, route, out);
+                    route.pop();
+                }
+            },
+        }
+    });
+    let child_links = fields.iter().map(|f| {
+        let (field, label) = (&f.name, key(&f.name));
+        match f.holding {
+            Holding::One => quote! {
+                #rt::Part::links(&self.#field, &#rt::model::join_path(path, #label), out);
+            },
+            Holding::Many => quote! {
+                for (element, part) in self.#field.iter().enumerate() {
+                    let name = ::std::format!("{}[{}]", #rt::model::join_path(path, #label), element);
+                    #rt::Part::links(part, &name, out);
+                }
+            },
+        }
+    });
+    let own_links = links.iter().map(|link| {
+        let (from, to) = (link.from.path_code(), link.to.path_code());
+        let push = quote! {
+            out.push(#rt::Link {
+                from: #rt::model::join_path(path, &#from),
+                to: #rt::model::join_path(path, &#to),
+            });
+        };
+        match link.from.loop_variable() {
+            Some(k) => {
+                let array = &link.from.segments[0].name;
+                let array = model
+                    .field(array)
+                    .map(|(_, f)| f.name.clone())
+                    .unwrap_or_else(|| array.clone());
+                quote! { for #k in 0..self.#array.len() { #push } }
+            }
+            None => push,
+        }
+    });
+
+    // One match per method: the first step of the route picks the field (and element).
+    let dispatch = |call: TokenStream, fallback: TokenStream, mutable: bool| {
+        let arms = fields.iter().enumerate().map(|(i, f)| {
+            let (field, index) = (&f.name, i as u32);
+            let target = match (&f.holding, mutable) {
+                (Holding::One, false) => quote!(::core::option::Option::Some(&self.#field)),
+                (Holding::One, true) => quote!(::core::option::Option::Some(&mut self.#field)),
+                (Holding::Many, false) => quote!(self.#field.get(step.element as usize)),
+                (Holding::Many, true) => quote!(self.#field.get_mut(step.element as usize)),
+            };
+            quote! {
+                #index => match #target {
+                    ::core::option::Option::Some(part) => #call,
+                    ::core::option::Option::None => #fallback,
+                },
+            }
+        });
+        quote! {
+            let ::core::option::Option::Some((step, rest)) = route.split_first() else {
+                return #fallback;
+            };
+            match step.field {
+                #(#arms)*
+                _ => #fallback,
+            }
+        }
+    };
+    let nothing = quote!(());
+    let outputs = dispatch(
+        quote!(#rt::Part::outputs(part, rest, t, x, s, u, y)),
+        nothing.clone(),
+        false,
+    );
+    let derivatives = dispatch(
+        quote!(#rt::Part::derivatives(part, rest, t, x, s, u, dx)),
+        nothing.clone(),
+        false,
+    );
+    let fused = dispatch(
+        quote!(#rt::Part::outputs_and_derivatives(part, rest, t, x, s, u, y, dx)),
+        nothing.clone(),
+        false,
+    );
+    let jacobian = dispatch(
+        quote!(#rt::Part::jacobian(part, rest, t, x, s, u, jac)),
+        nothing.clone(),
+        false,
+    );
+    let crossings = dispatch(
+        quote!(#rt::Part::zero_crossings(part, rest, t, x, s, u, z)),
+        nothing.clone(),
+        false,
+    );
+    let switch_updates = dispatch(
+        quote!(#rt::Part::switch_updates(part, rest, fired, t, x, s, u, s_new, x_new)),
+        nothing.clone(),
+        false,
+    );
+    let clock = dispatch(
+        quote!(#rt::Part::sample_clock(part, rest, t, x, s, u)),
+        quote!([f64::INFINITY, 0.0]),
+        false,
+    );
+    let sample_update = dispatch(
+        quote!(#rt::Part::sample_update(part, rest, t, x, s, u, rng, s_new)),
+        nothing.clone(),
+        false,
+    );
+    let sample_jacobian = dispatch(
+        quote!(#rt::Part::sample_jacobian(part, rest, t, x, s, u, jac)),
+        nothing,
+        false,
+    );
+    let type_name = key(name);
+    let set_parameter = dispatch(
+        quote!(#rt::Part::set_parameter(part, rest, name, values)),
+        quote!(::core::result::Result::Err(#rt::ParameterError::Unknown {
+            component: #type_name,
+            name: name.to_string(),
+        })),
+        true,
+    );
+    let parameter = dispatch(
+        quote!(#rt::Part::parameter(part, rest, name)),
+        quote!(::core::option::Option::None),
+        false,
+    );
+    let checks = if links.is_empty() {
+        quote!()
+    } else {
+        model.port_checks(&rt)
+    };
+    let part_span = name.span();
+    let build = quote_spanned! {part_span=>
+        #[allow(dead_code)]
+        impl #name {
+            /// Wire and flatten the model, checking every connection.
+            pub fn build(self) -> ::core::result::Result<#rt::Model<#name>, #rt::ModelError> {
+                #rt::Model::new(self)
+            }
+        }
+    };
+    quote! {
+        #structure
+        #build
+        #(#errors)*
+
+        #[allow(clippy::all, unused_variables)]
+        const _: () = {
+            #checks
+        };
+
+        #[automatically_derived]
+        #[allow(clippy::all, unused_variables)]
+        impl #rt::Part for #name {
+            fn instances(&self, path: &str, route: &mut ::std::vec::Vec<#rt::Step>, out: &mut ::std::vec::Vec<#rt::Instance>) {
+                #(#instances)*
+            }
+            fn links(&self, path: &str, out: &mut ::std::vec::Vec<#rt::Link>) {
+                #(#child_links)*
+                #(#own_links)*
+            }
+            #[inline]
+            fn outputs(&self, route: &[#rt::Step], t: f64, x: &[f64], s: &[f64], u: &[f64], y: &mut [f64]) { #outputs }
+            #[inline]
+            fn derivatives(&self, route: &[#rt::Step], t: f64, x: &[f64], s: &[f64], u: &[f64], dx: &mut [f64]) { #derivatives }
+            #[inline]
+            fn outputs_and_derivatives(&self, route: &[#rt::Step], t: f64, x: &[f64], s: &[f64], u: &[f64], y: &mut [f64], dx: &mut [f64]) { #fused }
+            #[inline]
+            fn jacobian(&self, route: &[#rt::Step], t: f64, x: &[f64], s: &[f64], u: &[f64], jac: #rt::JacobianBlocks<'_>) { #jacobian }
+            fn zero_crossings(&self, route: &[#rt::Step], t: f64, x: &[f64], s: &[f64], u: &[f64], z: &mut [f64]) { #crossings }
+            fn switch_updates(&self, route: &[#rt::Step], fired: &[bool], t: f64, x: &[f64], s: &[f64], u: &[f64], s_new: &mut [f64], x_new: &mut [f64]) { #switch_updates }
+            fn sample_clock(&self, route: &[#rt::Step], t: f64, x: &[f64], s: &[f64], u: &[f64]) -> [f64; 2] { #clock }
+            fn sample_update(&self, route: &[#rt::Step], t: f64, x: &[f64], s: &[f64], u: &[f64], rng: &mut #rt::random::Stream, s_new: &mut [f64]) { #sample_update }
+            fn sample_jacobian(&self, route: &[#rt::Step], t: f64, x: &[f64], s: &[f64], u: &[f64], jac: #rt::SampleJacobianBlocks<'_>) { #sample_jacobian }
+            fn set_parameter(&mut self, route: &[#rt::Step], name: &str, values: &[f64]) -> ::core::result::Result<(), #rt::ParameterError> { #set_parameter }
+            fn parameter(&self, route: &[#rt::Step], name: &str) -> ::core::option::Option<::std::vec::Vec<f64>> { #parameter }
+        }
+    }
+}

@@ -1,0 +1,298 @@
+//! The model's exact Jacobian: the chain rule through the connections recorded once
+//! as a tape, its sparse rows, and the pattern of df/dx the integrators factor.
+
+use super::*;
+
+/// Where each of the nine Jacobian blocks of an instance starts in its part of the
+/// local Jacobian buffer: `dfdx dfdu dydx dydu dfdd dydd dgdx dgdd dgdu`.
+pub(super) fn block_starts(m: &ComponentMeta) -> [usize; 10] {
+    let sizes = [
+        m.dfdx.len(),
+        m.dfdu.len(),
+        m.dydx.len(),
+        m.dydu.len(),
+        m.dfdd.len(),
+        m.dydd.len(),
+        m.dgdx.len(),
+        m.dgdd.len(),
+        m.dgdu.len(),
+    ];
+    let mut starts = [0; 10];
+    for (i, size) in sizes.iter().enumerate() {
+        starts[i + 1] = starts[i] + size;
+    }
+    starts
+}
+
+/// The nine blocks of an instance's local Jacobian buffer, at `starts` ([`block_starts`]).
+pub(super) fn split_blocks<'a>(
+    mut local: &'a mut [f64],
+    starts: &[usize; 10],
+) -> [&'a mut [f64]; 9] {
+    std::array::from_fn(|i| {
+        let (block, rest) = std::mem::take(&mut local).split_at_mut(starts[i + 1] - starts[i]);
+        local = rest;
+        block
+    })
+}
+
+/// One step of the chain rule: `values[dst] += jac[local] * (src ? values[src] : 1)`.
+#[derive(Debug, Clone, Copy)]
+pub(super) struct ChainOp {
+    pub(super) dst: u32,
+    pub(super) local: u32,
+    pub(super) src: u32,
+}
+
+pub(super) const DIRECT: u32 = u32::MAX;
+
+/// Sparse rows over the model's columns (states, then free inputs).
+#[derive(Debug, Clone, Default)]
+pub(super) struct SparseRows {
+    pub(super) start: Vec<usize>,
+    pub(super) cols: Vec<u32>,
+}
+
+impl SparseRows {
+    pub(super) fn row(&self, r: usize) -> std::ops::Range<usize> {
+        self.start[r]..self.start[r + 1]
+    }
+}
+
+impl<C: Part> Model<C> {
+    /// The chain rule through the connections, in evaluation order, recorded once:
+    /// rows of every output (in evaluation order), then of every state derivative
+    /// (state `i` is row `ny + i`), then of every sample update (sample state `j` is
+    /// row `ny + nx + j`), over the columns: states, free inputs, sample states.
+    pub(super) fn build_tape(&mut self) {
+        #[derive(Clone, Copy, PartialEq)]
+        enum Pass {
+            Outputs,
+            States,
+            Samples,
+        }
+        let instances = &self.instances;
+        let mut start = vec![0usize];
+        let mut cols: Vec<u32> = Vec::new();
+        let mut tape = Vec::new();
+        let mut row_of_output = vec![usize::MAX; self.ny];
+        let mut integration_tape_end: Option<usize> = None;
+        let passes = self
+            .order
+            .iter()
+            .map(|&k| (k, Pass::Outputs))
+            .chain((0..instances.len()).map(|k| (k, Pass::States)))
+            .chain((0..instances.len()).map(|k| (k, Pass::Samples)));
+        for (k, pass) in passes {
+            if pass == Pass::Samples {
+                integration_tape_end.get_or_insert(tape.len());
+            }
+            let meta = instances[k].meta;
+            let off = self.offsets[k].clone();
+            let b = block_starts(meta);
+            // (pattern, start in the local buffer) over x, u and d, and the row count.
+            let (by_x, by_u, by_d, count) = match pass {
+                Pass::Outputs => (
+                    (meta.dydx, b[2]),
+                    (meta.dydu, b[3]),
+                    (meta.dydd, b[5]),
+                    meta.ny(),
+                ),
+                Pass::States => (
+                    (meta.dfdx, b[0]),
+                    (meta.dfdu, b[1]),
+                    (meta.dfdd, b[4]),
+                    meta.nx(),
+                ),
+                Pass::Samples => (
+                    (meta.dgdx, b[6]),
+                    (meta.dgdu, b[8]),
+                    (meta.dgdd, b[7]),
+                    meta.nd(),
+                ),
+            };
+            let entries = |block: (&'static [(u32, u32)], usize), local_row: usize| {
+                let (pattern, base) = block;
+                pattern
+                    .iter()
+                    .enumerate()
+                    .filter(move |(_, p)| p.0 as usize == local_row)
+                    .map(move |(e, &(_, j))| (j as usize, (off.jac + base + e) as u32))
+            };
+            for local_row in 0..count {
+                // (column, local jacobian entry, source entry or DIRECT)
+                let mut contributions: Vec<(u32, u32, u32)> = Vec::new();
+                for (j, local) in entries(by_x, local_row) {
+                    contributions.push(((off.x + j) as u32, local, DIRECT));
+                }
+                for (j, local) in entries(by_d, local_row) {
+                    let column = self.first_sample_column + off.d + j;
+                    contributions.push((column as u32, local, DIRECT));
+                }
+                for (j, local) in entries(by_u, local_row) {
+                    let input = off.u + j;
+                    match (self.source[input], self.free_column[input]) {
+                        (Some(y), _) => {
+                            // Evaluation order guarantees the source row exists when the
+                            // input feeds through; later rows come after all outputs.
+                            let r = row_of_output[y];
+                            if r == usize::MAX {
+                                continue;
+                            }
+                            for (offset, &column) in cols[start[r]..start[r + 1]].iter().enumerate()
+                            {
+                                let entry = (start[r] + offset) as u32;
+                                contributions.push((column, local, entry));
+                            }
+                        }
+                        (None, Some(column)) => {
+                            contributions.push((column as u32, local, DIRECT));
+                        }
+                        (None, None) => {}
+                    }
+                }
+                if pass == Pass::Outputs {
+                    row_of_output[off.y + local_row] = start.len() - 1;
+                }
+                let mut row_cols: Vec<u32> = contributions.iter().map(|c| c.0).collect();
+                row_cols.sort_unstable();
+                row_cols.dedup();
+                let base = cols.len();
+                cols.extend(&row_cols);
+                start.push(cols.len());
+                for (column, local, src) in contributions {
+                    let pos = row_cols.binary_search(&column).unwrap_or(0);
+                    tape.push(ChainOp {
+                        dst: (base + pos) as u32,
+                        local,
+                        src,
+                    });
+                }
+            }
+        }
+        let integration_tape_end = integration_tape_end.unwrap_or(tape.len());
+        self.values = vec![0.0; cols.len()];
+        // Integration needs only the state columns of the output and state rows.
+        self.state_tape = tape[..integration_tape_end]
+            .iter()
+            .copied()
+            .filter(|op| (cols[op.dst as usize] as usize) < self.nx)
+            .collect();
+        self.tape = tape;
+        self.rows = SparseRows { start, cols };
+        self.row_of_output = row_of_output;
+        self.build_state_pattern();
+    }
+
+    /// The pattern of df/dx by column, from the state rows.
+    pub(super) fn build_state_pattern(&mut self) {
+        let mut entries: Vec<(usize, usize, usize)> = Vec::new(); // (column, row, entry)
+        for i in 0..self.nx {
+            for e in self.rows.row(self.state_row(i)) {
+                let column = self.rows.cols[e] as usize;
+                if column < self.nx {
+                    entries.push((column, i, e));
+                }
+            }
+        }
+        entries.sort_unstable();
+        let mut col_ptr = vec![0; self.nx + 1];
+        for &(column, _, _) in &entries {
+            col_ptr[column + 1] += 1;
+        }
+        for j in 0..self.nx {
+            col_ptr[j + 1] += col_ptr[j];
+        }
+        self.state_pattern = crate::ode::SparsityPattern {
+            n: self.nx,
+            col_ptr,
+            row_idx: entries.iter().map(|e| e.1).collect(),
+        };
+        self.state_pattern_source = entries.iter().map(|e| e.2).collect();
+    }
+
+    /// The flattened Jacobian at `(t, x)`: with `states_only`, the state columns of
+    /// the output and state rows (what integration needs); otherwise every row
+    /// (outputs, states, sample updates) over every column (states, free inputs,
+    /// sample states).
+    pub(super) fn evaluate_jacobian(&mut self, t: f64, x: &[f64], states_only: bool) {
+        self.evaluate_outputs(t, x);
+        for k in 0..self.instances.len() {
+            let meta = self.instances[k].meta;
+            let (s, xk, u, _) = self.slices(k, x);
+            let base = self.offsets[k].jac;
+            let b = block_starts(meta);
+            let local = &mut self.local_jac[base..base + b[9]];
+            let [fx, fu, yx, yu, fd, yd, gx, gd, gu] = split_blocks(local, &b);
+            let blocks = JacobianBlocks {
+                dfdx: fx,
+                dfdu: fu,
+                dydx: yx,
+                dydu: yu,
+            };
+            self.components.jacobian(
+                &self.instances[k].route,
+                t,
+                xk,
+                &self.s[s.clone()],
+                &self.u[u.clone()],
+                blocks,
+            );
+            if states_only || meta.nd() == 0 {
+                continue;
+            }
+            let blocks = SampleJacobianBlocks {
+                dfdd: fd,
+                dydd: yd,
+                dgdx: gx,
+                dgdd: gd,
+                dgdu: gu,
+            };
+            self.components.sample_jacobian(
+                &self.instances[k].route,
+                t,
+                xk,
+                &self.s[s],
+                &self.u[u],
+                blocks,
+            );
+        }
+        self.values.fill(0.0);
+        let tape = if states_only {
+            &self.state_tape
+        } else {
+            &self.tape
+        };
+        for op in tape {
+            let local = self.local_jac[op.local as usize];
+            let factor = if op.src == DIRECT {
+                1.0
+            } else {
+                self.values[op.src as usize]
+            };
+            self.values[op.dst as usize] += local * factor;
+        }
+    }
+
+    pub(super) fn state_row(&self, i: usize) -> usize {
+        self.ny + i
+    }
+
+    /// Entries `(rows, columns)` of the last full Jacobian evaluation, dense.
+    pub(super) fn dense(&self, rows: &[usize], columns: &[usize]) -> nalgebra::DMatrix<f64> {
+        let mut m = nalgebra::DMatrix::zeros(rows.len(), columns.len());
+        let width = self.first_sample_column + self.nd;
+        let mut position = vec![None; width];
+        for (j, &c) in columns.iter().enumerate() {
+            position[c] = Some(j);
+        }
+        for (r, &row) in rows.iter().enumerate() {
+            for e in self.rows.row(row) {
+                if let Some(j) = position[self.rows.cols[e] as usize] {
+                    m[(r, j)] = self.values[e];
+                }
+            }
+        }
+        m
+    }
+}

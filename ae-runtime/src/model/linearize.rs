@@ -1,0 +1,275 @@
+//! Exact linearisation: the continuous model (sample states as their continuous
+//! equivalents) and the exact sampled-data model.
+
+use super::*;
+
+/// A row of C and D: an output's row of the Jacobian, or a state or sample state
+/// itself (a unit entry in its model column).
+pub(super) enum OutputRow {
+    Row(usize),
+    Column(usize),
+}
+
+/// What [`Model::linear_blocks`] returns.
+pub(super) struct LinearBlocks {
+    blocks: crate::linear::SampledBlocks,
+    /// Instance and interval of each analysed sample state.
+    taus: Vec<(usize, f64)>,
+    state_names: Vec<String>,
+    input_names: Vec<String>,
+    output_names: Vec<String>,
+}
+
+/// A linearisation point must fit the model and be finite.
+pub(super) fn check_operating_point(nx: usize, t: f64, x: &[f64]) -> Result<(), ModelError> {
+    if x.len() != nx {
+        return Err(ModelError::OperatingPoint(format!(
+            "x has {} values but the model has {nx} states",
+            x.len()
+        )));
+    }
+    if !t.is_finite() {
+        return Err(ModelError::OperatingPoint(format!("t = {t} is not finite")));
+    }
+    match x.iter().position(|v| !v.is_finite()) {
+        Some(i) => Err(ModelError::OperatingPoint(format!(
+            "x[{i}] = {} is not finite",
+            x[i]
+        ))),
+        None => Ok(()),
+    }
+}
+
+impl<C: Part> Model<C> {
+    /// States that linear analysis keeps (all but the frozen ones).
+    pub fn analysed_states(&self) -> Vec<usize> {
+        (0..self.nx)
+            .filter(|&i| {
+                self.port_of(i, |o| o.x, |m| m.states)
+                    .is_some_and(|p| !p.frozen)
+            })
+            .collect()
+    }
+
+    /// Sample states that linear analysis keeps (all but the frozen ones).
+    pub fn analysed_samples(&self) -> Vec<usize> {
+        (0..self.nd)
+            .filter(|&j| {
+                self.port_of(j, |o| o.d, |m| m.samples)
+                    .is_some_and(|p| !p.frozen)
+            })
+            .collect()
+    }
+
+    /// The frozen states and sample states, named, with the reason.
+    pub(super) fn frozen_names(&self) -> Vec<String> {
+        let is_frozen = |port: Option<&Port>| port.is_some_and(|p| p.frozen);
+        let states = (0..self.nx)
+            .filter(|&i| is_frozen(self.port_of(i, |o| o.x, |m| m.states)))
+            .map(|i| self.state_label(i));
+        let samples = (0..self.nd)
+            .filter(|&j| is_frozen(self.port_of(j, |o| o.d, |m| m.samples)))
+            .map(|j| self.sample_label(j));
+        states
+            .chain(samples)
+            .map(|name| format!("{name} (signal generator, held at its value)"))
+            .collect()
+    }
+
+    /// The dense blocks of the exact linearisation at `(t, x)` (see
+    /// [`crate::linear::SampledBlocks`]) over the analysed states and sample states,
+    /// the named free inputs and the named outputs (or states), with their names and
+    /// each analysed sample state's interval.
+    pub(super) fn linear_blocks(
+        &mut self,
+        t: f64,
+        x: &[f64],
+        inputs: &[&str],
+        outputs: &[&str],
+    ) -> Result<LinearBlocks, ModelError> {
+        check_operating_point(self.nx, t, x)?;
+        let states = self.analysed_states();
+        let samples = self.analysed_samples();
+        let mut input_cols = Vec::new();
+        let mut input_names = Vec::new();
+        for name in inputs {
+            for c in self.free_input_columns(name)? {
+                input_cols.push(c);
+                input_names.push(self.input_label(self.free_inputs[c - self.nx]));
+            }
+        }
+        let mut out_rows: Vec<OutputRow> = Vec::new();
+        let mut output_names = Vec::new();
+        for name in outputs {
+            match self.signal(name)? {
+                Signal::Outputs(indices) => {
+                    for i in indices {
+                        out_rows.push(OutputRow::Row(self.row_of_output[i]));
+                        output_names.push(self.output_label(i));
+                    }
+                }
+                Signal::States(indices) => {
+                    for i in indices {
+                        out_rows.push(OutputRow::Column(i));
+                        output_names.push(self.state_label(i));
+                    }
+                }
+                Signal::Samples(indices) => {
+                    for j in indices {
+                        out_rows.push(OutputRow::Column(self.first_sample_column + j));
+                        output_names.push(self.sample_label(j));
+                    }
+                }
+            }
+        }
+        let taus = samples
+            .iter()
+            .map(|&j| {
+                let (k, _, _) =
+                    self.owner_port(j, |o| o.d, |m| m.samples)
+                        .unwrap_or((0, &EMPTY_PORT, 0));
+                self.clock_at(k, t, x).map(|[tau, _]| (k, tau))
+            })
+            .collect::<Result<Vec<_>, _>>()
+            .map_err(|e| ModelError::Sampling(e.to_string()))?;
+        self.evaluate_jacobian(t, x, false);
+        let x_rows: Vec<usize> = states.iter().map(|&i| self.ny + i).collect();
+        let d_rows: Vec<usize> = samples.iter().map(|&j| self.ny + self.nx + j).collect();
+        let d_cols: Vec<usize> = samples
+            .iter()
+            .map(|&j| self.first_sample_column + j)
+            .collect();
+        let dense = |rows: &[usize], columns: &[usize]| self.dense(rows, columns);
+        let output_block = |columns: &[usize]| {
+            let mut m = nalgebra::DMatrix::zeros(out_rows.len(), columns.len());
+            for (r, row) in out_rows.iter().enumerate() {
+                match *row {
+                    OutputRow::Row(row) => m.row_mut(r).copy_from(&self.dense(&[row], columns)),
+                    OutputRow::Column(c) => {
+                        if let Some(j) = columns.iter().position(|&column| column == c) {
+                            m[(r, j)] = 1.0;
+                        }
+                    }
+                }
+            }
+            m
+        };
+        let blocks = crate::linear::SampledBlocks {
+            a: dense(&x_rows, &states),
+            a_d: dense(&x_rows, &d_cols),
+            b: dense(&x_rows, &input_cols),
+            g_x: dense(&d_rows, &states),
+            g_d: dense(&d_rows, &d_cols),
+            g_w: dense(&d_rows, &input_cols),
+            c_x: output_block(&states),
+            c_d: output_block(&d_cols),
+            d_w: output_block(&input_cols),
+        };
+        let mut state_names: Vec<String> = states.iter().map(|&i| self.state_label(i)).collect();
+        state_names.extend(samples.iter().map(|&j| self.sample_label(j)));
+        Ok(LinearBlocks {
+            blocks,
+            taus,
+            state_names,
+            input_names,
+            output_names,
+        })
+    }
+
+    /// Exact linear model at `(t, x)` (no perturbation): A over the analysed states,
+    /// B for the named free inputs, C and D for the named outputs or states.
+    ///
+    /// Sample states take part as the continuous equivalent of their difference
+    /// equations, `d' = (g(x, d, u) - d) / tau` (the quick look: a sampler or hold
+    /// becomes a lag of time constant `tau`, a Tustin integrator an integrator, and
+    /// both vanish for dynamics much slower than `1/tau`); for the exact discrete
+    /// model use [`Model::linearize_sampled`]. Frozen states (signal generators) are
+    /// left out and listed with the reason.
+    pub fn linearize(
+        &mut self,
+        t: f64,
+        x: &[f64],
+        inputs: &[&str],
+        outputs: &[&str],
+    ) -> Result<crate::linear::LinearModel, ModelError> {
+        let LinearBlocks {
+            blocks: b,
+            taus,
+            state_names,
+            input_names,
+            output_names,
+        } = self.linear_blocks(t, x, inputs, outputs)?;
+        let (n, nd) = (b.a.nrows(), b.g_d.nrows());
+        let inverse_tau = nalgebra::DMatrix::from_diagonal(&nalgebra::DVector::from_iterator(
+            nd,
+            taus.iter().map(|&(_, tau)| 1.0 / tau),
+        ));
+        let identity = nalgebra::DMatrix::<f64>::identity(nd, nd);
+        let mut a = nalgebra::DMatrix::zeros(n + nd, n + nd);
+        a.view_mut((0, 0), (n, n)).copy_from(&b.a);
+        a.view_mut((0, n), (n, nd)).copy_from(&b.a_d);
+        a.view_mut((n, 0), (nd, n))
+            .copy_from(&(&inverse_tau * &b.g_x));
+        a.view_mut((n, n), (nd, nd))
+            .copy_from(&(&inverse_tau * (&b.g_d - identity)));
+        let m = b.b.ncols();
+        let mut input = nalgebra::DMatrix::zeros(n + nd, m);
+        input.view_mut((0, 0), (n, m)).copy_from(&b.b);
+        input
+            .view_mut((n, 0), (nd, m))
+            .copy_from(&(&inverse_tau * &b.g_w));
+        let p = b.c_x.nrows();
+        let mut c = nalgebra::DMatrix::zeros(p, n + nd);
+        c.view_mut((0, 0), (p, n)).copy_from(&b.c_x);
+        c.view_mut((0, n), (p, nd)).copy_from(&b.c_d);
+        Ok(crate::linear::LinearModel {
+            a,
+            b: input,
+            c,
+            d: b.d_w,
+            state_names,
+            input_names,
+            output_names,
+            frozen_states: self.frozen_names(),
+        })
+    }
+
+    /// The exact discrete-time linear model at `(t, x)` of a model with sample states
+    /// (see [`crate::linear::SampledLinearModel`]): the continuous part under a
+    /// zero-order hold over the sample interval, composed with the sample updates.
+    /// Every analysed sample state must run at one interval `tau`; free inputs are
+    /// held over each interval; outputs are taken just before each sample.
+    pub fn linearize_sampled(
+        &mut self,
+        t: f64,
+        x: &[f64],
+        inputs: &[&str],
+        outputs: &[&str],
+    ) -> Result<crate::linear::SampledLinearModel, ModelError> {
+        let LinearBlocks {
+            blocks,
+            taus,
+            state_names,
+            input_names,
+            output_names,
+        } = self.linear_blocks(t, x, inputs, outputs)?;
+        let Some(&(first, tau)) = taus.first() else {
+            return Err(ModelError::Sampling(
+                "the model has no (unfrozen) sample states: use `linearize`".to_string(),
+            ));
+        };
+        if let Some(&(other, other_tau)) = taus.iter().find(|&&(_, tau_k)| tau_k != tau) {
+            return Err(ModelError::Sampling(format!(
+                "{} samples every {tau} s but {} every {other_tau} s; a sampled-data \
+                 model needs one interval",
+                self.instances[first].name, self.instances[other].name
+            )));
+        }
+        let mut model = crate::linear::SampledLinearModel::from_blocks(&blocks, tau);
+        model.state_names = state_names;
+        model.input_names = input_names;
+        model.output_names = output_names;
+        model.frozen_states = self.frozen_names();
+        Ok(model)
+    }
+}

@@ -1,0 +1,375 @@
+//! A model: parts (component instances, submodels, arrays of them) wired by port
+//! name, flattened into one state vector, one derivative function and one exact,
+//! sparse Jacobian.
+//!
+//! The `model!` macro (in `ae-macros`, re-exported as `ae::model!`) declares the parts
+//! as fields of a struct and implements [`Part`] for it, dispatching by route: one
+//! `match` per level of nesting, so that `Model<YourModel>::rhs` is one monomorphic
+//! function with no trait objects, no allocation per call and O(1) work per instance
+//! to reach it. Wiring is checked once, in [`Model::new`].
+//!
+//! One job per file: `parts` (what a model is made of), `wiring` (links and the
+//! evaluation order), `jacobian` (the chain-rule tape), `names` (paths, labels,
+//! setters), `discrete` (switches, samples, clocks, random streams), `linearize`,
+//! `aux` (EASY5 files), `system` (the integrators' view).
+
+mod aux;
+mod discrete;
+mod jacobian;
+mod linearize;
+mod names;
+mod parts;
+mod system;
+mod wiring;
+
+pub use names::Signal;
+pub use parts::{checks, join_path, Instance, Link, Part, Step};
+
+use discrete::Clock;
+use jacobian::{block_starts, ChainOp, SparseRows};
+use names::{Kind, EMPTY_PORT};
+use wiring::{evaluation_order, owners, resolve_links};
+
+use crate::random::Stream;
+use crate::solve::SolveError;
+
+use crate::component::{
+    ComponentMeta, Direction, JacobianBlocks, ParameterError, Port, SampleJacobianBlocks,
+};
+
+/// Why a model could not be built or addressed.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum ModelError {
+    #[error("no component instance named `{0}`")]
+    UnknownInstance(String),
+    #[error("component `{instance}` ({type_name}) has no {kind} named `{port}`")]
+    UnknownPort {
+        instance: String,
+        type_name: &'static str,
+        kind: &'static str,
+        port: String,
+    },
+    #[error("cannot connect {from} ({from_len} values) to {to} ({to_len} values)")]
+    SizeMismatch {
+        from: String,
+        from_len: usize,
+        to: String,
+        to_len: usize,
+    },
+    #[error("input {input} has two sources: {first} and {second}")]
+    TwoSources {
+        input: String,
+        first: String,
+        second: String,
+    },
+    #[error(
+        "`{from} => {to}` connects nothing: no output of {from} has the name of an input of {to}"
+    )]
+    NothingInCommon { from: String, to: String },
+    #[error("input {input} has no default and is not connected")]
+    Unconnected { input: String },
+    #[error("algebraic loop: {path}")]
+    AlgebraicLoop { path: String },
+    #[error("input {input} is connected to {source_port}; a value set for it would be ignored")]
+    InputConnected { input: String, source_port: String },
+    #[error("`{name}` names no parameter, free input or state of any instance{hint}")]
+    UnknownName { name: String, hint: String },
+    #[error("`{name}` is not an output, a state or a sample state of any instance")]
+    UnknownSignal { name: String },
+    #[error("{instance}.{name} holds {expected} values, {given} were given")]
+    WrongLength {
+        instance: String,
+        name: String,
+        expected: usize,
+        given: usize,
+    },
+    #[error("{instance}: {source}")]
+    Parameter {
+        instance: String,
+        source: ParameterError,
+    },
+    #[error("value {value} for {name} is not finite")]
+    NotFinite { name: String, value: f64 },
+    #[error("{0}")]
+    Layout(crate::io::AuxErrorKind),
+    #[error("sample states: {0}")]
+    Sampling(String),
+    #[error("linearisation point: {0}")]
+    OperatingPoint(String),
+    #[error("{file}:{line}:{column}: {name}: {source}")]
+    InFile {
+        file: String,
+        line: usize,
+        column: usize,
+        name: String,
+        source: Box<ModelError>,
+    },
+}
+
+/// Where each instance's slices start in the model's flat vectors.
+#[derive(Debug, Clone, Default)]
+struct Offsets {
+    x: usize,
+    u: usize,
+    y: usize,
+    /// Discrete slice: the instance's switches, then its sample states.
+    s: usize,
+    /// Zero-crossing functions (= switch scalars).
+    z: usize,
+    /// Sample states, counted over the model's sample states alone.
+    d: usize,
+    jac: usize,
+}
+
+/// A flattened model, ready to simulate and linearise.
+#[derive(Debug, Clone)]
+pub struct Model<C: Part> {
+    /// The model's parts, as declared. Their parameters may be changed through
+    /// [`Model::set_parameter`] or directly; the lengths of their arrays must not
+    /// change after the model is built.
+    pub components: C,
+    /// Every component instance, in declaration order (arrays element by element,
+    /// submodels depth first).
+    instances: Vec<Instance>,
+    offsets: Vec<Offsets>,
+    /// Instances in output evaluation order (direct feedthrough respected).
+    order: Vec<usize>,
+    /// Source output (global) of each global input, if connected.
+    source: Vec<Option<usize>>,
+    /// Per instance: (global input, global output) copies.
+    gathers: Vec<Vec<(usize, usize)>>,
+    /// Per instance: every connected input comes from an instance earlier in `order`,
+    /// so its derivatives can be evaluated with its outputs, sharing the work.
+    inputs_ready: Vec<bool>,
+    /// Model column of each free (unconnected) input, by global input index.
+    free_column: Vec<Option<usize>>,
+    free_inputs: Vec<usize>,
+    u: Vec<f64>,
+    y: Vec<f64>,
+    s: Vec<f64>,
+    s_initial: Vec<f64>,
+    /// Workspace of an instant: the discrete states and states after its updates.
+    s_new: Vec<f64>,
+    x_new: Vec<f64>,
+    clocks: Vec<Option<Clock>>,
+    next_sample: Option<f64>,
+    seed: u64,
+    streams: Vec<Stream>,
+    x_initial: Vec<f64>,
+    local_jac: Vec<f64>,
+    /// Rows of dy/d(columns) for every global output, then of df/d(columns) for
+    /// every state: one sparse structure, filled by `tape`.
+    rows: SparseRows,
+    values: Vec<f64>,
+    tape: Vec<ChainOp>,
+    /// The part of `tape` whose entries lie in state columns: all that integration
+    /// needs (an entry's column never changes along the chain rule).
+    state_tape: Vec<ChainOp>,
+    row_of_output: Vec<usize>,
+    /// df/dx by column (the integrator's sparse pattern), and for each of its entries
+    /// the position in `values` it is read from.
+    state_pattern: crate::ode::SparsityPattern,
+    state_pattern_source: Vec<usize>,
+    nx: usize,
+    ny: usize,
+    /// Zero-crossing functions and sample-state scalars.
+    nz: usize,
+    nd: usize,
+    /// Rows of the sample updates start here (after outputs and states), and their
+    /// columns after the free inputs.
+    first_sample_column: usize,
+}
+
+fn port_name(instance: &str, port: &Port, element: Option<usize>) -> String {
+    match element {
+        Some(k) if port.len() > 1 => format!("{instance}.{}", port.element_name(k)),
+        _ => format!("{instance}.{}", port.name),
+    }
+}
+
+fn find_port(ports: &'static [Port], name: &str) -> Option<&'static Port> {
+    ports.iter().find(|p| p.name.eq_ignore_ascii_case(name))
+}
+
+impl<C: Part> Model<C> {
+    /// Wire and flatten. Errors name the instances and ports concerned.
+    pub fn new(components: C) -> Result<Model<C>, ModelError> {
+        let mut instances = Vec::new();
+        components.instances("", &mut Vec::new(), &mut instances);
+        let mut links = Vec::new();
+        components.links("", &mut links);
+        let instances = &instances[..];
+        let links = &links[..];
+        let mut offsets = Vec::with_capacity(instances.len());
+        let mut total = Offsets::default();
+        for inst in instances {
+            offsets.push(total.clone());
+            total.x += inst.meta.nx();
+            total.u += inst.meta.nu();
+            total.y += inst.meta.ny();
+            total.s += inst.meta.ns() + inst.meta.nd();
+            total.z += inst.meta.ns();
+            total.d += inst.meta.nd();
+            total.jac += block_starts(inst.meta)[9];
+        }
+        let source = resolve_links(instances, &offsets, total.u, links)?;
+        for (k, inst) in instances.iter().enumerate() {
+            for port in inst.meta.inputs.iter().filter(|p| p.required) {
+                if source[offsets[k].u + port.offset].is_none() {
+                    return Err(ModelError::Unconnected {
+                        input: port_name(&inst.name, port, None),
+                    });
+                }
+            }
+        }
+        let owner_of_output = owners(instances, |m| m.ny());
+        let order = evaluation_order(instances, &offsets, &source, &owner_of_output)?;
+        let gathers = (0..instances.len())
+            .map(|k| {
+                let range = offsets[k].u..offsets[k].u + instances[k].meta.nu();
+                range.filter_map(|i| source[i].map(|y| (i, y))).collect()
+            })
+            .collect();
+        let position: Vec<usize> = {
+            let mut p = vec![0; instances.len()];
+            for (at, &k) in order.iter().enumerate() {
+                p[k] = at;
+            }
+            p
+        };
+        let owner_of_output_slot = &owner_of_output;
+        let inputs_ready = (0..instances.len())
+            .map(|k| {
+                let range = offsets[k].u..offsets[k].u + instances[k].meta.nu();
+                range
+                    .filter_map(|i| source[i])
+                    .all(|y| position[owner_of_output_slot[y]] < position[k])
+            })
+            .collect();
+        let mut free_column = vec![None; total.u];
+        let mut free_inputs = Vec::new();
+        for i in 0..total.u {
+            if source[i].is_none() {
+                free_column[i] = Some(total.x + free_inputs.len());
+                free_inputs.push(i);
+            }
+        }
+        let defaults = |f: fn(&ComponentMeta) -> &'static [f64]| -> Vec<f64> {
+            instances
+                .iter()
+                .flat_map(|i| f(i.meta).iter().copied())
+                .collect()
+        };
+        let discrete_initial: Vec<f64> = instances
+            .iter()
+            .flat_map(|i| i.meta.switch_initial.iter().chain(i.meta.sample_initial))
+            .copied()
+            .collect();
+        let first_sample_column = total.x + free_inputs.len();
+        let instances = instances.to_vec();
+        let offsets_len = instances.len();
+        let streams = instances.iter().map(|i| Stream::new(0, &i.name)).collect();
+        let mut model = Model {
+            components,
+            instances,
+            offsets,
+            order,
+            source,
+            gathers,
+            inputs_ready,
+            free_column,
+            free_inputs,
+            u: defaults(|m| m.input_defaults),
+            y: vec![0.0; total.y],
+            s: discrete_initial.clone(),
+            s_new: discrete_initial.clone(),
+            s_initial: discrete_initial,
+            x_new: vec![0.0; total.x],
+            clocks: vec![None; offsets_len],
+            next_sample: None,
+            seed: 0,
+            streams,
+            x_initial: defaults(|m| m.state_initial),
+            local_jac: vec![0.0; total.jac],
+            rows: SparseRows::default(),
+            values: Vec::new(),
+            tape: Vec::new(),
+            state_tape: Vec::new(),
+            row_of_output: Vec::new(),
+            state_pattern: crate::ode::SparsityPattern {
+                n: total.x,
+                col_ptr: Vec::new(),
+                row_idx: Vec::new(),
+            },
+            state_pattern_source: Vec::new(),
+            nx: total.x,
+            ny: total.y,
+            nz: total.z,
+            nd: total.d,
+            first_sample_column,
+        };
+        model.build_tape();
+        Ok(model)
+    }
+
+    pub fn n_states(&self) -> usize {
+        self.nx
+    }
+
+    /// Initial continuous states (from the declarations, or set by name).
+    pub fn initial_state(&self) -> &[f64] {
+        &self.x_initial
+    }
+
+    fn slices<'a>(
+        &self,
+        k: usize,
+        x: &'a [f64],
+    ) -> (
+        std::ops::Range<usize>,
+        &'a [f64],
+        std::ops::Range<usize>,
+        std::ops::Range<usize>,
+    ) {
+        let meta = self.instances[k].meta;
+        let o = &self.offsets[k];
+        (
+            o.s..o.s + meta.ns() + meta.nd(),
+            &x[o.x..o.x + meta.nx()],
+            o.u..o.u + meta.nu(),
+            o.y..o.y + meta.ny(),
+        )
+    }
+
+    fn gather(&mut self, k: usize) {
+        for &(i, y) in &self.gathers[k] {
+            self.u[i] = self.y[y];
+        }
+    }
+
+    /// Every output at `(t, x)`, in evaluation order, then every input gathered.
+    pub fn evaluate_outputs(&mut self, t: f64, x: &[f64]) {
+        for idx in 0..self.order.len() {
+            let k = self.order[idx];
+            self.gather(k);
+            let (s, xk, u, y) = self.slices(k, x);
+            self.components.outputs(
+                &self.instances[k].route,
+                t,
+                xk,
+                &self.s[s],
+                &self.u[u],
+                &mut self.y[y],
+            );
+        }
+        // Inputs without feedthrough may come from instances evaluated later.
+        for k in 0..self.instances.len() {
+            self.gather(k);
+        }
+    }
+
+    /// Values of all outputs after the last evaluation.
+    pub fn output_values(&self) -> &[f64] {
+        &self.y
+    }
+}

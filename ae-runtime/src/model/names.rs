@@ -1,0 +1,393 @@
+//! Names: instances by path (or by the last segment when unique), ports and elements,
+//! labels and units, and the setters and getters that go through them.
+
+use super::*;
+
+pub(super) const EMPTY_PORT: Port = Port {
+    name: "",
+    rows: 0,
+    cols: 0,
+    offset: 0,
+    unit: "",
+    doc: "",
+    required: false,
+    frozen: false,
+};
+
+#[derive(Clone, Copy)]
+pub(super) enum Kind {
+    Output,
+    State,
+    Input,
+    Sample,
+}
+
+pub(super) fn split_element(name: &str) -> (&str, Option<usize>) {
+    if let (Some(open), true) = (name.find('('), name.ends_with(')')) {
+        if let Ok(e) = name[open + 1..name.len() - 1].trim().parse::<usize>() {
+            return (&name[..open], Some(e));
+        }
+    }
+    (name, None)
+}
+
+pub(super) fn check_length(
+    name: &str,
+    indices: &[usize],
+    values: &[f64],
+) -> Result<(), ModelError> {
+    if indices.len() == values.len() {
+        return Ok(());
+    }
+    let (instance, item) = name.split_once('.').unwrap_or(("", name));
+    Err(ModelError::WrongLength {
+        instance: instance.to_string(),
+        name: item.to_string(),
+        expected: indices.len(),
+        given: values.len(),
+    })
+}
+
+pub(super) fn finite(name: &str, value: f64) -> Result<(), ModelError> {
+    if value.is_finite() {
+        Ok(())
+    } else {
+        Err(ModelError::NotFinite {
+            name: name.to_string(),
+            value,
+        })
+    }
+}
+
+/// A recorded quantity: some global outputs, states or sample states.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Signal {
+    Outputs(Vec<usize>),
+    States(Vec<usize>),
+    Samples(Vec<usize>),
+}
+
+impl<C: Part> Model<C> {
+    /// Name of a state, `instance.port(k)`.
+    pub fn state_label(&self, i: usize) -> String {
+        self.label(i, |o| o.x, |m| m.states)
+    }
+
+    /// Name of a global input, `instance.port(k)`.
+    pub fn input_label(&self, i: usize) -> String {
+        self.label(i, |o| o.u, |m| m.inputs)
+    }
+
+    /// Name of a global output, `instance.port(k)`.
+    pub fn output_label(&self, i: usize) -> String {
+        self.label(i, |o| o.y, |m| m.outputs)
+    }
+
+    /// Name of switch scalar `i` (also zero-crossing function `i`), `instance.port(k)`.
+    pub fn switch_label(&self, i: usize) -> String {
+        self.label(i, |o| o.z, |m| m.switches)
+    }
+
+    /// Name of sample-state scalar `j` (counted over the model's sample states).
+    pub fn sample_label(&self, j: usize) -> String {
+        self.label(j, |o| o.d, |m| m.samples)
+    }
+
+    /// Name of entry `i` of the discrete vector ([`Self::switch_states`]).
+    pub(super) fn discrete_label(&self, i: usize) -> String {
+        let k = self.offsets.partition_point(|o| o.s <= i).saturating_sub(1);
+        let meta = self.instances[k].meta;
+        let local = i - self.offsets[k].s;
+        if local < meta.ns() {
+            self.switch_label(self.offsets[k].z + local)
+        } else {
+            self.sample_label(self.offsets[k].d + local - meta.ns())
+        }
+    }
+
+    /// Number of sample-state scalars.
+    pub fn n_samples(&self) -> usize {
+        self.nd
+    }
+
+    /// Unit of a sample-state scalar.
+    pub fn sample_unit(&self, j: usize) -> &'static str {
+        self.port_of(j, |o| o.d, |m| m.samples)
+            .map_or("", |p| p.unit)
+    }
+
+    /// Unit of a global output.
+    pub fn output_unit(&self, i: usize) -> &'static str {
+        self.port_of(i, |o| o.y, |m| m.outputs)
+            .map_or("", |p| p.unit)
+    }
+
+    /// Unit of a state.
+    pub fn state_unit(&self, i: usize) -> &'static str {
+        self.port_of(i, |o| o.x, |m| m.states)
+            .map_or("", |p| p.unit)
+    }
+
+    /// The instance owning global slot `i` of a kind whose offsets `start` reads, and
+    /// the port and element of it there (binary search: offsets ascend).
+    pub(super) fn owner_port(
+        &self,
+        i: usize,
+        start: fn(&Offsets) -> usize,
+        ports: fn(&ComponentMeta) -> &'static [Port],
+    ) -> Option<(usize, &'static Port, usize)> {
+        // The last instance starting at or before i: instances of size 0 before the
+        // owner share its start, and ones after it start beyond i.
+        let k = self
+            .offsets
+            .partition_point(|o| start(o) <= i)
+            .checked_sub(1)?;
+        let (port, element) =
+            ComponentMeta::locate(ports(self.instances[k].meta), i - start(&self.offsets[k]))?;
+        Some((k, port, element))
+    }
+
+    pub(super) fn port_of(
+        &self,
+        i: usize,
+        start: fn(&Offsets) -> usize,
+        ports: fn(&ComponentMeta) -> &'static [Port],
+    ) -> Option<&'static Port> {
+        self.owner_port(i, start, ports).map(|(_, p, _)| p)
+    }
+
+    pub(super) fn label(
+        &self,
+        i: usize,
+        start: fn(&Offsets) -> usize,
+        ports: fn(&ComponentMeta) -> &'static [Port],
+    ) -> String {
+        match self.owner_port(i, start, ports) {
+            Some((k, port, e)) => port_name(&self.instances[k].name, port, Some(e)),
+            None => format!("#{i}"),
+        }
+    }
+
+    /// The instance named by its path (`lon.ll`, `en[2]`), or by the last segment of
+    /// its path (`ll`) when no other instance ends the same way.
+    pub(super) fn instance_index(&self, name: &str) -> Result<usize, ModelError> {
+        if let Some(k) = self
+            .instances
+            .iter()
+            .position(|i| i.name.eq_ignore_ascii_case(name))
+        {
+            return Ok(k);
+        }
+        let ending: Vec<usize> = (0..self.instances.len())
+            .filter(|&k| self.short_name(k).eq_ignore_ascii_case(name))
+            .collect();
+        match ending[..] {
+            [k] => Ok(k),
+            [] => Err(ModelError::UnknownInstance(name.to_string())),
+            _ => Err(ModelError::UnknownName {
+                name: name.to_string(),
+                hint: format!(
+                    " unambiguously: it could be {}",
+                    ending
+                        .iter()
+                        .map(|&k| self.instances[k].name.as_str())
+                        .collect::<Vec<_>>()
+                        .join(" or ")
+                ),
+            }),
+        }
+    }
+
+    /// The last segment of instance `k`'s path.
+    pub(super) fn short_name(&self, k: usize) -> &str {
+        let name = &self.instances[k].name;
+        name.rsplit('.').next().unwrap_or(name)
+    }
+
+    /// Resolve `instance.port` or `instance.port(k)` (1-based element) among `kind`.
+    pub(super) fn resolve(&self, name: &str, kind: Kind) -> Result<Vec<usize>, ModelError> {
+        let (path, element) = split_element(name);
+        let ports_of = |meta: &ComponentMeta| match kind {
+            Kind::Output => meta.outputs,
+            Kind::State => meta.states,
+            Kind::Input => meta.inputs,
+            Kind::Sample => meta.samples,
+        };
+        let (k, port_name) = match path.rsplit_once('.') {
+            Some((instance, port)) => (self.instance_index(instance)?, port.to_string()),
+            // EASY5's names: the port followed by the instance, `QLL` or `Q LL`.
+            None => {
+                let joined: String = path.split_whitespace().collect();
+                self.split_easy5_name(&joined, |meta, item| {
+                    find_port(ports_of(meta), item).is_some()
+                })
+                .map_err(|_| ModelError::UnknownName {
+                    name: name.to_string(),
+                    hint: " (write `instance.port`, `instance.port(k)` or EASY5's `PORTINSTANCE`)"
+                        .to_string(),
+                })?
+            }
+        };
+        let port_name = port_name.as_str();
+        let inst = &self.instances[k];
+        let (ports, kind_name) = (
+            ports_of(inst.meta),
+            match kind {
+                Kind::Output => "output",
+                Kind::State => "state",
+                Kind::Input => "input",
+                Kind::Sample => "sample state",
+            },
+        );
+        let base = match kind {
+            Kind::Output => self.offsets[k].y,
+            Kind::State => self.offsets[k].x,
+            Kind::Input => self.offsets[k].u,
+            Kind::Sample => self.offsets[k].d,
+        };
+        let port = find_port(ports, port_name).ok_or_else(|| ModelError::UnknownPort {
+            instance: inst.name.to_string(),
+            type_name: inst.meta.type_name,
+            kind: kind_name,
+            port: port_name.to_string(),
+        })?;
+        let indices: Vec<usize> = (0..port.len()).map(|e| base + port.offset + e).collect();
+        match element {
+            None => Ok(indices),
+            Some(e) if e >= 1 && e <= indices.len() => Ok(vec![indices[e - 1]]),
+            Some(e) => Err(ModelError::UnknownName {
+                name: name.to_string(),
+                hint: format!(" (element {e} of a port of {} values)", indices.len()),
+            }),
+        }
+    }
+
+    /// Set a free input (an unconnected input acts as a parameter, as in EASY5).
+    pub fn set_input(&mut self, name: &str, values: &[f64]) -> Result<(), ModelError> {
+        let indices = self.resolve(name, Kind::Input)?;
+        check_length(name, &indices, values)?;
+        // Check every element before writing any: a refused call changes nothing.
+        for (&i, &v) in indices.iter().zip(values) {
+            if let Some(y) = self.source[i] {
+                return Err(ModelError::InputConnected {
+                    input: self.input_label(i),
+                    source_port: self.output_label(y),
+                });
+            }
+            finite(name, v)?;
+        }
+        for (&i, &v) in indices.iter().zip(values) {
+            self.u[i] = v;
+        }
+        Ok(())
+    }
+
+    /// Set initial conditions of a state port.
+    pub fn set_initial(&mut self, name: &str, values: &[f64]) -> Result<(), ModelError> {
+        let indices = match self.resolve(name, Kind::State) {
+            Ok(indices) => indices,
+            Err(state_error) => match self.resolve(name, Kind::Sample) {
+                Ok(samples) => {
+                    check_length(name, &samples, values)?;
+                    values.iter().try_for_each(|&v| finite(name, v))?;
+                    for (&j, &v) in samples.iter().zip(values) {
+                        let slot = self.sample_slot(j);
+                        self.s_initial[slot] = v;
+                    }
+                    return Ok(());
+                }
+                Err(_) => return Err(state_error),
+            },
+        };
+        check_length(name, &indices, values)?;
+        values.iter().try_for_each(|&v| finite(name, v))?;
+        for (&i, &v) in indices.iter().zip(values) {
+            self.x_initial[i] = v;
+        }
+        Ok(())
+    }
+
+    /// Set a parameter of an instance: `set_parameter("ll", "qbr", &[8474.0])`.
+    pub fn set_parameter(
+        &mut self,
+        instance: &str,
+        name: &str,
+        values: &[f64],
+    ) -> Result<(), ModelError> {
+        let k = self.instance_index(instance)?;
+        self.components
+            .set_parameter(&self.instances[k].route, name, values)
+            .map_err(|source| ModelError::Parameter {
+                instance: self.instances[k].name.to_string(),
+                source,
+            })
+    }
+
+    /// A parameter's flat values.
+    pub fn parameter(&self, instance: &str, name: &str) -> Result<Vec<f64>, ModelError> {
+        let k = self.instance_index(instance)?;
+        self.components
+            .parameter(&self.instances[k].route, name)
+            .ok_or_else(|| ModelError::UnknownPort {
+                instance: self.instances[k].name.to_string(),
+                type_name: self.instances[k].meta.type_name,
+                kind: "parameter",
+                port: name.to_string(),
+            })
+    }
+
+    /// Indices of outputs, states or sample states (tried in that order) by name, for
+    /// recording and C/D.
+    pub fn signal(&self, name: &str) -> Result<Signal, ModelError> {
+        let not_this_kind = |e: &ModelError| {
+            matches!(
+                e,
+                ModelError::UnknownPort { .. } | ModelError::UnknownName { .. }
+            )
+        };
+        match self.resolve(name, Kind::Output) {
+            Ok(indices) => return Ok(Signal::Outputs(indices)),
+            Err(e) if !not_this_kind(&e) => return Err(e),
+            Err(_) => {}
+        }
+        if let Ok(indices) = self.resolve(name, Kind::State) {
+            return Ok(Signal::States(indices));
+        }
+        self.resolve(name, Kind::Sample)
+            .map(Signal::Samples)
+            .map_err(|_| ModelError::UnknownSignal {
+                name: name.to_string(),
+            })
+    }
+
+    /// Free inputs by name, for B and D.
+    pub fn free_input_columns(&self, name: &str) -> Result<Vec<usize>, ModelError> {
+        let indices = self.resolve(name, Kind::Input)?;
+        indices
+            .iter()
+            .map(|&i| match (self.free_column[i], self.source[i]) {
+                (Some(c), _) => Ok(c),
+                (None, Some(y)) => Err(ModelError::InputConnected {
+                    input: self.input_label(i),
+                    source_port: self.output_label(y),
+                }),
+                (None, None) => Err(ModelError::UnknownName {
+                    name: name.to_string(),
+                    hint: String::new(),
+                }),
+            })
+            .collect()
+    }
+
+    /// Values of recorded signals at the current evaluation (outputs) and state `x`.
+    pub fn read(&self, signals: &[Signal], x: &[f64], out: &mut Vec<f64>) {
+        out.clear();
+        for signal in signals {
+            match signal {
+                Signal::Outputs(i) => out.extend(i.iter().map(|&i| self.y[i])),
+                Signal::States(i) => out.extend(i.iter().map(|&i| x[i])),
+                Signal::Samples(j) => out.extend(j.iter().map(|&j| self.s[self.sample_slot(j)])),
+            }
+        }
+    }
+}

@@ -1,0 +1,189 @@
+//! The flattened model as an integrator sees it: one right-hand side, one sparse
+//! Jacobian, zero crossings, instants and samples.
+
+use super::*;
+
+impl<C: Part> crate::ode::OdeSystem for Model<C> {
+    fn len(&self) -> usize {
+        self.nx
+    }
+
+    fn rhs(&mut self, t: f64, x: &[f64], dx: &mut [f64]) {
+        // Outputs in evaluation order; an instance whose inputs are all known by then
+        // gets its derivatives in the same call, the others once every input is in.
+        for idx in 0..self.order.len() {
+            let k = self.order[idx];
+            self.gather(k);
+            let (s, xk, u, y) = self.slices(k, x);
+            let o = self.offsets[k].x;
+            let dxk = &mut dx[o..o + xk.len()];
+            if self.inputs_ready[k] {
+                self.components.outputs_and_derivatives(
+                    &self.instances[k].route,
+                    t,
+                    xk,
+                    &self.s[s],
+                    &self.u[u],
+                    &mut self.y[y],
+                    dxk,
+                );
+            } else {
+                self.components.outputs(
+                    &self.instances[k].route,
+                    t,
+                    xk,
+                    &self.s[s],
+                    &self.u[u],
+                    &mut self.y[y],
+                );
+            }
+        }
+        for k in 0..self.instances.len() {
+            if self.inputs_ready[k] {
+                continue;
+            }
+            self.gather(k);
+            let (s, xk, u, _) = self.slices(k, x);
+            let o = self.offsets[k].x;
+            let n = xk.len();
+            self.components.derivatives(
+                &self.instances[k].route,
+                t,
+                xk,
+                &self.s[s],
+                &self.u[u],
+                &mut dx[o..o + n],
+            );
+        }
+    }
+
+    fn jacobian(&mut self, t: f64, x: &[f64], mut jac: faer::MatMut<'_, f64>) {
+        self.evaluate_jacobian(t, x, true);
+        jac.fill(0.0);
+        for i in 0..self.nx {
+            for e in self.rows.row(self.state_row(i)) {
+                let col = self.rows.cols[e] as usize;
+                if col < self.nx {
+                    jac[(i, col)] = self.values[e];
+                }
+            }
+        }
+    }
+
+    fn jacobian_pattern(&self) -> Option<crate::ode::SparsityPattern> {
+        Some(self.state_pattern.clone())
+    }
+
+    fn jacobian_values(&mut self, t: f64, x: &[f64], values: &mut [f64]) {
+        self.evaluate_jacobian(t, x, true);
+        for (value, &e) in values.iter_mut().zip(&self.state_pattern_source) {
+            *value = self.values[e];
+        }
+    }
+
+    fn n_events(&self) -> usize {
+        self.nz
+    }
+
+    fn event_directions(&self) -> Vec<Direction> {
+        self.instances
+            .iter()
+            .flat_map(|i| i.meta.directions.iter().copied())
+            .collect()
+    }
+
+    fn events(&mut self, t: f64, x: &[f64], g: &mut [f64]) {
+        self.evaluate_outputs(t, x);
+        for k in 0..self.instances.len() {
+            let (s, xk, u, _) = self.slices(k, x);
+            let z = self.offsets[k].z;
+            let range = z..z + self.instances[k].meta.ns();
+            self.components.zero_crossings(
+                &self.instances[k].route,
+                t,
+                xk,
+                &self.s[s],
+                &self.u[u],
+                &mut g[range],
+            );
+        }
+    }
+
+    /// Every update of the round is computed from the values before it (outputs and
+    /// inputs evaluated once, at the pre-instant state), then all are written.
+    fn apply_events(
+        &mut self,
+        t: f64,
+        x: &mut [f64],
+        fired: &[bool],
+        sample: bool,
+    ) -> Result<(), SolveError> {
+        self.evaluate_outputs(t, x);
+        self.s_new.copy_from_slice(&self.s);
+        self.x_new.copy_from_slice(x);
+        for k in 0..self.instances.len() {
+            let meta = self.instances[k].meta;
+            let (s, xk, u, _) = self.slices(k, x);
+            let xr = self.offsets[k].x..self.offsets[k].x + meta.nx();
+            let z = self.offsets[k].z;
+            let fired_here = fired.get(z..z + meta.ns()).unwrap_or(&[]);
+            if fired_here.iter().any(|&f| f) {
+                self.components.switch_updates(
+                    &self.instances[k].route,
+                    fired_here,
+                    t,
+                    xk,
+                    &self.s[s.clone()],
+                    &self.u[u.clone()],
+                    &mut self.s_new[s.clone()],
+                    &mut self.x_new[xr],
+                );
+            }
+            let due = self.clocks[k].filter(|c| sample && c.next() <= t);
+            if let Some(clock) = due {
+                self.components.sample_update(
+                    &self.instances[k].route,
+                    t,
+                    xk,
+                    &self.s[s.clone()],
+                    &self.u[u],
+                    &mut self.streams[k],
+                    &mut self.s_new[s],
+                );
+                // The interval in force at this sample sets the next one.
+                let [tau, _] = self.clock_at(k, t, x)?;
+                self.clocks[k] = Some(clock.after_sample(t, tau));
+            }
+        }
+        if let Some(i) = crate::solve::events::first_non_finite(&self.x_new) {
+            return Err(SolveError::NonFinite {
+                t,
+                state: format!("{} (reset)", self.state_label(i)),
+                value: self.x_new[i],
+            });
+        }
+        if let Some(i) = crate::solve::events::first_non_finite(&self.s_new) {
+            return Err(SolveError::NonFinite {
+                t,
+                state: self.discrete_label(i),
+                value: self.s_new[i],
+            });
+        }
+        self.s.copy_from_slice(&self.s_new);
+        x.copy_from_slice(&self.x_new);
+        self.next_sample = self.earliest_sample();
+        Ok(())
+    }
+
+    fn next_sample(&self) -> Option<f64> {
+        self.next_sample
+    }
+
+    fn event_name(&self, i: usize) -> String {
+        self.switch_label(i)
+    }
+
+    fn state_name(&self, i: usize) -> String {
+        self.state_label(i)
+    }
+}

@@ -1,0 +1,261 @@
+//! Wiring: links resolved to input sources, and the evaluation order (direct
+//! feedthrough respected, algebraic loops reported).
+
+use super::*;
+
+/// Instance owning each global slot of a kind.
+pub(super) fn owners(instances: &[Instance], size: fn(&ComponentMeta) -> usize) -> Vec<usize> {
+    instances
+        .iter()
+        .enumerate()
+        .flat_map(|(k, i)| std::iter::repeat_n(k, size(i.meta)))
+        .collect()
+}
+
+/// One end of a link, resolved: the instance, and the port (with one element of it)
+/// or `None` for all same-named ports.
+pub(super) struct Endpoint<'a> {
+    instance: usize,
+    port: Option<(&'a str, Option<usize>)>,
+}
+
+/// Splits `path` into an instance path known to `by_name` and what follows it: nothing,
+/// or a port name with an optional `[element]`.
+pub(super) fn endpoint<'a>(
+    path: &'a str,
+    by_name: &std::collections::HashMap<String, usize>,
+) -> Result<Endpoint<'a>, ModelError> {
+    let key = |name: &str| name.to_ascii_lowercase();
+    if let Some(&instance) = by_name.get(&key(path)) {
+        return Ok(Endpoint {
+            instance,
+            port: None,
+        });
+    }
+    let unknown = || ModelError::UnknownInstance(path.to_string());
+    let (owner, port) = path.rsplit_once('.').ok_or_else(unknown)?;
+    let &instance = by_name.get(&key(owner)).ok_or_else(unknown)?;
+    let port = match port.split_once('[') {
+        Some((name, rest)) => {
+            let element = rest
+                .strip_suffix(']')
+                .and_then(|e| e.trim().parse::<usize>().ok())
+                .ok_or_else(unknown)?;
+            (name, Some(element))
+        }
+        None => (port, None),
+    };
+    Ok(Endpoint {
+        instance,
+        port: Some(port),
+    })
+}
+
+pub(super) fn resolve_links(
+    instances: &[Instance],
+    offsets: &[Offsets],
+    nu: usize,
+    links: &[Link],
+) -> Result<Vec<Option<usize>>, ModelError> {
+    let by_name: std::collections::HashMap<String, usize> = instances
+        .iter()
+        .enumerate()
+        .map(|(k, i)| (i.name.to_ascii_lowercase(), k))
+        .collect();
+    let mut source: Vec<Option<usize>> = vec![None; nu];
+    let mut explicit = vec![false; nu];
+    let mut resolved = Vec::with_capacity(links.len());
+    for link in links {
+        resolved.push((
+            link,
+            endpoint(&link.from, &by_name)?,
+            endpoint(&link.to, &by_name)?,
+        ));
+    }
+    // Explicit port links first: they override the same-name ones.
+    resolved.sort_by_key(|(_, _, to)| to.port.is_none());
+    for (link, from, to) in resolved {
+        let (a, b) = (from.instance, to.instance);
+        let (ma, mb) = (instances[a].meta, instances[b].meta);
+        let is_explicit = to.port.is_some();
+        // (output port, element or all; input port, element or all)
+        type Side<'p> = (&'p Port, Option<usize>);
+        let pairs: Vec<(Side, Side)> = match (from.port, to.port) {
+            (None, None) => {
+                let pairs: Vec<_> = mb
+                    .inputs
+                    .iter()
+                    .filter_map(|input| {
+                        find_port(ma.outputs, input.name).map(|out| ((out, None), (input, None)))
+                    })
+                    .collect();
+                if pairs.is_empty() {
+                    return Err(ModelError::NothingInCommon {
+                        from: link.from.clone(),
+                        to: link.to.clone(),
+                    });
+                }
+                pairs
+            }
+            (from_port, to_port) => {
+                let unknown = |kind, port: &str, k: usize| ModelError::UnknownPort {
+                    instance: instances[k].name.clone(),
+                    type_name: instances[k].meta.type_name,
+                    kind,
+                    port: port.to_string(),
+                };
+                // A port on one side only: the same-named port on the other.
+                let (out_name, out_element) = from_port.or(to_port).unwrap_or(("", None));
+                let (in_name, in_element) = to_port.or(from_port).unwrap_or(("", None));
+                let (out_element, in_element) = match (from_port, to_port) {
+                    (Some(_), Some(_)) => (out_element, in_element),
+                    (Some(_), None) => (out_element, None),
+                    _ => (None, in_element),
+                };
+                let out = find_port(ma.outputs, out_name)
+                    .ok_or_else(|| unknown("output", out_name, a))?;
+                let input =
+                    find_port(mb.inputs, in_name).ok_or_else(|| unknown("input", in_name, b))?;
+                vec![((out, out_element), (input, in_element))]
+            }
+        };
+        for ((out, out_element), (input, in_element)) in pairs {
+            let side_name = |k: usize, port: &Port, element: Option<usize>| match element {
+                Some(e) => format!("{}.{}[{e}]", instances[k].name, port.name),
+                None => port_name(&instances[k].name, port, None),
+            };
+            let from_name = side_name(a, out, out_element);
+            let to_name = side_name(b, input, in_element);
+            let range = |port: &Port, element: Option<usize>, k: usize, name: &str| match element {
+                Some(e) if e < port.len() => Ok((port.offset + e, 1)),
+                Some(e) => Err(ModelError::UnknownName {
+                    name: name.to_string(),
+                    hint: format!(
+                        " (element {e} of {}.{}, which has {} values, counted from 0)",
+                        instances[k].name,
+                        port.name,
+                        port.len()
+                    ),
+                }),
+                None => Ok((port.offset, port.len())),
+            };
+            let (y_start, y_len) = range(out, out_element, a, &link.from)?;
+            let (u_start, u_len) = range(input, in_element, b, &link.to)?;
+            if y_len != u_len {
+                return Err(ModelError::SizeMismatch {
+                    from: from_name,
+                    from_len: y_len,
+                    to: to_name,
+                    to_len: u_len,
+                });
+            }
+            let u0 = offsets[b].u + u_start;
+            let y0 = offsets[a].y + y_start;
+            if !is_explicit && explicit[u0] {
+                continue;
+            }
+            if let Some(existing) = source[u0] {
+                let first_k = owners(instances, |m| m.ny())[existing];
+                let first_port = ComponentMeta::locate(
+                    instances[first_k].meta.outputs,
+                    existing - offsets[first_k].y,
+                )
+                .map(|(p, _)| port_name(&instances[first_k].name, p, None))
+                .unwrap_or_default();
+                return Err(ModelError::TwoSources {
+                    input: to_name,
+                    first: first_port,
+                    second: from_name,
+                });
+            }
+            for e in 0..u_len {
+                source[u0 + e] = Some(y0 + e);
+                explicit[u0 + e] = is_explicit;
+            }
+        }
+    }
+    Ok(source)
+}
+
+/// Order instances so that every instance's feedthrough inputs are computed before it
+/// (Kahn's algorithm); a cycle is an algebraic loop, reported with its ports.
+pub(super) fn evaluation_order(
+    instances: &[Instance],
+    offsets: &[Offsets],
+    source: &[Option<usize>],
+    owner_of_output: &[usize],
+) -> Result<Vec<usize>, ModelError> {
+    let n = instances.len();
+    // edges[a] = instances that need a's outputs before their own, with the ports;
+    // `needs[b]` counts the distinct instances b waits for.
+    let mut edges: Vec<Vec<(usize, usize, usize)>> = vec![Vec::new(); n];
+    let mut needs = vec![0usize; n];
+    // The last instance b for which instance a was counted (linear, not n^2, memory).
+    let mut counted_for = vec![usize::MAX; n];
+    for b in 0..n {
+        let meta = instances[b].meta;
+        for j in 0..meta.nu() {
+            let Some(y) = source[offsets[b].u + j] else {
+                continue;
+            };
+            if !meta.dydu.iter().any(|&(_, jj)| jj as usize == j) {
+                continue; // no direct feedthrough: no ordering constraint
+            }
+            let a = owner_of_output[y];
+            if counted_for[a] != b {
+                counted_for[a] = b;
+                needs[b] += 1;
+            }
+            edges[a].push((b, y, offsets[b].u + j));
+        }
+    }
+    // Kahn's algorithm, first come first served (declaration order among equals).
+    let mut order = Vec::with_capacity(n);
+    let mut ready: std::collections::VecDeque<usize> = (0..n).filter(|&k| needs[k] == 0).collect();
+    let mut released_by = vec![usize::MAX; n];
+    while let Some(a) = ready.pop_front() {
+        order.push(a);
+        for &(b, _, _) in &edges[a] {
+            if released_by[b] == a {
+                continue;
+            }
+            released_by[b] = a;
+            needs[b] -= 1;
+            if needs[b] == 0 {
+                ready.push_back(b);
+            }
+        }
+    }
+    if order.len() == n {
+        return Ok(order);
+    }
+    // Walk the loop among the instances left, naming the ports on the way.
+    let left: Vec<usize> = (0..n).filter(|k| !order.contains(k)).collect();
+    let mut path = Vec::new();
+    let mut at = left[0];
+    let mut visited = Vec::new();
+    while !visited.contains(&at) {
+        visited.push(at);
+        let Some(&(b, y, u)) = edges[at].iter().find(|(b, _, _)| left.contains(b)) else {
+            break;
+        };
+        let out = ComponentMeta::locate(instances[at].meta.outputs, y - offsets[at].y);
+        let inp = ComponentMeta::locate(instances[b].meta.inputs, u - offsets[b].u);
+        if let (Some((op, _)), Some((ip, _))) = (out, inp) {
+            path.push(format!(
+                "{} -> {}",
+                port_name(&instances[at].name, op, None),
+                port_name(&instances[b].name, ip, None)
+            ));
+        }
+        at = b;
+    }
+    Err(ModelError::AlgebraicLoop {
+        path: format!(
+            "{} (each input feeds its component's outputs directly); break the loop with \
+             a state on one of these signals (a lag or an integrator) or a sample state \
+             (a unit delay)",
+            path.join(", ")
+        ),
+    })
+}

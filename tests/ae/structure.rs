@@ -1,0 +1,312 @@
+//! Model structure: submodels, instance arrays (fixed and sized at run time),
+//! element-wise wiring and paths as names. Expected values: demo 1 flat (the same
+//! model, rebuilt with two submodels), closed forms of first-order lags, the cross
+//! product of a thrust and its arm.
+
+use ae::component;
+use ae::components::{
+    Gust, LateralDerivatives, LinearLateral, LinearLongitudinal, LongitudinalDerivatives, Units,
+};
+use ae::demos::{data_dir, demo1};
+use ae::runtime::check::system_jacobian;
+use ae::runtime::{Method, SimOptions};
+
+ae::model! {
+    /// Demo 1's longitudinal half.
+    pub struct Longitudinal { lo: LongitudinalDerivatives, ll: LinearLongitudinal, gu: Gust }
+    connect { lo => ll; gu => ll; }
+}
+
+ae::model! {
+    /// Demo 1's lateral half.
+    pub struct Lateral { la: LateralDerivatives, ld: LinearLateral, gu11: Gust }
+    connect { la => ld; gu11 => ld; }
+}
+
+ae::model! {
+    /// Demo 1 as two submodels.
+    pub struct Demo1Nested { un: Units, lon: Longitudinal, lat: Lateral }
+    connect {}
+}
+
+#[test]
+fn demo1_built_from_two_submodels_gives_the_flat_numbers() {
+    // Expected: today's flat demo 1 (which reproduces the guide). Same A and B entry for
+    // entry (the states in another order), same eigenvalues, same time histories to
+    // the integration tolerance (rtol 1e-8: the state order changes the rounding of the
+    // error norm, so the steps differ in the last digits).
+    let data = data_dir();
+    let mut flat = demo1::build(&data).unwrap();
+    let mut nested = Demo1Nested::default().build().unwrap();
+    demo1::configure(&mut nested, &data).unwrap();
+    let names: Vec<String> = (0..nested.n_states())
+        .map(|i| nested.state_label(i))
+        .collect();
+    assert!(names.contains(&"lon.ll.st(3)".to_string()), "{names:?}");
+
+    let outputs = demo1::OUTPUTS;
+    let inputs = demo1::INPUTS;
+    let (x_flat, x_nested) = (
+        flat.initial_state().to_vec(),
+        nested.initial_state().to_vec(),
+    );
+    let linear_flat = flat.linearize(0.0, &x_flat, &inputs, &outputs).unwrap();
+    let linear_nested = nested.linearize(0.0, &x_nested, &inputs, &outputs).unwrap();
+    // Rows and columns by name: the C matrix (identity on the named states) maps them.
+    let position = |names: &[String], name: &str| {
+        names
+            .iter()
+            .position(|n| n.ends_with(name))
+            .unwrap_or_else(|| panic!("{name} in {names:?}"))
+    };
+    for (i, name_i) in linear_flat.state_names.iter().enumerate() {
+        let ni = position(&linear_nested.state_names, name_i);
+        for (j, name_j) in linear_flat.state_names.iter().enumerate() {
+            let nj = position(&linear_nested.state_names, name_j);
+            assert_eq!(
+                linear_flat.a[(i, j)],
+                linear_nested.a[(ni, nj)],
+                "A {name_i} {name_j}"
+            );
+        }
+        for j in 0..inputs.len() {
+            assert_eq!(
+                linear_flat.b[(i, j)],
+                linear_nested.b[(ni, j)],
+                "B {name_i}"
+            );
+        }
+    }
+    let (mut e_flat, mut e_nested) = (linear_flat.eigenvalues(), linear_nested.eigenvalues());
+    let by_value = |a: &nalgebra::Complex<f64>, b: &nalgebra::Complex<f64>| {
+        a.re.total_cmp(&b.re).then(a.im.total_cmp(&b.im))
+    };
+    e_flat.sort_by(by_value);
+    e_nested.sort_by(by_value);
+    for (a, b) in e_flat.iter().zip(&e_nested) {
+        assert!((a - b).norm() <= 1e-12 * a.norm().max(1e-3), "{a} vs {b}");
+    }
+
+    let options = SimOptions {
+        t_stop: 150.0,
+        dt_out: 0.5,
+        method: Method::Gear,
+        rtol: 1e-8,
+        atol: 1e-10,
+        ..SimOptions::default()
+    };
+    let signals = ["ll.q", "ld.r", "ll.nz", "ld.phi"];
+    let a = flat.simulate(&options, &signals).unwrap().history;
+    let b = nested.simulate(&options, &signals).unwrap().history;
+    assert_eq!(b.names, ["lon.ll.q", "lat.ld.r", "lon.ll.nz", "lat.ld.phi"]);
+    for column in 0..signals.len() {
+        let peak = a.rows.iter().map(|r| r[column].abs()).fold(0.0, f64::max);
+        let worst = a
+            .rows
+            .iter()
+            .zip(&b.rows)
+            .map(|(x, y)| (x[column] - y[column]).abs())
+            .fold(0.0, f64::max);
+        assert!(
+            worst <= 1e-6 * peak,
+            "{}: {worst:e} of {peak:e}",
+            signals[column]
+        );
+    }
+}
+
+component! {
+    /// A first-order-lag engine: thrust follows `tp * tmx` with time constant `tce`.
+    pub struct Engine {
+        parameters {
+            /// Maximum thrust
+            tmx: f64 [N] = 70000.0,
+            /// Time constant
+            tce: f64 [s] = 1.0,
+        }
+        inputs {
+            /// Throttle
+            tp: f64 [-] = 0.65,
+        }
+        states {
+            /// Thrust
+            th: f64 [N] = 45500.0,
+        }
+        outputs {
+            /// Force, body axes
+            f: [f64; 3] [N],
+        }
+        equations {
+            der(th) = (tp * tmx - th) / tce;
+            f = [th, 0.0, 0.0];
+        }
+    }
+}
+
+component! {
+    /// The moment of a force applied at `r` from the centre of gravity.
+    pub struct Mount {
+        parameters {
+            /// Point of application
+            r: [f64; 3] [m] = 0.0,
+        }
+        inputs {
+            /// Force
+            f: [f64; 3] [N] = 0.0,
+        }
+        outputs {
+            /// Moment about the centre of gravity
+            m: [f64; 3] [N*m],
+        }
+        equations {
+            m = cross(r, f);
+        }
+    }
+}
+
+component! {
+    /// y = k u.
+    pub struct Probe {
+        parameters { /// gain
+            k: f64 [-] = 1.0, }
+        inputs { /// input
+            u: f64 [-] = 0.0, }
+        outputs { /// output
+            y: f64 [-], }
+        equations { y = k * u; }
+    }
+}
+
+ae::model! {
+    /// Four engines, each on its mount; the first engine's thrust also into a probe.
+    pub struct EngineBank { en: [Engine; 4], xf: [Mount; 4], probe: Probe }
+    connect {
+        en[k] => xf[k];
+        en[0].f[0] => probe.u;
+    }
+}
+
+/// Closed form of the lag `th' = (tp tmx - th)/tce` from `th0`.
+fn thrust(t: f64, tmx: f64, tce: f64) -> f64 {
+    let target = 0.65 * tmx;
+    target + (45500.0 - target) * (-t / tce).exp()
+}
+
+#[test]
+fn an_engine_bank_as_an_instance_array() {
+    // Expected: each engine follows its own lag (closed form), with the parameters set
+    // per element; each mount's moment is r x f = (0, 0, -y T) for r = (0, y, 0); the
+    // probe sees engine 0's thrust through one element of its force port.
+    let mut model = EngineBank::default().build().unwrap();
+    let arms = [-21.0, -12.0, 12.0, 21.0];
+    let maxima = [70000.0, 60000.0, 65000.0, 70000.0];
+    for k in 0..4 {
+        model
+            .set_parameter(&format!("xf[{k}]"), "r", &[0.0, arms[k], 0.0])
+            .unwrap();
+        model
+            .set_parameter(&format!("en[{k}]"), "tmx", &[maxima[k]])
+            .unwrap();
+    }
+    model.set_parameter("en[3]", "tce", &[2.0]).unwrap();
+    let names: Vec<String> = (0..4).map(|i| model.state_label(i)).collect();
+    assert_eq!(names, ["en[0].th", "en[1].th", "en[2].th", "en[3].th"]);
+
+    let x = [50000.0, 40000.0, 42000.0, 47000.0];
+    let check = system_jacobian(&mut model, 0.0, &x);
+    assert!(check.max_error < 1e-7, "{}", check.worst);
+
+    let options = SimOptions {
+        t_stop: 3.0,
+        dt_out: 0.5,
+        rtol: 1e-10,
+        atol: 1e-8,
+        ..SimOptions::default()
+    };
+    let record = [
+        "xf[0].m(3)",
+        "xf[1].m(3)",
+        "xf[2].m(3)",
+        "xf[3].m(3)",
+        "probe.y",
+    ];
+    let run = model.simulate(&options, &record).unwrap();
+    for (&t, row) in run.history.time.iter().zip(&run.history.rows) {
+        for k in 0..4 {
+            let tce = if k == 3 { 2.0 } else { 1.0 };
+            let expected = -arms[k] * thrust(t, maxima[k], tce);
+            assert!(
+                (row[k] - expected).abs() < 1e-6 * expected.abs(),
+                "t = {t}, mount {k}: {} vs {expected}",
+                row[k]
+            );
+        }
+        assert!((row[4] - thrust(t, maxima[0], 1.0)).abs() < 1e-6 * row[4].abs());
+    }
+}
+
+ae::model! {
+    /// One engine on its mount: the element of a fleet.
+    pub struct Pod { en: Engine, xf: Mount }
+    connect { en => xf; }
+}
+
+ae::model! {
+    /// Pods, as many as the vector holds when the model is built.
+    pub struct Fleet { pods: Vec<Pod> }
+    connect {}
+}
+
+#[test]
+fn a_fleet_sized_at_run_time() {
+    // Expected: n pods named pods[i].en / pods[i].xf, each wired inside itself; pod i
+    // with tce = 1 + i follows its own closed-form lag.
+    for n in [1, 3, 7] {
+        let fleet = Fleet {
+            pods: vec![Pod::default(); n],
+        };
+        let mut model = fleet.build().unwrap();
+        assert_eq!(model.n_states(), n);
+        for i in 0..n {
+            let pod = format!("pods[{i}]");
+            model
+                .set_parameter(&format!("{pod}.en"), "tce", &[1.0 + i as f64])
+                .unwrap();
+            model
+                .set_parameter(&format!("{pod}.xf"), "r", &[0.0, 10.0, 0.0])
+                .unwrap();
+        }
+        assert_eq!(model.state_label(n - 1), format!("pods[{}].en.th", n - 1));
+        let options = SimOptions {
+            t_stop: 2.0,
+            dt_out: 1.0,
+            rtol: 1e-10,
+            atol: 1e-8,
+            ..SimOptions::default()
+        };
+        let last = format!("pods[{}].xf.m(3)", n - 1);
+        let run = model.simulate(&options, &[last.as_str()]).unwrap();
+        let final_moment = run.history.rows.last().unwrap()[0];
+        let expected = -10.0 * thrust(2.0, 70000.0, n as f64);
+        assert!(
+            (final_moment - expected).abs() < 1e-6 * expected.abs(),
+            "n = {n}: {final_moment} vs {expected}"
+        );
+    }
+}
+
+#[test]
+fn an_ambiguous_short_name_is_refused_with_the_candidates() {
+    // Two pods both end in `en`: the short name must not pick one silently.
+    let mut model = Fleet {
+        pods: vec![Pod::default(); 2],
+    }
+    .build()
+    .unwrap();
+    let error = model.set_parameter("en", "tmx", &[1.0]).unwrap_err();
+    assert_eq!(
+        error.to_string(),
+        "`en` names no parameter, free input or state of any instance unambiguously: it \
+         could be pods[0].en or pods[1].en"
+    );
+}

@@ -1,0 +1,10 @@
+use ae::components::{Gust, LinearLongitudinal};
+
+ae::model! {
+    struct Airframe { ll: LinearLongitudinal, gu: Gust }
+    connect { gu.wm => ll.de; }
+}
+
+fn main() {
+    let _ = Airframe::default().build();
+}
