@@ -197,7 +197,7 @@ pub enum ParameterError {
         component: &'static str,
         name: String,
         value: f64,
-        /// The declared range, as written (`> 0.0`, `1..=12`, `one of 1, 2, 3`).
+        /// The declared range, normalised (`> 0`, `1..=12`, `one of 1, 2, 3`, `an integer`).
         allowed: &'static str,
     },
     #[error("{component} parameter `{name}` element {index} is not finite ({value})")]

@@ -2,6 +2,7 @@
 //! Every test says where its expected numbers come from.
 
 mod appendix_c;
+mod b1;
 mod compile_errors;
 mod components;
 mod demo1;

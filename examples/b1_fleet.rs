@@ -1,0 +1,207 @@
+//! Benchmark B1 (`shared/benchmarks/B1-fleet.md`): N copies of a 747 airframe as one
+//! model, N chosen at run time, integrated 0-100 s by Gear with the exact sparse
+//! Jacobian. Prints one line per run and, with `--json FILE`, writes one object per run.
+//! Then prints the speed figures at the largest N, measured side by side: the fleet's
+//! derivative against the hand-written one, its exact Jacobian against one derivative,
+//! and the time to build the model.
+//!
+//! `cargo run --release --example b1_fleet -- --n 1,10,100,1000 --rtol 1e-8 --json out/b1.json`
+
+use std::hint::black_box;
+use std::time::Instant;
+
+use ae::demos::b1::{self, HandFleet, STATES};
+use ae::runtime::{OdeSystem, SimOptions};
+use clap::Parser;
+
+#[derive(Parser)]
+struct Args {
+    /// Fleet sizes (comma-separated).
+    #[arg(long, value_delimiter = ',', default_values_t = [1, 10, 100])]
+    n: Vec<usize>,
+    /// Relative (and absolute) tolerances (comma-separated).
+    #[arg(long, value_delimiter = ',', default_values_t = [1e-8])]
+    rtol: Vec<f64>,
+    /// Timed runs per size and tolerance (the median wall time is reported).
+    #[arg(long, default_value_t = 3)]
+    runs: usize,
+    /// Write the runs as a JSON array to this file.
+    #[arg(long)]
+    json: Option<std::path::PathBuf>,
+}
+
+#[derive(serde::Serialize)]
+struct Run {
+    n: usize,
+    rtol: f64,
+    wall_s: f64,
+    steps: usize,
+    rejected_steps: usize,
+    rhs_evaluations: usize,
+    jacobian_evaluations: usize,
+    lu_factorizations: usize,
+    newton_iterations: usize,
+    final_copy0: Vec<f64>,
+    #[serde(rename = "final_copyN1")]
+    final_copy_n1: Vec<f64>,
+}
+
+fn median(mut values: Vec<f64>) -> f64 {
+    values.sort_by(f64::total_cmp);
+    values[values.len() / 2]
+}
+
+/// Median seconds of one call of `f`, over `repeats` timed batches of `batch` calls.
+fn time_call(batch: usize, repeats: usize, mut f: impl FnMut()) -> f64 {
+    let samples = (0..repeats)
+        .map(|_| {
+            let started = Instant::now();
+            for _ in 0..batch {
+                f();
+            }
+            started.elapsed().as_secs_f64() / batch as f64
+        })
+        .collect();
+    median(samples)
+}
+
+fn run_one(n: usize, rtol: f64, runs: usize) -> Result<Run, Box<dyn std::error::Error>> {
+    let options = SimOptions {
+        t_stop: 100.0,
+        dt_out: 100.0,
+        rtol,
+        atol: rtol,
+        ..SimOptions::default()
+    };
+    let mut walls = Vec::new();
+    let mut last = None;
+    for _ in 0..runs.max(1) {
+        let mut model = b1::fleet(n)?;
+        let started = Instant::now();
+        let run = model.simulate(&options, &[])?;
+        walls.push(started.elapsed().as_secs_f64());
+        last = Some(run);
+    }
+    let run = last.ok_or("no run")?;
+    let stats = run.summary.stats;
+    let x = &run.summary.final_state;
+    Ok(Run {
+        n,
+        rtol,
+        wall_s: median(walls),
+        steps: stats.steps,
+        rejected_steps: stats.rejected_steps,
+        rhs_evaluations: stats.rhs_evaluations,
+        jacobian_evaluations: stats.jacobian_evaluations,
+        lu_factorizations: stats.factorizations,
+        newton_iterations: stats.newton_iterations,
+        final_copy0: x[..STATES].to_vec(),
+        final_copy_n1: x[(n - 1) * STATES..n * STATES].to_vec(),
+    })
+}
+
+/// The speed figures at fleet size `n`, at a state inside the gusts.
+fn figures(n: usize) -> Result<(), Box<dyn std::error::Error>> {
+    let builds = (0..5)
+        .map(|_| {
+            let started = Instant::now();
+            let model = b1::fleet(n);
+            let wall = started.elapsed().as_secs_f64();
+            black_box(model).map(|_| wall)
+        })
+        .collect::<Result<Vec<f64>, _>>()?;
+    let mut model = b1::fleet(n)?;
+    let hand = HandFleet { n };
+    // A state off the trim: every copy perturbed differently.
+    let x: Vec<f64> = model
+        .initial_state()
+        .iter()
+        .enumerate()
+        .map(|(i, v)| v + 1e-3 * (1.0 + (i % 19) as f64) * (0.3 * i as f64).sin())
+        .collect();
+    let t = 3.0;
+    let mut dx = vec![0.0; x.len()];
+    let mut dx_hand = vec![0.0; x.len()];
+    model.rhs(t, &x, &mut dx);
+    hand.rhs(t, &x, &mut dx_hand);
+    let agreement = dx
+        .iter()
+        .zip(&dx_hand)
+        .map(|(a, b)| (a - b).abs() / a.abs().max(1.0))
+        .fold(0.0, f64::max);
+    let repeats = 31;
+    let batch = (20_000 / n).max(5);
+    let mut rhs_times = Vec::new();
+    let mut hand_times = Vec::new();
+    // Side by side, interleaved, so that both see the same machine.
+    for _ in 0..repeats {
+        rhs_times.push(time_call(batch, 1, || model.rhs(t, black_box(&x), &mut dx)));
+        hand_times.push(time_call(batch, 1, || {
+            hand.rhs(t, black_box(&x), &mut dx_hand)
+        }));
+    }
+    let pattern = model.jacobian_pattern().ok_or("no pattern")?;
+    let mut values = vec![0.0; pattern.row_idx.len()];
+    let jacobian = time_call(batch, repeats, || {
+        model.jacobian_values(t, black_box(&x), &mut values)
+    });
+    let (rhs, hand_rhs) = (median(rhs_times), median(hand_times));
+    println!(
+        "speed at N = {n} ({} states), medians of {repeats} batches:",
+        n * STATES
+    );
+    println!("  fleet derivative     {:>10.1} us", rhs * 1e6);
+    println!(
+        "  hand-written         {:>10.1} us   fleet / hand = {:.2}  (agree to {agreement:.1e})",
+        hand_rhs * 1e6,
+        rhs / hand_rhs
+    );
+    println!(
+        "  exact Jacobian       {:>10.1} us   Jacobian / derivative = {:.2}  ({} entries)",
+        jacobian * 1e6,
+        jacobian / rhs,
+        values.len()
+    );
+    println!("  model build          {:>10.2} ms", median(builds) * 1e3);
+    Ok(())
+}
+
+fn main() -> Result<(), Box<dyn std::error::Error>> {
+    let args = Args::parse();
+    if args.n.contains(&0) {
+        return Err("--n: a fleet has at least one copy".into());
+    }
+    let mut runs = Vec::new();
+    println!(
+        "{:>6} {:>8} {:>10} {:>7} {:>9} {:>7} {:>7} {:>9}",
+        "N", "rtol", "wall s", "steps", "rhs", "jacs", "LUs", "newton"
+    );
+    for &n in &args.n {
+        for &rtol in &args.rtol {
+            eprintln!("running N = {n}, rtol = {rtol:e} ({} runs) ...", args.runs);
+            let run = run_one(n, rtol, args.runs)?;
+            println!(
+                "{:>6} {:>8.0e} {:>10.4} {:>7} {:>9} {:>7} {:>7} {:>9}",
+                run.n,
+                run.rtol,
+                run.wall_s,
+                run.steps,
+                run.rhs_evaluations,
+                run.jacobian_evaluations,
+                run.lu_factorizations,
+                run.newton_iterations
+            );
+            runs.push(run);
+        }
+    }
+    if let Some(path) = &args.json {
+        if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
+            std::fs::create_dir_all(dir)?;
+        }
+        std::fs::write(path, serde_json::to_string_pretty(&runs)?)?;
+        println!("wrote {}", path.display());
+    }
+    let largest = args.n.iter().copied().max().unwrap_or(1);
+    eprintln!("measuring the speed figures at N = {largest} ...");
+    figures(largest)
+}

@@ -1,0 +1,82 @@
+//! Benchmark B1's model (`shared/benchmarks/B1-fleet.md`): the DSL airframe against
+//! the hand-written one, its Jacobian against finite differences, and a run against a
+//! tight-tolerance run of the same model.
+
+use ae::demos::b1::{self, HandFleet, STATES};
+use ae::runtime::check::system_jacobian;
+use ae::runtime::{Method, OdeSystem, SimOptions};
+
+/// A state off trim, different for every copy and component.
+fn perturbed(x0: &[f64], scale: f64) -> Vec<f64> {
+    x0.iter()
+        .enumerate()
+        .map(|(i, v)| v + scale * (1.0 + (i % STATES) as f64) * (0.7 * i as f64).sin())
+        .collect()
+}
+
+#[test]
+fn the_dsl_fleet_is_the_hand_written_fleet() {
+    // Expected: the hand-written plain-Rust equations of the spec, to rounding (1e-12
+    // relative to max(1, |f|)), inside and outside the gusts of copies 0..3.
+    let mut model = b1::fleet(4).unwrap();
+    let hand = HandFleet { n: 4 };
+    let x = perturbed(model.initial_state(), 1e-2);
+    for t in [0.5, 1.7, 2.9, 4.0, 8.0] {
+        let (mut a, mut b) = (vec![0.0; x.len()], vec![0.0; x.len()]);
+        model.rhs(t, &x, &mut a);
+        hand.rhs(t, &x, &mut b);
+        for i in 0..x.len() {
+            let error = (a[i] - b[i]).abs() / a[i].abs().max(1.0);
+            assert!(
+                error < 1e-12,
+                "t = {t}, {}: {} vs {}",
+                model.state_label(i),
+                a[i],
+                b[i]
+            );
+        }
+    }
+}
+
+#[test]
+fn the_fleet_jacobian_matches_central_differences() {
+    // Expected: central differences of the derivative, to 1e-6 relative (the check's
+    // rule), during copy 0's gust and before copy 1's.
+    let mut model = b1::fleet(2).unwrap();
+    let x = perturbed(model.initial_state(), 1e-3);
+    for t in [2.0, 3.0] {
+        let check = system_jacobian(&mut model, t, &x);
+        assert!(check.max_error < 1e-6, "t = {t}: {}", check.worst);
+    }
+}
+
+#[test]
+fn one_copy_at_rtol_1e11_matches_a_tight_run_to_1e6() {
+    // Expected: the same model at rtol = atol = 1e-12 (DOPRI5, itself within 2e-10 of a
+    // 1e-13 run); the error rule of the spec: largest relative difference over the
+    // components of magnitude above 1e-3. Gear's global error over these 100 s is about
+    // 1e4 times its tolerance (1.3e-4 at 1e-8, 2.5e-6 at 1e-10, 3.5e-7 at 1e-11): the
+    // speed issue takes that up.
+    let run = |method, rtol| {
+        let mut model = b1::fleet(1).unwrap();
+        let options = SimOptions {
+            t_stop: 100.0,
+            dt_out: 100.0,
+            method,
+            rtol,
+            atol: rtol,
+            ..SimOptions::default()
+        };
+        model.simulate(&options, &[]).unwrap().summary.final_state
+    };
+    let reference = run(Method::DormandPrince, 1e-12);
+    let gear = run(Method::Gear, 1e-11);
+    let error = reference
+        .iter()
+        .zip(&gear)
+        .filter(|(r, _)| r.abs() > 1e-3)
+        .map(|(r, g)| (r - g).abs() / r.abs())
+        .fold(0.0, f64::max);
+    println!("B1, N = 1, Gear at 1e-11 against DOPRI5 at 1e-12: error {error:e}");
+    assert!(error < 1e-6, "{error:e}: {gear:?} vs {reference:?}");
+}
