@@ -44,7 +44,7 @@ fn bench(c: &mut Criterion) {
     let run = model.simulate(&options(), &["ll.q"]).expect("simulation");
     eprintln!(
         "demo1 Gear run statistics (rtol 1e-8, atol 1e-10): {:?}",
-        run.summary.stats
+        run.stats
     );
     c.bench_function("demo1 Gear run 0-150 s", |b| {
         b.iter(|| black_box(model.simulate(&options(), &["ll.q"]).expect("simulation")))

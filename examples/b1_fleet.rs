@@ -83,8 +83,8 @@ fn run_one(n: usize, rtol: f64, runs: usize) -> Result<Run, Box<dyn std::error::
         last = Some(run);
     }
     let run = last.ok_or("no run")?;
-    let stats = run.summary.stats;
-    let x = &run.summary.final_state;
+    let stats = run.stats;
+    let x = &run.final_state;
     Ok(Run {
         n,
         rtol,

@@ -148,7 +148,7 @@ fn time<C: Part>(model: &mut Model<C>, runs: usize) -> (f64, Stats, f64) {
     walls.sort_by(f64::total_cmp);
     let run = last.expect("at least one run");
     let r_final = run.history.rows.last().map_or(f64::NAN, |row| row[0]);
-    (walls[walls.len() / 2], run.summary.stats, r_final)
+    (walls[walls.len() / 2], run.stats, r_final)
 }
 
 fn main() {

@@ -113,7 +113,7 @@ fn run(args: Args) -> Result<(), Box<dyn std::error::Error>> {
     let started = Instant::now();
     let run = model.simulate(&options, &signals)?;
     let wall = started.elapsed().as_secs_f64();
-    let s = run.summary.stats;
+    let s = run.stats;
     println!(
         "SIMULATION 0-150 s, {:?}: {wall:.4} s wall, {} steps ({} rejected), {} derivative evaluations, \
          {} Jacobian evaluations, {} factorisations, {} switch events at t = {:?}",
@@ -124,7 +124,7 @@ fn run(args: Args) -> Result<(), Box<dyn std::error::Error>> {
         s.jacobian_evaluations,
         s.factorizations,
         s.events,
-        run.summary.events.iter().map(|e| e.t).collect::<Vec<_>>()
+        run.events.iter().map(|e| e.t).collect::<Vec<_>>()
     );
 
     std::fs::create_dir_all(&args.out)?;
@@ -156,7 +156,7 @@ fn run(args: Args) -> Result<(), Box<dyn std::error::Error>> {
     );
 
     if let Some(path) = args.json {
-        let final_state = run.summary.final_state.clone();
+        let final_state = run.final_state.clone();
         let report = Report {
             states: linear.state_names.clone(),
             inputs: linear.input_names.clone(),

@@ -18,7 +18,25 @@
 //!                  update(sw) = ...; reset(st, sw) = ...;
 //!                  update(d) = 0.5 * d + 0.1 * normal(); }
 //! }
+//!
+//! /// sizes: one `impl Component` per N in the range (per combination, at most 64)
+//! pub struct Name<const N: usize> where N in 1..=12 {
+//!     parameters { tau: [f64; N] [s] = 1.0,          // lengths may use the sizes
+//!                  fun: Table<{N + 1}> [-], }         // `{...}`: + - * / % of sizes
+//!     inputs     { u: [f64; N] [-] = 0.0, }          // `[[f64; 3]; N]`, `[f64; {N + 1}]`
+//!     states     { x: [f64; N] [-] = 0.0, }
+//!     outputs    { y: [f64; N] [-], }
+//!     equations  { for i in 0..N {                    // unrolled; bounds known at compile time
+//!                      let e = u[i] - x[i];           // one iteration's `let`
+//!                      der(x[i]) = e / tau[i];        // an element: `y[i]`, `update(d[i])`,
+//!                      y[i] = lookup(fun, x[i])[i];   // `crossing(sw[i])`, `reset(x[i], sw[i])`
+//!                  } }
+//! }
 //! ```
+//!
+//! A sized item keeps its declared type in [`Item::spec`]; [`Component::instance`]
+//! gives it the shape of one set of sizes, and lowering reads the sizes (and the
+//! indices of `for`s) as integer constants.
 
 use proc_macro2::{Span, TokenStream};
 use syn::parse::{Parse, ParseStream};
@@ -69,10 +87,17 @@ impl Shape {
     }
 }
 
+#[derive(Clone)]
 pub struct Item {
     pub docs: Vec<String>,
     pub name: Ident,
+    /// The shape; for an item sized by the component's sizes, the shape at the sizes
+    /// of an instance (see [`Component::instance`]).
     pub shape: Shape,
+    /// The declared type when its lengths use the sizes (`[f64; N]`, `Table<{N + 1}>`).
+    pub spec: Option<ShapeSpec>,
+    /// How a sized parameter is stored in the (generic) struct.
+    pub storage: Storage,
     pub shape_span: Span,
     pub unit: String,
     pub default: Option<Expr>,
@@ -84,7 +109,200 @@ pub struct Item {
     pub range: Option<Range>,
 }
 
+/// A length in a declared type: a number, or an expression of the sizes (`N`,
+/// `{N + 1}`), known once the sizes are.
+#[derive(Clone)]
+pub enum Dim {
+    Known(usize),
+    Sized(Expr),
+}
+
+/// A declared type whose lengths may use the sizes of the component.
+#[derive(Clone)]
+pub enum ShapeSpec {
+    /// `f64`, `[f64; a]` or `[[f64; b]; a]`: the array lengths, outermost first.
+    Real(Vec<Dim>),
+    /// `Table<c>`.
+    Table(Dim),
+    /// `Table2<f>`.
+    Table2(Dim),
+}
+
+impl ShapeSpec {
+    pub fn is_sized(&self) -> bool {
+        let dims: &[Dim] = match self {
+            ShapeSpec::Real(dims) => dims,
+            ShapeSpec::Table(d) | ShapeSpec::Table2(d) => std::slice::from_ref(d),
+        };
+        dims.iter().any(|d| matches!(d, Dim::Sized(_)))
+    }
+
+    /// The shape with the sizes given by `env` (and the storage of a sized parameter);
+    /// `component` names the component in messages.
+    pub fn resolve(&self, env: &Sizes, component: &Ident) -> syn::Result<(Shape, Storage)> {
+        let len = |dim: &Dim| -> syn::Result<usize> {
+            match dim {
+                Dim::Known(n) => Ok(*n),
+                Dim::Sized(expr) => match const_int(expr, &|name| env.get(name).copied()) {
+                    Ok(n) if n >= 0 => Ok(n as usize),
+                    Ok(n) => Err(syn::Error::new_spanned(
+                        expr,
+                        format!("this length is {n}: a length cannot be negative"),
+                    )),
+                    Err(ConstError::Unknown(name)) if env.is_empty() => Err(syn::Error::new(
+                        name.span(),
+                        format!(
+                            "`{name}` is not a size of `{component}`: declare it, \
+                             `struct {component}<const {name}: usize> where {name} in 1..=12`, \
+                             or give a number"
+                        ),
+                    )),
+                    Err(ConstError::Unknown(name)) => {
+                        let mut sizes: Vec<String> = env.keys().map(|k| format!("`{k}`")).collect();
+                        sizes.sort();
+                        Err(syn::Error::new(
+                            name.span(),
+                            format!(
+                                "`{name}` is not a size of `{component}`, whose sizes are {}",
+                                sizes.join(", ")
+                            ),
+                        ))
+                    }
+                    Err(e) => Err(e.error(
+                        env,
+                        "a length is an integer literal, a size (`N`) or `{...}` of them with + - * /",
+                    )),
+                },
+            }
+        };
+        Ok(match self {
+            ShapeSpec::Real(dims) => match &dims[..] {
+                [] => (Shape::Real { rows: 1, cols: 1 }, Storage::Plain),
+                [a] => (
+                    Shape::Real {
+                        rows: len(a)?,
+                        cols: 1,
+                    },
+                    Storage::Array,
+                ),
+                [a, b] => {
+                    let (rows, cols) = (len(a)?, len(b)?);
+                    let shape = if cols == 1 {
+                        Shape::Real { rows, cols: 1 }
+                    } else {
+                        Shape::Real { rows, cols }
+                    };
+                    (shape, Storage::Nested { cols })
+                }
+                _ => unreachable!("three dimensions are refused by the parser"),
+            },
+            ShapeSpec::Table(c) => (Shape::Table { cols: len(c)? }, Storage::Plain),
+            ShapeSpec::Table2(f) => (Shape::Table2 { functions: len(f)? }, Storage::Plain),
+        })
+    }
+}
+
+/// How a parameter sized by the component's sizes is stored: as declared (`[f64; N]`
+/// stays an array when N is 1), where an unsized `[f64; 1]` is an `f64`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Storage {
+    /// As the shape says (every unsized item, and sized tables).
+    Plain,
+    /// `[f64; n]`: element `k` is `[k]`.
+    Array,
+    /// `[[f64; cols]; rows]`: element `k` is `[k / cols][k % cols]`.
+    Nested { cols: usize },
+}
+
+/// The values of the sizes (and of the indices of enclosing `for`s), by name.
+pub type Sizes = std::collections::HashMap<String, i64>;
+
+/// Why an integer expression has no value at compile time.
+pub enum ConstError {
+    /// A name that is not a size (or a `for` index).
+    Unknown(Ident),
+    /// Something that is not an integer expression.
+    Other(Span),
+    /// Overflow or division by zero.
+    Arithmetic(Span),
+}
+
+impl ConstError {
+    /// The error, with `what` saying what the expression may be.
+    pub fn error(&self, env: &Sizes, what: &str) -> syn::Error {
+        match self {
+            ConstError::Unknown(name) => {
+                let known: Vec<String> = {
+                    let mut k: Vec<&String> = env.keys().collect();
+                    k.sort();
+                    k.iter().map(|n| format!("`{n}`")).collect()
+                };
+                let known = if known.is_empty() {
+                    "there are none here".to_string()
+                } else {
+                    format!("known here: {}", known.join(", "))
+                };
+                syn::Error::new(
+                    name.span(),
+                    format!("`{name}` is not known at compile time: {what} ({known})"),
+                )
+            }
+            ConstError::Other(span) => {
+                syn::Error::new(*span, format!("expected an integer: {what}"))
+            }
+            ConstError::Arithmetic(span) => {
+                syn::Error::new(*span, "this overflows or divides by zero")
+            }
+        }
+    }
+}
+
+/// The value of an integer expression of literals and the names of `env`, with
+/// `+ - * / %` and parentheses (`N`, `{N + 1}`, `i - 1`, `2 * N`).
+pub fn const_int(expr: &Expr, env: &dyn Fn(&str) -> Option<i64>) -> Result<i64, ConstError> {
+    use syn::spanned::Spanned;
+    match expr {
+        Expr::Lit(syn::ExprLit {
+            lit: syn::Lit::Int(i),
+            ..
+        }) => i
+            .base10_parse::<i64>()
+            .map_err(|_| ConstError::Arithmetic(i.span())),
+        Expr::Path(p) => match p.path.get_ident() {
+            Some(ident) => env(&key(ident)).ok_or_else(|| ConstError::Unknown(ident.clone())),
+            None => Err(ConstError::Other(p.span())),
+        },
+        Expr::Paren(p) => const_int(&p.expr, env),
+        Expr::Group(g) => const_int(&g.expr, env),
+        Expr::Block(b) if b.block.stmts.len() == 1 => match &b.block.stmts[0] {
+            syn::Stmt::Expr(e, None) => const_int(e, env),
+            other => Err(ConstError::Other(other.span())),
+        },
+        Expr::Unary(syn::ExprUnary {
+            op: syn::UnOp::Neg(_),
+            expr: inner,
+            ..
+        }) => const_int(inner, env)?
+            .checked_neg()
+            .ok_or_else(|| ConstError::Arithmetic(expr.span())),
+        Expr::Binary(b) => {
+            let (l, r) = (const_int(&b.left, env)?, const_int(&b.right, env)?);
+            let value = match b.op {
+                syn::BinOp::Add(_) => l.checked_add(r),
+                syn::BinOp::Sub(_) => l.checked_sub(r),
+                syn::BinOp::Mul(_) => l.checked_mul(r),
+                syn::BinOp::Div(_) => l.checked_div(r),
+                syn::BinOp::Rem(_) => l.checked_rem(r),
+                _ => return Err(ConstError::Other(b.op.span())),
+            };
+            value.ok_or_else(|| ConstError::Arithmetic(expr.span()))
+        }
+        other => Err(ConstError::Other(other.span())),
+    }
+}
+
 /// The range of a parameter, `where > a`, `where a..=b`, `where in [1, 2, 3]`, ...
+#[derive(Clone)]
 pub struct Range {
     pub kind: RangeKind,
     /// The first (`where`) and last tokens, for errors.
@@ -213,6 +431,7 @@ impl Direction {
     }
 }
 
+#[derive(Clone)]
 pub enum Equation {
     Let {
         name: Ident,
@@ -227,24 +446,46 @@ pub enum Equation {
     },
     /// `target(arg) = value` with target in der / crossing / update; `direction` is
     /// that of `crossing(arg) = rising(value)` / `falling(value)` (`Either` otherwise).
+    /// `indices` select an element: `der(x[i])` (none: the whole item).
     Special {
         kind: Ident,
         arg: Ident,
+        indices: Vec<Expr>,
         value: Expr,
         direction: Direction,
     },
-    /// `reset(state, switch) = value`.
+    /// `reset(state, switch) = value`, or of elements, `reset(x[i], sw[i])`.
     Reset {
         state: Ident,
+        state_indices: Vec<Expr>,
         switch: Ident,
+        switch_indices: Vec<Expr>,
         value: Expr,
     },
+    /// `y = value`, or of an element, `y[i] = value`.
     Output {
         name: Ident,
+        indices: Vec<Expr>,
         value: Expr,
+    },
+    /// `for i in a..b { ... }` (or `a..=b`): the body once for each `i`, a compile-time
+    /// index. `range` is `None` when the header was reported as wrong.
+    For {
+        var: Ident,
+        range: Option<syn::ExprRange>,
+        body: Vec<Equation>,
     },
 }
 
+/// A size parameter of the component, `const N: usize` with `where N in 1..=12`.
+#[derive(Clone)]
+pub struct SizeParam {
+    pub name: Ident,
+    /// The inclusive range of supported sizes, once given.
+    pub range: Option<(usize, usize)>,
+}
+
+#[derive(Clone)]
 pub struct Component {
     pub attrs: Vec<Attribute>,
     pub vis: Visibility,
@@ -256,13 +497,40 @@ pub struct Component {
     pub equations: Vec<Equation>,
     /// Errors found while parsing equations, reported with the rest.
     pub parse_errors: Vec<syn::Error>,
+    /// The size parameters, `<const N: usize, ...>`, in order.
+    pub sizes: Vec<SizeParam>,
+    /// The declaration of the sizes has an error (reported): no instance is made.
+    pub sizes_wrong: bool,
+    /// In an instance, the value of every size (empty for an unsized component).
+    pub assignment: Vec<usize>,
 }
 
 /// `samples(tau)` or `samples(tau, offset)`.
+#[derive(Clone)]
 pub struct Clock {
     pub tau: Expr,
     pub offset: Option<Expr>,
 }
+
+/// A number literal, possibly negated or in parentheses.
+pub fn is_number(expr: &Expr) -> bool {
+    match expr {
+        Expr::Lit(syn::ExprLit {
+            lit: syn::Lit::Int(_) | syn::Lit::Float(_),
+            ..
+        }) => true,
+        Expr::Unary(syn::ExprUnary {
+            op: syn::UnOp::Neg(_),
+            expr,
+            ..
+        }) => is_number(expr),
+        Expr::Paren(p) => is_number(&p.expr),
+        _ => false,
+    }
+}
+
+/// The most instances (`impl Component` for one set of sizes) a component makes.
+pub const MAX_INSTANCES: usize = 64;
 
 impl Component {
     pub fn items(&self, section: Section) -> impl Iterator<Item = &Item> {
@@ -270,6 +538,76 @@ impl Component {
             .iter()
             .filter(move |(s, _, _)| *s == section)
             .flat_map(|(_, _, items)| items.iter())
+    }
+
+    /// The sizes of an instance (or none), by name.
+    pub fn size_env(&self) -> Sizes {
+        self.sizes
+            .iter()
+            .zip(&self.assignment)
+            .map(|(size, &value)| (key(&size.name), value as i64))
+            .collect()
+    }
+
+    /// `N = 3, M = 1`: the sizes of an instance, for messages.
+    pub fn assignment_text(&self) -> String {
+        let parts: Vec<String> = self
+            .sizes
+            .iter()
+            .zip(&self.assignment)
+            .map(|(size, value)| format!("{} = {value}", key(&size.name)))
+            .collect();
+        parts.join(", ")
+    }
+
+    /// Every combination of sizes in their ranges, the first size outermost.
+    pub fn assignments(&self) -> Vec<Vec<usize>> {
+        let mut all = vec![Vec::new()];
+        for size in &self.sizes {
+            let Some((low, high)) = size.range else {
+                return Vec::new();
+            };
+            all = all
+                .into_iter()
+                .flat_map(|prefix| {
+                    (low..=high).map(move |k| {
+                        let mut next = prefix.clone();
+                        next.push(k);
+                        next
+                    })
+                })
+                .collect();
+        }
+        all
+    }
+
+    /// The component at one set of sizes: every sized item gets its shape (errors of a
+    /// shape are returned, the item then read as a scalar). The equations are shared:
+    /// lowering reads the sizes from `assignment`.
+    pub fn instance(&self, assignment: &[usize]) -> (Component, Vec<syn::Error>) {
+        let mut instance = self.clone();
+        instance.assignment = assignment.to_vec();
+        instance.parse_errors.clear();
+        let env = instance.size_env();
+        let mut errors = Vec::new();
+        for (_, _, items) in &mut instance.sections {
+            for item in items {
+                let Some(spec) = &item.spec else { continue };
+                let number = matches!(&item.default, Some(d) if is_number(d));
+                if !number {
+                    // reported on the declaration (`sized::declaration_errors`)
+                    item.default = None;
+                }
+                match spec.resolve(&env, &self.name) {
+                    Ok((shape, storage)) => {
+                        item.shape = shape;
+                        item.storage = storage;
+                    }
+                    Err(e) => errors.push(e),
+                }
+            }
+        }
+        (instance, errors)
     }
 }
 
@@ -279,6 +617,9 @@ impl Parse for Component {
         let vis: Visibility = input.parse()?;
         input.parse::<Token![struct]>()?;
         let name: Ident = input.parse()?;
+        let mut parse_errors = Vec::new();
+        let mut sizes_wrong = false;
+        let sizes = parse_sizes(input, &name, &mut parse_errors, &mut sizes_wrong)?;
         let body;
         braced!(body in input);
         let mut component = Component {
@@ -289,7 +630,10 @@ impl Parse for Component {
             sections: Vec::new(),
             clock: None,
             equations: Vec::new(),
-            parse_errors: Vec::new(),
+            parse_errors,
+            sizes,
+            sizes_wrong,
+            assignment: Vec::new(),
         };
         while !body.is_empty() {
             let keyword: Ident = body.parse()?;
@@ -336,8 +680,214 @@ impl Parse for Component {
             }
             component.sections.push((section, keyword, items));
         }
+        // Without sizes, a length that names one is an error here (the item is then a
+        // scalar); with sizes, it is resolved for each instance.
+        // (After a wrong declaration of the sizes, reported, no more is said.)
+        if component.sizes.is_empty() {
+            let env = Sizes::new();
+            for (_, _, items) in &mut component.sections {
+                for item in items {
+                    if let Some(spec) = item.spec.take() {
+                        match spec.resolve(&env, &component.name) {
+                            Err(e) if !component.sizes_wrong => component.parse_errors.push(e),
+                            _ => {}
+                        }
+                    }
+                }
+            }
+        }
         Ok(component)
     }
+}
+
+/// `<const N: usize, ...> where N in 1..=12, ...` after the name, if any. Errors in
+/// them are reported in `errors` and set `wrong`.
+fn parse_sizes(
+    input: ParseStream,
+    name: &Ident,
+    errors: &mut Vec<syn::Error>,
+    wrong: &mut bool,
+) -> syn::Result<Vec<SizeParam>> {
+    let generics: syn::Generics = input.parse()?;
+    let mut sizes: Vec<SizeParam> = Vec::new();
+    fn fail(errors: &mut Vec<syn::Error>, wrong: &mut bool, e: syn::Error) {
+        errors.push(e);
+        *wrong = true;
+    }
+    for param in &generics.params {
+        match param {
+            syn::GenericParam::Const(c) => {
+                let usize_type = matches!(&c.ty, syn::Type::Path(p) if p.qself.is_none() && p.path.is_ident("usize"));
+                if !usize_type {
+                    fail(
+                        errors,
+                        wrong,
+                        syn::Error::new_spanned(
+                            &c.ty,
+                            format!("a size is a `usize`: `const {}: usize`", c.ident),
+                        ),
+                    );
+                } else if let Some(default) = &c.default {
+                    fail(
+                        errors,
+                        wrong,
+                        syn::Error::new_spanned(
+                            default,
+                            "a size takes no default: its values are given by `where N in a..=b`",
+                        ),
+                    );
+                } else if sizes.iter().any(|s| s.name == c.ident) {
+                    fail(
+                        errors,
+                        wrong,
+                        syn::Error::new(c.ident.span(), format!("`{}` is declared twice", c.ident)),
+                    );
+                } else {
+                    sizes.push(SizeParam {
+                        name: c.ident.clone(),
+                        range: None,
+                    });
+                }
+            }
+            other => fail(
+                errors,
+                wrong,
+                syn::Error::new_spanned(
+                    other,
+                    "the generic parameters of a component are its sizes, `const N: usize`",
+                ),
+            ),
+        }
+    }
+    const FORM: &str = "`where N in 1..=12` (integer literals; `a..b` excludes b)";
+    let mut total_span: Option<(Span, Span)> = None;
+    if input.peek(Token![where]) {
+        let keyword = input.parse::<Token![where]>()?;
+        let mut last = keyword.span;
+        while !input.peek(syn::token::Brace) && !input.is_empty() {
+            let size: Ident = input.parse()?;
+            input.parse::<Token![in]>()?;
+            let low: syn::LitInt = input.parse().map_err(|e| {
+                syn::Error::new(
+                    e.span(),
+                    format!("expected the range of sizes of `{size}`: {FORM}"),
+                )
+            })?;
+            let inclusive = if input.peek(Token![..=]) {
+                input.parse::<Token![..=]>()?;
+                true
+            } else if input.peek(Token![..]) {
+                input.parse::<Token![..]>()?;
+                false
+            } else {
+                return Err(syn::Error::new(
+                    input.span(),
+                    format!("expected `..=` or `..` in the range of sizes of `{size}`: {FORM}"),
+                ));
+            };
+            let high: syn::LitInt = input.parse().map_err(|e| {
+                syn::Error::new(
+                    e.span(),
+                    format!("expected the range of sizes of `{size}`: {FORM}"),
+                )
+            })?;
+            last = high.span();
+            let range_error = |message: String| {
+                let tokens: TokenStream = [
+                    proc_macro2::TokenTree::Literal(low.token()),
+                    proc_macro2::TokenTree::Literal(high.token()),
+                ]
+                .into_iter()
+                .collect();
+                syn::Error::new_spanned(tokens, message)
+            };
+            let (lo, hi) = (low.base10_parse::<usize>()?, high.base10_parse::<usize>()?);
+            let hi = if inclusive {
+                Some(hi)
+            } else {
+                hi.checked_sub(1)
+            };
+            match sizes.iter_mut().find(|s| s.name == size) {
+                None => fail(errors, wrong,
+                    syn::Error::new(
+                        size.span(),
+                        format!("`{size}` is not a size of `{name}`: declare it, `struct {name}<const {size}: usize>`"),
+                    ),
+                ),
+                Some(s) if s.range.is_some() => fail(errors, wrong,
+                    syn::Error::new(size.span(), format!("the range of `{size}` is given twice")),
+                ),
+                Some(s) => match hi {
+                    Some(hi) if hi >= lo => s.range = Some((lo, hi)),
+                    _ => {
+                        let op = if inclusive { "..=" } else { ".." };
+                        let text = format!("{}{op}{}", low.base10_digits(), high.base10_digits());
+                        fail(errors, wrong,
+                            range_error(format!(
+                                "the range of sizes `{text}` of `{size}` is empty: no `impl Component` would be generated"
+                            )),
+                        );
+                        // reported: no "needs a range" too
+                        s.range = Some((0, 0));
+                    }
+                },
+            }
+            if input.peek(Token![,]) {
+                input.parse::<Token![,]>()?;
+            } else {
+                break;
+            }
+        }
+        total_span = Some((keyword.span, last));
+    }
+    for size in &sizes {
+        if size.range.is_none() {
+            fail(errors, wrong,
+                syn::Error::new(
+                    size.name.span(),
+                    format!(
+                        "the size `{0}` needs its range: add `where {0} in 1..=12` (the sizes supported) \
+                         before the `{{`; one `impl Component` is generated for each",
+                        size.name
+                    ),
+                ),
+            );
+        }
+    }
+    if !*wrong && !sizes.is_empty() {
+        let counts: Vec<usize> = sizes
+            .iter()
+            .map(|s| s.range.map_or(0, |(lo, hi)| hi - lo + 1))
+            .collect();
+        let total = counts.iter().try_fold(1usize, |acc, &c| acc.checked_mul(c));
+        if total.is_none_or(|t| t > MAX_INSTANCES) {
+            let shown: Vec<String> = counts.iter().map(|c| c.to_string()).collect();
+            let (first, last) = total_span.unwrap_or((name.span(), name.span()));
+            let tokens: TokenStream = [
+                proc_macro2::TokenTree::Ident(Ident::new("where_", first)),
+                proc_macro2::TokenTree::Ident(Ident::new("end_", last)),
+            ]
+            .into_iter()
+            .collect();
+            let count = match total {
+                Some(t) => t.to_string(),
+                None => "too many".to_string(),
+            };
+            fail(
+                errors,
+                wrong,
+                syn::Error::new_spanned(
+                    tokens,
+                    format!(
+                        "these ranges give {count} sets of sizes ({}), one `impl Component` each; \
+                         at most {MAX_INSTANCES} are generated: narrow the ranges",
+                        shown.join(" x ")
+                    ),
+                ),
+            );
+        }
+    }
+    Ok(sizes)
 }
 
 /// The `(tau)` or `(tau, offset)` after `samples`. A second `samples` section is
@@ -427,7 +977,12 @@ fn parse_item(
         .parse::<proc_macro2::TokenTree>()
         .map_or(shape_span, |tree| tree.span());
     let mut integer = false;
-    let shape = parse_shape(input, section, &mut integer)?;
+    let spec = parse_shape(input, section, &mut integer)?;
+    let (shape, spec) = if spec.is_sized() {
+        (Shape::Real { rows: 1, cols: 1 }, Some(spec))
+    } else {
+        (spec.resolve(&Sizes::new(), &name)?.0, None)
+    };
     if integer && section != Section::Parameters {
         errors.push(syn::Error::new(
             type_span,
@@ -437,7 +992,7 @@ fn parse_item(
             ),
         ));
         integer = false;
-    } else if integer && shape.len() != 1 {
+    } else if integer && (spec.is_some() || shape.len() != 1) {
         errors.push(syn::Error::new(
             type_span,
             "an `i64` parameter is a scalar: declare one `i64` per option, or use `[f64; N]`",
@@ -469,6 +1024,8 @@ fn parse_item(
         docs,
         name,
         shape,
+        spec,
+        storage: Storage::Plain,
         shape_span,
         unit,
         default,
@@ -615,21 +1172,27 @@ fn parse_bound(input: ParseStream) -> syn::Result<(f64, Span)> {
 }
 
 /// The type; `integer` is set for `i64` (also inside brackets: the caller reports it).
-fn parse_shape(input: ParseStream, section: Section, integer: &mut bool) -> syn::Result<Shape> {
+fn parse_shape(input: ParseStream, section: Section, integer: &mut bool) -> syn::Result<ShapeSpec> {
     if input.peek(syn::token::Bracket) {
         let span = input.span();
         let inner;
         bracketed!(inner in input);
         let element = parse_shape(&inner, section, integer)?;
         inner.parse::<Token![;]>()?;
-        let len: syn::LitInt = inner.parse()?;
-        let len: usize = len.base10_parse()?;
+        let len = array_len(&inner)?;
+        // An element `[f64; 1]` is a scalar, `[[f64; 1]; a]` a vector.
+        let one = |d: &Dim| matches!(d, Dim::Known(1));
         return match element {
-            Shape::Real { rows: 1, cols: 1 } => Ok(Shape::Real { rows: len, cols: 1 }),
-            Shape::Real { rows, cols: 1 } => Ok(Shape::Real {
-                rows: len,
-                cols: rows,
-            }),
+            ShapeSpec::Real(dims) => match &dims[..] {
+                [] => Ok(ShapeSpec::Real(vec![len])),
+                [d] if one(d) => Ok(ShapeSpec::Real(vec![len])),
+                [d] => Ok(ShapeSpec::Real(vec![len, d.clone()])),
+                [d, e] if one(e) => Ok(ShapeSpec::Real(vec![len, d.clone()])),
+                _ => Err(syn::Error::new(
+                    span,
+                    "only `f64`, `[f64; N]` and `[[f64; C]; R]` are supported",
+                )),
+            },
             _ => Err(syn::Error::new(
                 span,
                 "only `f64`, `[f64; N]` and `[[f64; C]; R]` are supported",
@@ -638,26 +1201,22 @@ fn parse_shape(input: ParseStream, section: Section, integer: &mut bool) -> syn:
     }
     let ty: Ident = input.parse()?;
     match ty.to_string().as_str() {
-        "f64" => Ok(Shape::Real { rows: 1, cols: 1 }),
+        "f64" => Ok(ShapeSpec::Real(Vec::new())),
         "i64" => {
             *integer = true;
-            Ok(Shape::Real { rows: 1, cols: 1 })
+            Ok(ShapeSpec::Real(Vec::new()))
         }
         "Table" if section == Section::Parameters => {
             input.parse::<Token![<]>()?;
-            let cols: syn::LitInt = input.parse()?;
+            let cols = generic_len(input)?;
             input.parse::<Token![>]>()?;
-            Ok(Shape::Table {
-                cols: cols.base10_parse()?,
-            })
+            Ok(ShapeSpec::Table(cols))
         }
         "Table2" if section == Section::Parameters => {
             input.parse::<Token![<]>()?;
-            let functions: syn::LitInt = input.parse()?;
+            let functions = generic_len(input)?;
             input.parse::<Token![>]>()?;
-            Ok(Shape::Table2 {
-                functions: functions.base10_parse()?,
-            })
+            Ok(ShapeSpec::Table2(functions))
         }
         "Table" | "Table2" => Err(syn::Error::new(
             ty.span(),
@@ -672,29 +1231,69 @@ fn parse_shape(input: ParseStream, section: Section, integer: &mut bool) -> syn:
     }
 }
 
+/// The length of an array type: a number, or an expression of the sizes (`N`, `{N + 1}`).
+fn array_len(input: ParseStream) -> syn::Result<Dim> {
+    let len: Expr = input.parse()?;
+    Ok(match &len {
+        Expr::Lit(syn::ExprLit {
+            lit: syn::Lit::Int(i),
+            ..
+        }) => Dim::Known(i.base10_parse()?),
+        _ => Dim::Sized(len),
+    })
+}
+
+/// The count of `Table<C>` / `Table2<N>`: a number, a size (`N`) or `{...}` of sizes.
+fn generic_len(input: ParseStream) -> syn::Result<Dim> {
+    if input.peek(syn::token::Brace) {
+        return Ok(Dim::Sized(Expr::Block(input.parse()?)));
+    }
+    if input.peek(Ident) {
+        let name: Ident = input.parse()?;
+        return Ok(Dim::Sized(Expr::Path(syn::ExprPath {
+            attrs: Vec::new(),
+            qself: None,
+            path: name.into(),
+        })));
+    }
+    let n: syn::LitInt = input.parse()?;
+    Ok(Dim::Known(n.base10_parse()?))
+}
+
 fn parse_equations(input: ParseStream, component: &mut Component) -> syn::Result<()> {
     let statements = syn::Block::parse_within(input)?;
+    let equations = statements_to_equations(statements, &mut component.parse_errors);
+    component.equations.extend(equations);
+    Ok(())
+}
+
+/// The equations of a list of statements (of the `equations` section or of a `for`).
+fn statements_to_equations(
+    statements: Vec<syn::Stmt>,
+    errors: &mut Vec<syn::Error>,
+) -> Vec<Equation> {
+    let mut equations = Vec::new();
     for statement in statements {
         match statement {
             syn::Stmt::Local(local) => {
                 let name = match &local.pat {
                     syn::Pat::Ident(p) if plain(p) => p.ident.clone(),
                     syn::Pat::Tuple(pattern) => {
-                        let names = tuple_names(pattern, &mut component.parse_errors);
+                        let names = tuple_names(pattern, errors);
                         match local.init {
-                            Some(init) => component.equations.push(Equation::LetTuple {
+                            Some(init) => equations.push(Equation::LetTuple {
                                 names,
                                 pattern: pattern.clone(),
                                 value: *init.expr,
                             }),
-                            None => component
-                                .parse_errors
-                                .push(syn::Error::new_spanned(pattern, "`let` needs a value")),
+                            None => {
+                                errors.push(syn::Error::new_spanned(pattern, "`let` needs a value"))
+                            }
                         }
                         continue;
                     }
                     other => {
-                        component.parse_errors.push(syn::Error::new_spanned(
+                        errors.push(syn::Error::new_spanned(
                             other,
                             "expected `let name = ...;` or `let (a, b) = (x, y);`",
                         ));
@@ -702,29 +1301,70 @@ fn parse_equations(input: ParseStream, component: &mut Component) -> syn::Result
                     }
                 };
                 match local.init {
-                    Some(init) => component.equations.push(Equation::Let {
+                    Some(init) => equations.push(Equation::Let {
                         name,
                         value: *init.expr,
                     }),
-                    None => component
-                        .parse_errors
-                        .push(syn::Error::new_spanned(name, "`let` needs a value")),
+                    None => errors.push(syn::Error::new_spanned(name, "`let` needs a value")),
                 }
             }
             syn::Stmt::Expr(Expr::Assign(assign), _) => match equation(*assign.left, *assign.right)
             {
-                Ok(eq) => component.equations.push(eq),
-                Err(e) => component.parse_errors.push(e),
+                Ok(eq) => equations.push(eq),
+                Err(e) => errors.push(e),
             },
-            other => component.parse_errors.push(syn::Error::new_spanned(
+            syn::Stmt::Expr(Expr::ForLoop(for_loop), _) => {
+                equations.push(parse_for(for_loop, errors));
+            }
+            other => errors.push(syn::Error::new_spanned(
                 other,
                 "expected `let name = ...;`, `der(state) = ...;`, `output = ...;`, \
                  `crossing(switch) = ...;`, `update(switch) = ...;`, \
-                 `reset(state, switch) = ...;` or `update(sample) = ...;`",
+                 `reset(state, switch) = ...;`, `update(sample) = ...;` or `for i in 0..N { ... }`",
             )),
         }
     }
-    Ok(())
+    equations
+}
+
+/// `for i in a..b { ... }`: a name, a range with both ends (their values are checked when
+/// lowering) and equations. A wrong header is reported and its body kept (so that its
+/// equations are not reported missing).
+fn parse_for(for_loop: syn::ExprForLoop, errors: &mut Vec<syn::Error>) -> Equation {
+    const FORM: &str = "a `for` of equations runs over a range known at compile time, \
+         `a..b` or `a..=b` of integer literals and sizes (`for i in 0..N { ... }`)";
+    let mut wrong = false;
+    if let Some(label) = &for_loop.label {
+        errors.push(syn::Error::new_spanned(
+            label,
+            "a `for` of equations takes no label",
+        ));
+        wrong = true;
+    }
+    let var = match *for_loop.pat {
+        syn::Pat::Ident(p) if plain(&p) => p.ident,
+        other => {
+            errors.push(syn::Error::new_spanned(
+                &other,
+                "the index of a `for` is a name, as in `for i in 0..N`",
+            ));
+            wrong = true;
+            Ident::new("__ae_index", Span::call_site())
+        }
+    };
+    let range = match *for_loop.expr {
+        Expr::Range(range) if range.start.is_some() && range.end.is_some() => Some(range),
+        other => {
+            errors.push(syn::Error::new_spanned(other, FORM));
+            None
+        }
+    };
+    let body = statements_to_equations(for_loop.body.stmts, errors);
+    Equation::For {
+        var,
+        range: range.filter(|_| !wrong),
+        body,
+    }
 }
 
 /// `name`, without `ref`, `mut` or `@ pattern`.
@@ -753,33 +1393,39 @@ fn tuple_names(pattern: &syn::PatTuple, errors: &mut Vec<syn::Error>) -> Vec<Opt
 }
 
 const LEFT_SIDES: &str = "the left side must be an output name, `der(state)`, `crossing(switch)`, \
-     `update(switch)`, `reset(state, switch)` or `update(sample)`";
+     `update(switch)`, `reset(state, switch)` or `update(sample)`, each of a whole item or of \
+     an element (`y[i]`, `der(x[i])`)";
+
+/// `name` or `name[i][j]`: the name and the index expressions.
+fn target(expr: &Expr) -> Option<(Ident, Vec<Expr>)> {
+    match expr {
+        Expr::Path(p) => p.path.get_ident().map(|i| (i.clone(), Vec::new())),
+        Expr::Index(index) => {
+            let (name, mut indices) = target(&index.expr)?;
+            indices.push((*index.index).clone());
+            Some((name, indices))
+        }
+        _ => None,
+    }
+}
 
 fn equation(left: Expr, value: Expr) -> syn::Result<Equation> {
-    match left {
-        Expr::Path(path) if path.path.get_ident().is_some() => Ok(Equation::Output {
-            name: path
-                .path
-                .get_ident()
-                .cloned()
-                .unwrap_or_else(|| Ident::new("_", Span::call_site())),
+    if let Some((name, indices)) = target(&left) {
+        return Ok(Equation::Output {
+            name,
+            indices,
             value,
-        }),
+        });
+    }
+    match left {
         Expr::Call(call) => {
             let kind = match &*call.func {
                 Expr::Path(p) => p.path.get_ident().cloned(),
                 _ => None,
             };
-            let args: Vec<Option<Ident>> = call
-                .args
-                .iter()
-                .map(|arg| match arg {
-                    Expr::Path(p) => p.path.get_ident().cloned(),
-                    _ => None,
-                })
-                .collect();
+            let args: Vec<Option<(Ident, Vec<Expr>)>> = call.args.iter().map(target).collect();
             match (kind, &args[..]) {
-                (Some(kind), [Some(arg)])
+                (Some(kind), [Some((arg, indices))])
                     if ["der", "crossing", "update"].contains(&kind.to_string().as_str()) =>
                 {
                     let (direction, value) = if kind == "crossing" {
@@ -790,14 +1436,19 @@ fn equation(left: Expr, value: Expr) -> syn::Result<Equation> {
                     Ok(Equation::Special {
                         kind,
                         arg: arg.clone(),
+                        indices: indices.clone(),
                         value,
                         direction,
                     })
                 }
-                (Some(kind), [Some(state), Some(switch)]) if kind == "reset" => {
+                (Some(kind), [Some((state, state_indices)), Some((switch, switch_indices))])
+                    if kind == "reset" =>
+                {
                     Ok(Equation::Reset {
                         state: state.clone(),
+                        state_indices: state_indices.clone(),
                         switch: switch.clone(),
+                        switch_indices: switch_indices.clone(),
                         value,
                     })
                 }

@@ -5,9 +5,13 @@
 use proc_macro2::{Literal, TokenStream};
 use quote::{format_ident, quote, ToTokens};
 
-use crate::ast::{integer_description, key, Component, Item, Range, RangeKind, Section, Shape};
+use crate::ast::{
+    integer_description, key, Component, Dim, Item, Range, RangeKind, Section, Shape, ShapeSpec,
+    Storage,
+};
 use crate::graph::{Cmp, Draw, Func, Func2, Graph, Id, Leaf, Node};
 use crate::lower::{default_values, Lowered};
+use proc_macro2::Ident;
 
 /// Path of the runtime crate as the calling crate names it: `::ae_runtime` when it
 /// depends on `ae-runtime`, `::ae::runtime` when it depends on the facade `ae`.
@@ -30,11 +34,22 @@ pub(crate) fn runtime() -> TokenStream {
     }
 }
 
-pub fn expand(component: &Component, mut lowered: Lowered) -> TokenStream {
+pub fn expand(component: &Component, lowered: Lowered) -> TokenStream {
+    let structure = parameter_struct(component);
+    let implementation = component_impl(component, lowered);
+    quote! {
+        #structure
+
+        #implementation
+    }
+}
+
+/// `impl Component` for the component, or for an instance of a sized one
+/// (`impl Component for Fu<3>`).
+pub fn component_impl(component: &Component, mut lowered: Lowered) -> TokenStream {
     let rt = runtime();
     let name = &component.name;
     let params: Vec<&Item> = component.items(Section::Parameters).collect();
-    let structure = parameter_struct(component);
 
     // Jacobian blocks: differentiate every root with respect to every state and input,
     // then the sample blocks (last, so that the others, and the graph's node numbers,
@@ -192,7 +207,19 @@ pub fn expand(component: &Component, mut lowered: Lowered) -> TokenStream {
         flat_defaults(Section::Switches),
         flat_defaults(Section::Samples),
     );
-    let type_name = key(name);
+    let (type_name, type_args) = if component.assignment.is_empty() {
+        (key(name), quote!())
+    } else {
+        let values: Vec<String> = component.assignment.iter().map(|k| k.to_string()).collect();
+        let args = component
+            .assignment
+            .iter()
+            .map(|&k| Literal::usize_unsuffixed(k));
+        (
+            format!("{}<{}>", key(name), values.join(", ")),
+            quote!(<#(#args),*>),
+        )
+    };
     let code = component
         .code
         .as_ref()
@@ -202,11 +229,9 @@ pub fn expand(component: &Component, mut lowered: Lowered) -> TokenStream {
     let get_arms = params.iter().map(|item| get_arm(item));
 
     quote! {
-        #structure
-
         #[automatically_derived]
         #[allow(unused_variables, clippy::all)]
-        impl #rt::Component for #name {
+        impl #rt::Component for #name #type_args {
             const META: #rt::ComponentMeta = #rt::ComponentMeta {
                 type_name: #type_name,
                 code: #code,
@@ -297,27 +322,40 @@ pub fn parameter_struct(component: &Component) -> TokenStream {
         .collect();
     let fields = params.iter().map(|item| {
         let field = &item.name;
-        let ty = rust_type(item);
+        let ty = match &item.spec {
+            Some(spec) => sized_type(component, item, spec),
+            None => rust_type(item),
+        };
         let doc = item_doc(item);
         quote!(#[doc = #doc] pub #field: #ty,)
     });
     let defaults = params.iter().map(|item| {
         let field = &item.name;
-        let value = default_expr(item);
+        let value = match &item.spec {
+            Some(spec) => sized_default(component, item, spec),
+            None => default_expr(item),
+        };
         quote!(#field: #value,)
     });
+    // `<const N: usize, ...>` of a sized component, and `<N, ...>`.
+    let (generics, arguments) = if component.sizes.is_empty() {
+        (quote!(), quote!())
+    } else {
+        let names: Vec<&Ident> = component.sizes.iter().map(|s| &s.name).collect();
+        (quote!(<#(const #names: usize),*>), quote!(<#(#names),*>))
+    };
     quote! {
         #(#attrs)*
         #[doc = ""]
         #[doc = #tables]
         #[derive(Debug, Clone, PartialEq)]
-        #vis struct #name {
+        #vis struct #name #generics {
             #(#fields)*
         }
 
         #[automatically_derived]
         #[allow(clippy::all)]
-        impl ::core::default::Default for #name {
+        impl #generics ::core::default::Default for #name #arguments {
             fn default() -> Self {
                 #name { #(#defaults)* }
             }
@@ -336,6 +374,83 @@ fn rust_type(item: &Item) -> TokenStream {
         Shape::Real { rows, cols } => quote!([[f64; #cols]; #rows]),
         Shape::Table { .. } => quote!(#rt::Table1),
         Shape::Table2 { .. } => quote!(#rt::Table2),
+    }
+}
+
+/// A length of a sized item's type in the generic struct: a number or a size (any other
+/// expression is reported, and stands as 0 here).
+fn dim_tokens(component: &Component, dim: &Dim) -> TokenStream {
+    match dim {
+        Dim::Known(n) => quote!(#n),
+        Dim::Sized(expr) => match crate::sized::size_name(component, expr) {
+            Some(name) => quote!(#name),
+            None => quote!(0usize),
+        },
+    }
+}
+
+/// The field type of a sized parameter: `[f64; N]`, `[[f64; 3]; N]`, a table.
+fn sized_type(component: &Component, item: &Item, spec: &ShapeSpec) -> TokenStream {
+    let rt = runtime();
+    match spec {
+        ShapeSpec::Real(dims) => match &dims[..] {
+            [a] => {
+                let a = dim_tokens(component, a);
+                quote!([f64; #a])
+            }
+            [a, b] => {
+                let (a, b) = (dim_tokens(component, a), dim_tokens(component, b));
+                quote!([[f64; #b]; #a])
+            }
+            _ => rust_type(item),
+        },
+        ShapeSpec::Table(_) => quote!(#rt::Table1),
+        ShapeSpec::Table2(_) => quote!(#rt::Table2),
+    }
+}
+
+/// The default of a sized parameter for every size: its number in every element, a
+/// table of one row of zeros with the columns the sizes give.
+fn sized_default(component: &Component, item: &Item, spec: &ShapeSpec) -> TokenStream {
+    let rt = runtime();
+    // The count of a table as a run-time expression of the sizes (`N + 1`).
+    let count = |dim: &Dim| match dim {
+        Dim::Known(n) => quote!(#n),
+        Dim::Sized(syn::Expr::Block(block)) if block.block.stmts.len() == 1 => {
+            let inner = &block.block.stmts[0];
+            quote!(#inner)
+        }
+        Dim::Sized(expr) => quote!(#expr),
+    };
+    match spec {
+        ShapeSpec::Real(dims) => {
+            let value = item
+                .default
+                .as_ref()
+                .and_then(|d| crate::lower::default_values(item, d).ok())
+                .and_then(|v| v.first().copied())
+                .unwrap_or(0.0);
+            let v = Literal::f64_suffixed(value);
+            match &dims[..] {
+                [a] => {
+                    let a = dim_tokens(component, a);
+                    quote!([#v; #a])
+                }
+                [a, b] => {
+                    let (a, b) = (dim_tokens(component, a), dim_tokens(component, b));
+                    quote!([[#v; #b]; #a])
+                }
+                _ => quote!(#v),
+            }
+        }
+        ShapeSpec::Table(cols) => {
+            let cols = count(cols);
+            quote!(#rt::Table1::zeros(#cols))
+        }
+        ShapeSpec::Table2(functions) => {
+            let functions = count(functions);
+            quote!(#rt::Table2::zeros(#functions))
+        }
     }
 }
 
@@ -430,6 +545,9 @@ fn doc_tables(component: &Component) -> String {
     if let Some(code) = &component.code {
         text.push_str(&format!("EASY5 code: **{}**\n\n", code.value()));
     }
+    if !component.sizes.is_empty() {
+        text.push_str(&sizes_doc(component));
+    }
     for (section, _, items) in &component.sections {
         if items.is_empty() {
             continue;
@@ -463,12 +581,12 @@ fn doc_tables(component: &Component) -> String {
             "# {title}\n\n{clock}| name | size | unit | default |{range_head} description |\n|---|---|---|---|{range_rule}---|\n"
         ));
         for item in items {
-            let size = match item.shape {
-                Shape::Real { rows: 1, cols: 1 } => "1".to_string(),
-                Shape::Real { rows, cols: 1 } => rows.to_string(),
-                Shape::Real { rows, cols } => format!("{rows}x{cols}"),
-                Shape::Table { cols } => format!("Nx{cols}"),
-                Shape::Table2 { functions } => format!("N1xN2, {functions} functions"),
+            let size = match (&item.spec, item.shape) {
+                (Some(spec), _) => spec_text(spec),
+                (None, Shape::Table { cols }) if !component.sizes.is_empty() => {
+                    format!("rows x {cols}")
+                }
+                (None, shape) => shape_text(shape),
             };
             let default = match &item.default {
                 Some(d) => match default_values(item, d) {
@@ -495,6 +613,74 @@ fn doc_tables(component: &Component) -> String {
         text.push('\n');
     }
     text
+}
+
+/// The size column of an unsized item: `1`, `3`, `3x3`, `Nx18` (N rows).
+fn shape_text(shape: Shape) -> String {
+    match shape {
+        Shape::Real { rows: 1, cols: 1 } => "1".to_string(),
+        Shape::Real { rows, cols: 1 } => rows.to_string(),
+        Shape::Real { rows, cols } => format!("{rows}x{cols}"),
+        Shape::Table { cols } => format!("Nx{cols}"),
+        Shape::Table2 { functions } => format!("N1xN2, {functions} functions"),
+    }
+}
+
+/// The size column of a sized item: `N`, `Nx3`, `rows x (N + 1)`.
+fn spec_text(spec: &ShapeSpec) -> String {
+    let dim = |d: &Dim, alone: bool| match d {
+        Dim::Known(n) => n.to_string(),
+        Dim::Sized(expr) => {
+            let inner = match expr {
+                syn::Expr::Block(b) if b.block.stmts.len() == 1 => {
+                    b.block.stmts[0].to_token_stream().to_string()
+                }
+                other => other.to_token_stream().to_string(),
+            };
+            if alone || !inner.contains(' ') {
+                inner
+            } else {
+                format!("({inner})")
+            }
+        }
+    };
+    match spec {
+        ShapeSpec::Real(dims) => match &dims[..] {
+            [a] => dim(a, true),
+            [a, b] => format!("{}x{}", dim(a, false), dim(b, false)),
+            _ => "1".to_string(),
+        },
+        ShapeSpec::Table(cols) => format!("rows x {}", dim(cols, false)),
+        ShapeSpec::Table2(f) => format!("N1xN2, {} functions", dim(f, false)),
+    }
+}
+
+/// `Sizes: N in 1..=12 ...`: the sizes and the impls of `Component`, for rustdoc.
+fn sizes_doc(component: &Component) -> String {
+    let name = key(&component.name);
+    let ranges: Vec<String> = component
+        .sizes
+        .iter()
+        .map(|s| match s.range {
+            Some((low, high)) => format!("`{}` in {low}..={high}", key(&s.name)),
+            None => format!("`{}`", key(&s.name)),
+        })
+        .collect();
+    let all = component.assignments();
+    let show = |a: &Vec<usize>| {
+        let values: Vec<String> = a.iter().map(|k| k.to_string()).collect();
+        format!("`{name}<{}>`", values.join(", "))
+    };
+    let impls = match (all.first(), all.last(), all.len()) {
+        (Some(first), _, 1) => format!("`Component` is implemented for {}", show(first)),
+        (Some(first), Some(last), n) => format!(
+            "`Component` is implemented for each of these {n}, {} to {}",
+            show(first),
+            show(last)
+        ),
+        _ => "no `Component` is implemented".to_string(),
+    };
+    format!("Sizes: {} ({impls}).\n\n", ranges.join(", "))
 }
 
 fn set_arm(item: &Item, type_name: &str) -> TokenStream {
@@ -550,9 +736,15 @@ fn set_arm(item: &Item, type_name: &str) -> TokenStream {
                     }
                 };
             }
-            let store = match (rows, cols) {
-                (1, 1) => quote!(self.#field = values[0];),
-                (_, 1) => quote!(self.#field.copy_from_slice(values);),
+            let store = match (item.storage, rows, cols) {
+                (Storage::Array, _, _) => quote!(self.#field.copy_from_slice(values);),
+                (Storage::Nested { cols }, _, _) => quote! {
+                    for (row, chunk) in self.#field.iter_mut().zip(values.chunks(#cols)) {
+                        row.copy_from_slice(chunk);
+                    }
+                },
+                (_, 1, 1) => quote!(self.#field = values[0];),
+                (_, _, 1) => quote!(self.#field.copy_from_slice(values);),
                 _ => quote! {
                     for (row, chunk) in self.#field.iter_mut().zip(values.chunks(#cols)) {
                         row.copy_from_slice(chunk);
@@ -620,14 +812,22 @@ fn get_arm(item: &Item) -> TokenStream {
     if item.integer {
         return quote!(#key => ::core::option::Option::Some(::std::vec![self.#field as f64]),);
     }
-    let value = match item.shape {
+    let value = match (item.storage, item.shape) {
+        (Storage::Array, _) => quote!(self.#field.to_vec()),
+        (Storage::Nested { .. }, _) => quote!(self.#field.iter().flatten().copied().collect()),
+        (_, shape) => get_value(field, shape),
+    };
+    quote!(#key => ::core::option::Option::Some(#value),)
+}
+
+fn get_value(field: &Ident, shape: Shape) -> TokenStream {
+    match shape {
         Shape::Table { .. } => quote!(self.#field.data().to_vec()),
         Shape::Table2 { .. } => quote!(self.#field.to_flat()),
         Shape::Real { rows: 1, cols: 1 } => quote!(::std::vec![self.#field]),
         Shape::Real { cols: 1, .. } => quote!(self.#field.to_vec()),
         Shape::Real { .. } => quote!(self.#field.iter().flatten().copied().collect()),
-    };
-    quote!(#key => ::core::option::Option::Some(#value),)
+    }
 }
 
 /// Structurally non-zero entries (row, column, node) of d roots / d vars.
@@ -772,6 +972,14 @@ fn node_code(graph: &Graph, emit: &Emit, id: Id) -> TokenStream {
                 let field = &item.name;
                 if item.integer {
                     return quote!(self.#field as f64);
+                }
+                match item.storage {
+                    Storage::Array => return quote!(self.#field[#element]),
+                    Storage::Nested { cols } => {
+                        let (r, c) = (element / cols, element % cols);
+                        return quote!(self.#field[#r][#c]);
+                    }
+                    Storage::Plain => {}
                 }
                 match item.shape {
                     Shape::Real { rows: 1, cols: 1 } => quote!(self.#field),

@@ -14,6 +14,7 @@ mod expand;
 mod graph;
 mod lower;
 mod model;
+mod sized;
 
 use proc_macro::TokenStream;
 
@@ -103,6 +104,69 @@ use proc_macro::TokenStream;
 /// - Every value an update, reset or sample update computes is taken from the values
 ///   before the event or sample.
 ///
+/// # Sizes, `for` and elements
+///
+/// One declaration serves a bank of any size. The struct takes size parameters, each
+/// with the inclusive range of the sizes it supports, and `Component` is implemented
+/// for every size in the range (for several sizes, every combination, at most 64).
+/// Each impl is generated as if the component had been written at that size, so it is
+/// straight-line code with exact Jacobians and sparsity patterns, and `META` is a
+/// constant:
+///
+/// ```text
+/// component! {
+///     /// N first-order lags.
+///     pub struct Bank<const N: usize> where N in 1..=12 {    // `<const N: usize, const M:
+///                                                           // usize> where N in 1..=4, M in 2..3`
+///         parameters { tau: [f64; N] [s] = 1.0 where > 0.0,  // a field `[f64; N]`, default [1.0; N]
+///                      k: [[f64; 3]; N] [-] = 0.5,
+///                      fun: Table<{N + 1}> [-], }            // rows [x, f1 .. fN]
+///         inputs     { u: [f64; N] [-] = 0.0, }
+///         states     { x: [f64; N] [-] = 0.0, }
+///         samples(0.1) { w: [f64; N] [-] = 0.0, }
+///         outputs    { y: [f64; N] [-], mean: f64 [-], ends: [f64; 2] [-], }
+///         equations {
+///             for i in 0..N {                                // unrolled: `i` is a number
+///                 let e = u[i] - x[i] + w[i];                // a `let` of one iteration
+///                 der(x[i]) = e / tau[i];                    // an element's equation
+///                 y[i] = lookup(fun, x[i])[i] + dot(k[i], [1.0, 0.0, i]);
+///                 update(w[i]) = 0.1 * normal();             // one draw per element, in order
+///             }
+///             mean = sum(x) / N;                             // a size reads as a number
+///             ends[0] = x[0];                                // elements outside a `for` too
+///             ends[1] = x[N - 1];
+///         }
+///     }
+/// }
+/// let bank = Bank::<4>::default();                           // `Bank<4>: Component`
+/// ```
+///
+/// - **Sizes**: `<const N: usize, ...>` after the name, then `where N in a..=b, ...`
+///   (or `a..b`, excluding `b`) with integer literals. A size without its range, an
+///   empty range or more than 64 combinations is a compile error. The struct is generic
+///   over the sizes, with a `Default` for every size; `META.type_name` is `Bank<4>`.
+/// - **Lengths** may use the sizes: `[f64; N]`, `[[f64; 3]; N]`, `[[f64; M]; N]`, and
+///   for inputs, states, switches, sample states and outputs `{N + 1}` too (`+ - * / %`
+///   of sizes and integers in braces). A parameter's array takes a number or a size (it
+///   is a field of the generic struct); a table any count, `Table<{N + 1}>`, `Table2<N>`.
+///   At `N = 1`, `[f64; N]` is a scalar in equations (and `x[0]` reads it). A sized
+///   item's default is one number for every element; a sized table has none (it starts
+///   as one row of zeros). An array of tables (`[Table<C>; N]`) is not supported: one
+///   table of `N + 1` columns holds N functions of one variable.
+/// - **`for i in a..b { ... }`** (or `a..=b`) is unrolled at compile time; its bounds
+///   are integers, sizes and indices of enclosing `for`s, with `+ - * /`. `i` is a
+///   number in expressions and an index (`x[i]`, `x[i + 1]`, `m[i][j]`; indices are
+///   such integer expressions everywhere). A `let` in the body lives for one iteration;
+///   every `normal()` or `uniform()` in it is one draw per iteration. A mistake in the
+///   body is reported once, with the index at which it was found when it depends on it
+///   (`... (with i = 2)`), and a mistake at some sizes only with the size
+///   (`... (with N = 1)`).
+/// - **Elements**: `y[i] = ...;`, `der(x[i])`, `crossing(sw[i])`, `update(sw[i])`,
+///   `update(d[i])` and `reset(x[i], sw[i])` give one element (or matrix row) its
+///   equation, in a `for` or not. Every element needs exactly one: a missing one is
+///   named (`` `y[1]` and `y[3]` have no equation ``), and so is one given twice. An
+///   output can be read once all its elements have their equations.
+///
 /// # At one instant
 ///
 /// An *instant* is a time at which discrete things happen: the start of a run, a
@@ -141,6 +205,9 @@ use proc_macro::TokenStream;
 #[proc_macro]
 pub fn component(input: TokenStream) -> TokenStream {
     let component = syn::parse_macro_input!(input as ast::Component);
+    if !component.sizes.is_empty() || component.sizes_wrong {
+        return sized::expand(&component).into();
+    }
     match lower::lower(&component) {
         Ok(lowered) => expand::expand(&component, lowered).into(),
         Err(errors) => {

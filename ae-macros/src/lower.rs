@@ -101,6 +101,23 @@ struct Lowering<'a> {
     poisoned: std::collections::HashSet<String>,
     /// Names declared twice (reported once): no further errors about them.
     duplicates: std::collections::HashSet<String>,
+    /// Integers known at compile time: the sizes of the instance and the indices of
+    /// the enclosing `for`s.
+    consts: crate::ast::Sizes,
+    /// The names of the sizes (the other `consts` are `for` indices).
+    size_names: std::collections::HashSet<String>,
+}
+
+/// The scalars an equation gives values to: a whole declared item or an element.
+struct Target {
+    declared: Declared,
+    /// Indices into the flat slots of the item's section.
+    slots: Vec<usize>,
+    rows: usize,
+    cols: usize,
+    /// As messages name it: `y`, `y[2]`, `m[1][0]`.
+    label: String,
+    whole: bool,
 }
 
 pub fn lower(component: &Component) -> Result<Lowered, Vec<syn::Error>> {
@@ -112,6 +129,8 @@ pub fn lower(component: &Component) -> Result<Lowered, Vec<syn::Error>> {
         locals: HashMap::new(),
         poisoned: Default::default(),
         duplicates: Default::default(),
+        consts: component.size_env(),
+        size_names: component.size_env().into_keys().collect(),
     };
     lowering.declare_all();
     let sizes = |section| -> usize { component.items(section).map(|i| i.shape.len()).sum() };
@@ -212,6 +231,11 @@ impl Lowering<'_> {
                     self.error(
                         item.name.span(),
                         "`t` is the simulation time and cannot be declared",
+                    );
+                } else if self.size_names.contains(&name) {
+                    self.error(
+                        item.name.span(),
+                        format!("`{name}` is a size of the component; every name must be unique in a component"),
                     );
                 } else if let Some(&span) = first.get(&name) {
                     let mut error = syn::Error::new(
@@ -388,6 +412,23 @@ impl Lowering<'_> {
                 name.span(),
                 format!("`{name}` is declared above; a `let` needs a new name"),
             );
+        } else if self.consts.contains_key(&key(name)) {
+            self.error(
+                name.span(),
+                format!(
+                    "`{name}` is {}; a `let` needs another name",
+                    self.const_kind(name)
+                ),
+            );
+        }
+    }
+
+    /// What a name of `consts` is, for messages.
+    fn const_kind(&self, name: &Ident) -> &'static str {
+        if self.size_names.contains(&key(name)) {
+            "a size of the component"
+        } else {
+            "the index of an enclosing `for`"
         }
     }
 
@@ -464,33 +505,52 @@ impl Lowering<'_> {
                 pattern,
                 value,
             } => self.let_tuple(names, pattern, value),
-            Equation::Output { name, value } => {
-                let Some(declared) = self.lookup_declared(
+            Equation::Output {
+                name,
+                indices,
+                value,
+            } => {
+                let target = match self.target(
                     name,
+                    indices,
                     &[Section::Outputs],
                     "outputs",
                     "; use `let name = ...;` for an intermediate value",
-                ) else {
-                    return;
+                ) {
+                    Ok(target) => target,
+                    Err(declared) => {
+                        if let Some(declared) = declared {
+                            self.attempted(declared, &mut targets.outputs);
+                        }
+                        return;
+                    }
                 };
                 match self.expr(value) {
                     Some(v) if self.draws_in(value, &v) => {
                         // Reported once: later reads of the output are not reported too.
                         self.locals.remove(&key(name));
                         self.poisoned.insert(key(name));
-                        self.attempted(declared, &mut targets.outputs);
+                        self.attempted_slots(&target.slots, &mut targets.outputs);
                     }
                     Some(v) => {
-                        if self.assign(name, value.span(), declared, &v, &mut targets.outputs) {
-                            self.locals.insert(key(name), v);
+                        if self.assign(name, &target, value.span(), &v, &mut targets.outputs) {
+                            if target.whole {
+                                self.locals.insert(key(name), v);
+                            } else if let Some(whole) =
+                                assigned_value(target.declared, &targets.outputs)
+                            {
+                                // the last element: the output can be read from here on
+                                self.locals.insert(key(name), whole);
+                            }
                         }
                     }
-                    None => self.attempted(declared, &mut targets.outputs),
+                    None => self.attempted_slots(&target.slots, &mut targets.outputs),
                 }
             }
             Equation::Special {
                 kind,
                 arg,
+                indices,
                 value,
                 direction,
             } => {
@@ -502,56 +562,217 @@ impl Lowering<'_> {
                         "switches` or `samples",
                     ),
                 };
-                let Some(declared) = self.lookup_declared(arg, sections, what, "") else {
-                    return;
+                let kind = kind.to_string();
+                let target = match self.target(arg, indices, sections, what, "") {
+                    Ok(target) => target,
+                    Err(declared) => {
+                        if let Some(declared) = declared {
+                            let table = slots_of(targets, &kind, declared.section);
+                            self.attempted(declared, table);
+                        }
+                        return;
+                    }
                 };
-                let table = match (kind.to_string().as_str(), declared.section) {
-                    ("der", _) => &mut targets.derivatives,
-                    ("crossing", _) => &mut targets.crossings,
-                    (_, Section::Samples) => &mut targets.sample_updates,
-                    _ => &mut targets.updates,
-                };
+                let table = slots_of(targets, &kind, target.declared.section);
                 // Only the update of a sample state may draw random numbers.
-                let random = declared.section == Section::Samples;
+                let random = target.declared.section == Section::Samples;
                 match self.expr(value) {
                     Some(v) if !random && self.draws_in(value, &v) => {
-                        self.attempted(declared, table);
+                        self.attempted_slots(&target.slots, table);
                     }
                     Some(v) => {
-                        if self.assign(arg, value.span(), declared, &v, table) && kind == "crossing"
+                        if self.assign(arg, &target, value.span(), &v, table) && kind == "crossing"
                         {
-                            let len = declared.shape.len();
-                            targets.directions[declared.offset..declared.offset + len]
-                                .fill(*direction);
+                            for &slot in &target.slots {
+                                targets.directions[slot] = *direction;
+                            }
                         }
                     }
-                    None => self.attempted(declared, table),
+                    None => self.attempted_slots(&target.slots, table),
                 }
             }
             Equation::Reset {
                 state,
+                state_indices,
                 switch,
+                switch_indices,
                 value,
-            } => self.reset(state, switch, value, targets),
+            } => self.reset(
+                (state, state_indices),
+                (switch, switch_indices),
+                value,
+                targets,
+            ),
+            Equation::For { var, range, body } => self.for_loop(var, range.as_ref(), body, targets),
         }
     }
 
-    /// `reset(state, switch) = value`: the whole state, when the scalar switch fires.
-    fn reset(&mut self, state: &Ident, switch: &Ident, value: &Expr, targets: &mut Targets) {
-        let target = self.lookup_declared(state, &[Section::States], "states", "");
-        let by = self.lookup_declared(switch, &[Section::Switches], "switches", "");
-        let (Some(target), Some(by)) = (target, by) else {
+    /// `for var in range { body }`: the body once for every index, each iteration with
+    /// its own `let`s. An error of the body is reported once (see `crate::sized::merge`).
+    fn for_loop(
+        &mut self,
+        var: &Ident,
+        range: Option<&syn::ExprRange>,
+        body: &[Equation],
+        targets: &mut Targets,
+    ) {
+        let bounds = range.and_then(|range| self.loop_bounds(range));
+        let Some((start, end)) = bounds.filter(|_| self.check_index_name(var)) else {
+            self.skip(body, targets);
             return;
         };
-        if by.shape.len() != 1 {
-            let Shape::Real { rows, cols } = by.shape else {
-                return;
+        let mut variants = Vec::new();
+        for k in start..end {
+            let first = self.errors.len();
+            self.consts.insert(key(var), k);
+            let (locals, poisoned) = (self.locals.clone(), self.poisoned.clone());
+            for equation in body {
+                self.equation(equation, targets);
+            }
+            self.end_scope(locals, poisoned);
+            let errors = self.errors.split_off(first);
+            variants.push((format!("{} = {k}", key(var)), errors));
+        }
+        self.consts.remove(&key(var));
+        let merged = crate::sized::merge(variants);
+        self.errors.extend(merged);
+    }
+
+    /// The indices a `for` runs over, `start..end` (reported if not known).
+    fn loop_bounds(&mut self, range: &syn::ExprRange) -> Option<(i64, i64)> {
+        const WHAT: &str = "the bounds of a `for` are integer literals, sizes (`N`) and \
+             indices of enclosing `for`s, with + - * /";
+        let (Some(start), Some(end)) = (&range.start, &range.end) else {
+            return None;
+        };
+        let values = [start, end].map(|e| {
+            crate::ast::const_int(e, &|name| self.consts.get(name).copied())
+                .map_err(|error| error.error(&self.consts, WHAT))
+        });
+        let [start, end] = values;
+        let (start, end) = match (start, end) {
+            (Ok(s), Ok(e)) => (s, e),
+            (s, e) => {
+                self.errors.extend(s.err());
+                self.errors.extend(e.err());
+                return None;
+            }
+        };
+        let end = match range.limits {
+            syn::RangeLimits::Closed(_) => end.saturating_add(1),
+            syn::RangeLimits::HalfOpen(_) => end,
+        };
+        const MAX: i64 = 4096;
+        if end.saturating_sub(start) > MAX {
+            self.error(
+                range.span(),
+                format!(
+                    "a `for` of equations is unrolled at compile time: {} iterations are too many (at most {MAX})",
+                    end.saturating_sub(start)
+                ),
+            );
+            return None;
+        }
+        Some((start, end))
+    }
+
+    /// The index of a `for` is a new name (reported if not).
+    fn check_index_name(&mut self, var: &Ident) -> bool {
+        let name = key(var);
+        let taken = if name == "t" {
+            "the simulation time".to_string()
+        } else if self.declared.contains_key(&name) {
+            "declared above".to_string()
+        } else if self.consts.contains_key(&name) {
+            self.const_kind(var).to_string()
+        } else if self.locals.contains_key(&name) || self.poisoned.contains(&name) {
+            "a `let` above".to_string()
+        } else {
+            return true;
+        };
+        self.error(
+            var.span(),
+            format!("`{var}` is {taken}; the index of a `for` needs a new name"),
+        );
+        false
+    }
+
+    /// After one iteration of a `for`: its `let`s end, the outputs it gave stay.
+    fn end_scope(
+        &mut self,
+        mut locals: HashMap<String, Value>,
+        mut poisoned: std::collections::HashSet<String>,
+    ) {
+        let is_output = |declared: &HashMap<String, Declared>, name: &String| {
+            declared
+                .get(name)
+                .is_some_and(|d| d.section == Section::Outputs)
+        };
+        for (name, value) in std::mem::take(&mut self.locals) {
+            if is_output(&self.declared, &name) {
+                locals.insert(name, value);
+            }
+        }
+        for name in std::mem::take(&mut self.poisoned) {
+            if is_output(&self.declared, &name) {
+                poisoned.insert(name);
+            }
+        }
+        self.locals = locals;
+        self.poisoned = poisoned;
+    }
+
+    /// The equations of a `for` whose header was reported: their items count as
+    /// given, so that they are not reported as missing too.
+    fn skip(&mut self, body: &[Equation], targets: &mut Targets) {
+        for equation in body {
+            let (name, kind) = match equation {
+                Equation::Output { name, .. } => (name, "output".to_string()),
+                Equation::Special { kind, arg, .. } => (arg, kind.to_string()),
+                Equation::For { body, .. } => {
+                    self.skip(body, targets);
+                    continue;
+                }
+                _ => continue,
             };
+            let Some(&declared) = self.declared.get(&key(name)) else {
+                continue;
+            };
+            let kind = kind.as_str();
+            let fits = match kind {
+                "output" => declared.section == Section::Outputs,
+                "der" => declared.section == Section::States,
+                "crossing" => declared.section == Section::Switches,
+                _ => matches!(declared.section, Section::Switches | Section::Samples),
+            };
+            if fits {
+                let table = slots_of(targets, kind, declared.section);
+                self.attempted(declared, table);
+            }
+        }
+    }
+
+    /// `reset(state, switch) = value`: the state (or an element), when the scalar switch
+    /// (or element) fires.
+    fn reset(
+        &mut self,
+        (state, state_indices): (&Ident, &[Expr]),
+        (switch, switch_indices): (&Ident, &[Expr]),
+        value: &Expr,
+        targets: &mut Targets,
+    ) {
+        let target = self.target(state, state_indices, &[Section::States], "states", "");
+        let by = self.target(switch, switch_indices, &[Section::Switches], "switches", "");
+        let (Ok(target), Ok(by)) = (target, by) else {
+            return;
+        };
+        if by.slots.len() != 1 {
             self.error(
                 switch.span(),
                 format!(
-                    "a reset is carried by one scalar switch, but `{switch}` is {}",
-                    shape_name(rows, cols)
+                    "a reset is carried by one scalar switch, but `{}` is {}",
+                    by.label,
+                    shape_name(by.rows, by.cols)
                 ),
             );
             return;
@@ -559,23 +780,32 @@ impl Lowering<'_> {
         let Some(v) = self.expr(value) else {
             return;
         };
-        if self.draws_in(value, &v) || !self.check_shape(state, value.span(), target, &v) {
+        if self.draws_in(value, &v)
+            || !self.check_shape(&target.label, value.span(), target.rows, target.cols, &v)
+        {
             return;
         }
         let nx = targets.derivatives.len();
         let slots = targets
             .resets
-            .entry(by.offset)
+            .entry(by.slots[0])
             .or_insert_with(|| vec![None; nx]);
-        if slots[target.offset].is_some() {
+        let taken: Vec<usize> = target
+            .slots
+            .iter()
+            .copied()
+            .filter(|&k| slots[k].is_some())
+            .collect();
+        if !taken.is_empty() {
+            let label = taken_label(&target, &taken, state);
             self.error(
                 state.span(),
-                format!("`{state}` already has a reset by `{switch}`"),
+                format!("`{label}` already has a reset by `{}`", by.label),
             );
             return;
         }
-        for (k, &id) in v.ids.iter().enumerate() {
-            slots[target.offset + k] = Some(id);
+        for (&slot, &id) in target.slots.iter().zip(&v.ids) {
+            slots[slot] = Some(id);
         }
     }
 
@@ -658,36 +888,120 @@ impl Lowering<'_> {
         }
     }
 
+    /// The item (or element) an equation gives values to. `Err` when it is wrong
+    /// (reported), with the declared item when there is one (to count it as given).
+    fn target(
+        &mut self,
+        name: &Ident,
+        indices: &[Expr],
+        sections: &[Section],
+        what: &str,
+        hint: &str,
+    ) -> Result<Target, Option<Declared>> {
+        let local = self.locals.contains_key(&key(name)) || self.poisoned.contains(&key(name));
+        if !indices.is_empty() && local && !self.declared.contains_key(&key(name)) {
+            self.error(
+                name.span(),
+                format!(
+                    "`{name}` is a `let` value, not a declared item: only outputs, states, switches \
+                     and sample states take equations, whole or element by element"
+                ),
+            );
+            return Err(None);
+        }
+        let declared = self
+            .lookup_declared(name, sections, what, hint)
+            .ok_or(None)?;
+        let Shape::Real { rows, cols } = declared.shape else {
+            return Err(None);
+        };
+        let mut target = Target {
+            declared,
+            slots: (declared.offset..declared.offset + rows * cols).collect(),
+            rows,
+            cols,
+            label: name.to_string(),
+            whole: indices.is_empty(),
+        };
+        for index in indices {
+            let k = self.index_value(index).ok_or(Some(declared))?;
+            if k < 0 || k as usize >= target.rows {
+                self.error(
+                    index.span(),
+                    format!(
+                        "index {k} is out of range for `{}`, {} (indices start at 0)",
+                        target.label,
+                        shape_name(target.rows, target.cols)
+                    ),
+                );
+                return Err(Some(declared));
+            }
+            let k = k as usize;
+            target.slots = target.slots[k * target.cols..(k + 1) * target.cols].to_vec();
+            target.rows = target.cols;
+            target.cols = 1;
+            target.label = format!("{}[{k}]", target.label);
+        }
+        Ok(target)
+    }
+
+    /// An index known at compile time: a literal, or an expression of the sizes and
+    /// the indices of the enclosing `for`s (reported if not).
+    fn index_value(&mut self, index: &Expr) -> Option<i64> {
+        let k = match index {
+            Expr::Lit(syn::ExprLit {
+                lit: Lit::Int(i), ..
+            }) => i.base10_parse::<usize>().ok().map(|k| k as i64),
+            other => crate::ast::const_int(other, &|name| self.consts.get(name).copied()).ok(),
+        };
+        if k.is_none() {
+            self.error(
+                index.span(),
+                "an index must be an integer literal, a size (`N`), the index of a `for`, or \
+                 + - * / of them (indices are resolved at compile time)",
+            );
+        }
+        k
+    }
+
     fn assign(
         &mut self,
         name: &Ident,
+        target: &Target,
         span: Span,
-        declared: Declared,
         value: &Value,
         slots: &mut [Option<Id>],
     ) -> bool {
-        if !matches!(declared.shape, Shape::Real { .. }) {
+        if !self.check_shape(&target.label, span, target.rows, target.cols, value) {
+            self.attempted_slots(&target.slots, slots);
             return false;
         }
-        if !self.check_shape(name, span, declared, value) {
-            self.attempted(declared, slots);
+        let taken: Vec<usize> = target
+            .slots
+            .iter()
+            .copied()
+            .filter(|&k| slots[k].is_some())
+            .collect();
+        if !taken.is_empty() {
+            let label = taken_label(target, &taken, name);
+            self.error(name.span(), format!("`{label}` already has an equation"));
             return false;
         }
-        if slots[declared.offset].is_some() {
-            self.error(name.span(), format!("`{name}` already has an equation"));
-            return false;
-        }
-        for (k, &id) in value.ids.iter().enumerate() {
-            slots[declared.offset + k] = Some(id);
+        for (&slot, &id) in target.slots.iter().zip(&value.ids) {
+            slots[slot] = Some(id);
         }
         true
     }
 
-    /// A value for declared item `name` is a number of its shape (reported if not).
-    fn check_shape(&mut self, name: &Ident, span: Span, declared: Declared, value: &Value) -> bool {
-        let Shape::Real { rows, cols } = declared.shape else {
-            return false;
-        };
+    /// A value for `label` (rows x cols) is a number of its shape (reported if not).
+    fn check_shape(
+        &mut self,
+        label: &str,
+        span: Span,
+        rows: usize,
+        cols: usize,
+        value: &Value,
+    ) -> bool {
         if value.boolean {
             self.error(
                 span,
@@ -699,7 +1013,7 @@ impl Lowering<'_> {
             self.error(
                 span,
                 format!(
-                    "`{name}` is {} but this is {}",
+                    "`{label}` is {} but this is {}",
                     shape_name(rows, cols),
                     value.shape()
                 ),
@@ -712,13 +1026,16 @@ impl Lowering<'_> {
     /// An equation was written but its right side had errors (already reported):
     /// fill its slots so that it is not reported as missing too.
     fn attempted(&mut self, declared: Declared, slots: &mut [Option<Id>]) {
+        let all: Vec<usize> = (declared.offset..declared.offset + declared.shape.len()).collect();
+        self.attempted_slots(&all, slots);
+    }
+
+    fn attempted_slots(&mut self, which: &[usize], slots: &mut [Option<Id>]) {
         let zero = self.graph.constant(0.0);
-        for slot in slots
-            .iter_mut()
-            .skip(declared.offset)
-            .take(declared.shape.len())
-        {
-            slot.get_or_insert(zero);
+        for &k in which {
+            if let Some(slot) = slots.get_mut(k) {
+                slot.get_or_insert(zero);
+            }
         }
     }
 
@@ -729,13 +1046,18 @@ impl Lowering<'_> {
                 continue;
             }
             let offset = self.declared[&key(&item.name)].offset;
-            if item.shape.len() > 0 && slots[offset].is_none() {
+            let len = item.shape.len();
+            let missing: Vec<usize> = (0..len).filter(|&k| slots[offset + k].is_none()).collect();
+            if missing.is_empty() {
+                continue;
+            }
+            let why = if why.is_empty() {
+                String::new()
+            } else {
+                format!(" ({why})")
+            };
+            if missing.len() == len {
                 let equation = form.replace("{}", &key(&item.name));
-                let why = if why.is_empty() {
-                    String::new()
-                } else {
-                    format!(" ({why})")
-                };
                 self.error(
                     item.name.span(),
                     format!(
@@ -743,7 +1065,29 @@ impl Lowering<'_> {
                         item.name
                     ),
                 );
+                continue;
             }
+            // Some elements have equations, these do not.
+            let Shape::Real { cols, .. } = item.shape else {
+                continue;
+            };
+            let names: Vec<String> = missing
+                .iter()
+                .map(|&k| element_label(&key(&item.name), cols, k))
+                .collect();
+            let equations: Vec<String> = names.iter().map(|n| form.replace("{}", n)).collect();
+            let (verb, equations) = if names.len() == 1 {
+                ("has", format!("`{}`", equations[0]))
+            } else {
+                ("have", listed(&equations))
+            };
+            self.error(
+                item.name.span(),
+                format!(
+                    "{} {verb} no equation: add {equations}{why} under `equations`",
+                    listed(&names)
+                ),
+            );
         }
     }
 
@@ -806,6 +1150,10 @@ impl Lowering<'_> {
                 }
                 if let Some(&declared) = self.declared.get(&name) {
                     return self.leaf_value(declared, ident.span(), &name);
+                }
+                // A size or the index of a `for`: a number.
+                if let Some(&value) = self.consts.get(&name) {
+                    return Some(Value::scalar(self.graph.constant(value as f64)));
                 }
                 match name.as_str() {
                     "t" => Some(Value::scalar(self.graph.leaf(Leaf::Time))),
@@ -1045,20 +1393,8 @@ impl Lowering<'_> {
             self.error(index.expr.span(), "a condition cannot be indexed");
             return None;
         }
-        let k = match &*index.index {
-            Expr::Lit(syn::ExprLit {
-                lit: Lit::Int(i), ..
-            }) => i.base10_parse::<usize>().ok(),
-            _ => None,
-        };
-        let Some(k) = k else {
-            self.error(
-                index.index.span(),
-                "an index must be an integer literal (indices are resolved at compile time)",
-            );
-            return None;
-        };
-        if k >= base.rows {
+        let k = self.index_value(&index.index)?;
+        if k < 0 || k as usize >= base.rows {
             self.error(
                 index.index.span(),
                 format!(
@@ -1069,6 +1405,7 @@ impl Lowering<'_> {
             return None;
         }
         // A matrix row becomes a vector, so `m[i][j]` reads element (i, j).
+        let k = k as usize;
         let ids = base.ids[k * base.cols..(k + 1) * base.cols].to_vec();
         Some(Value {
             rows: base.cols,
@@ -1536,6 +1873,65 @@ impl Lowering<'_> {
             ids,
             boolean: false,
         })
+    }
+}
+
+/// The slots an equation of `kind` (`der`, `crossing`, `update`, `output`) fills.
+fn slots_of<'t>(targets: &'t mut Targets, kind: &str, section: Section) -> &'t mut Vec<Option<Id>> {
+    match (kind, section) {
+        ("der", _) => &mut targets.derivatives,
+        ("crossing", _) => &mut targets.crossings,
+        ("output", _) => &mut targets.outputs,
+        (_, Section::Samples) => &mut targets.sample_updates,
+        _ => &mut targets.updates,
+    }
+}
+
+/// The whole value of an item once every element has been given.
+fn assigned_value(declared: Declared, slots: &[Option<Id>]) -> Option<Value> {
+    let Shape::Real { rows, cols } = declared.shape else {
+        return None;
+    };
+    let ids = slots[declared.offset..declared.offset + rows * cols]
+        .iter()
+        .copied()
+        .collect::<Option<Vec<Id>>>()?;
+    Some(Value {
+        rows,
+        cols,
+        ids,
+        boolean: false,
+    })
+}
+
+/// Element `k` (flat, row-major) of an item with `cols` columns: `y[2]`, `m[1][0]`.
+fn element_label(name: &str, cols: usize, k: usize) -> String {
+    if cols == 1 {
+        format!("{name}[{k}]")
+    } else {
+        format!("{name}[{}][{}]", k / cols, k % cols)
+    }
+}
+
+/// What is given twice: the target as written when all of it is, else the first
+/// element given before.
+fn taken_label(target: &Target, taken: &[usize], name: &Ident) -> String {
+    if taken.len() == target.slots.len() {
+        return target.label.clone();
+    }
+    let Shape::Real { cols, .. } = target.declared.shape else {
+        return target.label.clone();
+    };
+    element_label(&name.to_string(), cols, taken[0] - target.declared.offset)
+}
+
+/// `` `a` ``, `` `a` and `b` ``, `` `a`, `b` and `c` `` (at most eight, then a count).
+fn listed(names: &[String]) -> String {
+    let quoted: Vec<String> = names.iter().take(8).map(|n| format!("`{n}`")).collect();
+    match (quoted.len(), names.len()) {
+        (_, n) if n > 8 => format!("{} and {} more", quoted.join(", "), n - 8),
+        (1, _) => quoted[0].clone(),
+        (k, _) => format!("{} and {}", quoted[..k - 1].join(", "), quoted[k - 1]),
     }
 }
 

@@ -229,18 +229,29 @@ impl ModelDecl {
             for end in [&link.from, &link.to] {
                 let first = &end.segments[0];
                 match self.field(&first.name) {
-                    None => errors.push(syn::Error::new(
-                        first.name.span(),
-                        format!(
-                            "`{}` is not a field of this model; its fields are {}",
-                            key(&first.name),
-                            self.fields
-                                .iter()
-                                .map(|f| format!("`{}`", key(&f.name)))
-                                .collect::<Vec<_>>()
-                                .join(", ")
-                        ),
-                    )),
+                    None => {
+                        let name = key(&first.name);
+                        let closest = self
+                            .fields
+                            .iter()
+                            .map(|f| key(&f.name))
+                            .map(|f| (strsim::damerau_levenshtein(&name, &f), f))
+                            .filter(|(d, _)| *d <= (name.len() / 3).max(1))
+                            .min_by_key(|(d, _)| *d)
+                            .map(|(_, f)| format!("did you mean `{f}`? "))
+                            .unwrap_or_default();
+                        errors.push(syn::Error::new(
+                            first.name.span(),
+                            format!(
+                                "`{name}` is not a field of this model; {closest}its fields are {}",
+                                self.fields
+                                    .iter()
+                                    .map(|f| format!("`{}`", key(&f.name)))
+                                    .collect::<Vec<_>>()
+                                    .join(", ")
+                            ),
+                        ))
+                    }
                     Some((_, field)) => {
                         if first.index.is_some() && matches!(field.holding, Holding::One) {
                             errors.push(syn::Error::new(

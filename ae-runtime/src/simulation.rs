@@ -16,11 +16,17 @@ pub enum SimulationError {
     Output(#[from] OutputError),
 }
 
-/// The recorded outputs and what the run cost.
+/// The recorded outputs and what the run did: its statistics, its switch events and
+/// its final continuous state (the final discrete states stay in the model:
+/// [`Model::switch_states`], [`Model::sample_states`]).
 #[derive(Debug, Clone, PartialEq)]
 pub struct Simulation {
     pub history: TimeHistory,
-    pub summary: RunSummary,
+    /// Steps, evaluations, factorisations, instants.
+    pub stats: crate::solve::Stats,
+    /// The switch events, in time order (`index` names a switch: [`Model::switch_label`]).
+    pub events: Vec<crate::solve::Event>,
+    pub final_state: Vec<f64>,
 }
 
 impl<C: Part> Model<C> {
@@ -82,6 +88,16 @@ impl<C: Part> Model<C> {
         if let Some(e) = failure {
             return Err(e.into());
         }
-        Ok(Simulation { history, summary })
+        let RunSummary {
+            stats,
+            events,
+            final_state,
+        } = summary;
+        Ok(Simulation {
+            history,
+            stats,
+            events,
+            final_state,
+        })
     }
 }

@@ -67,7 +67,7 @@ fn one_copy_at_rtol_1e11_matches_a_tight_run_to_1e6() {
             atol: rtol,
             ..SimOptions::default()
         };
-        model.simulate(&options, &[]).unwrap().summary.final_state
+        model.simulate(&options, &[]).unwrap().final_state
     };
     let reference = run(Method::DormandPrince, 1e-12);
     let gear = run(Method::Gear, 1e-11);

@@ -873,7 +873,7 @@ fn run_gust(set: &[(&str, &[f64])], options: &SimOptions) -> GustRun {
         t: h.time.clone(),
         wm: [column("gu.wm(1)"), column("gu.wm(2)"), column("gu.wm(3)")],
         dp: column("gu.dp"),
-        events: sim.summary.events.iter().map(|e| e.t).collect(),
+        events: sim.events.iter().map(|e| e.t).collect(),
     }
 }
 

@@ -227,7 +227,7 @@ fn worst_relative_error(
             .fold(0.0, f64::max);
         worst = worst.max(error / peak);
     }
-    (worst, run.summary.stats)
+    (worst, run.stats)
 }
 
 #[test]
@@ -262,7 +262,7 @@ fn the_gusts_switch_on_and_off_at_the_located_times() {
     let run = model
         .simulate(&options, &["gu.wm(3)", "gu11.wm(2)"])
         .unwrap();
-    let times: Vec<f64> = run.summary.events.iter().map(|e| e.t).collect();
+    let times: Vec<f64> = run.events.iter().map(|e| e.t).collect();
     assert_eq!(times.len(), 4, "two switches on and two off: {times:?}");
     for t in times {
         assert!(
@@ -294,7 +294,7 @@ fn sparse_and_dense_newton_solves_give_the_same_run() {
         model().simulate(&options, &OUTPUTS).unwrap()
     };
     let (sparse, dense) = (run(LinearSolver::Sparse), run(LinearSolver::Dense));
-    assert_eq!(sparse.summary.stats.steps, dense.summary.stats.steps);
+    assert_eq!(sparse.stats.steps, dense.stats.steps);
     for (s, d) in sparse.history.rows.iter().zip(&dense.history.rows) {
         for (a, b) in s.iter().zip(d) {
             assert!((a - b).abs() <= 1e-9 * (1.0 + b.abs()), "{a} vs {b}");

@@ -2394,6 +2394,507 @@ fn tuple_let_binds_all_names_from_the_values_before_it() {
     }
 }
 
+// ---------------------------------------------------------------------------------
+// Sized components: `struct Name<const N: usize> where N in a..=b`, one impl of
+// `Component` per size; `for` loops and equations of elements
+// ---------------------------------------------------------------------------------
+
+component! {
+    /// FU-like: N functions of one variable each, `y_i = g_i f_i(x_i)`, the functions
+    /// being the columns 2..N+1 of one table `[x, f_1 .. f_N]`.
+    struct Functions<const N: usize> where N in 1..=4 {
+        parameters {
+            /// x, f_1 .. f_N
+            fun: Table<{N + 1}> [-],
+            /// Gains
+            gain: [f64; N] [-] = 1.0,
+        }
+        inputs {
+            /// The variable of each function
+            x: [f64; N] [-] = 0.0,
+        }
+        outputs {
+            y: [f64; N] [-],
+        }
+        equations {
+            for i in 0..N {
+                y[i] = gain[i] * lookup(fun, x[i])[i];
+            }
+        }
+    }
+}
+
+/// Knots of the functions' table, and three functions on them (column k of `FUNS`).
+const KNOTS: [f64; 3] = [0.0, 1.0, 3.0];
+const FUNS: [[f64; 3]; 3] = [[1.0, 2.0, -1.0], [3.0, 0.0, 0.5], [11.0, 1.0, 4.5]];
+
+/// The flat rows `[x, f_1 .. f_n]` of the first `n` functions.
+fn function_table(n: usize) -> Vec<f64> {
+    KNOTS
+        .iter()
+        .zip(&FUNS)
+        .flat_map(|(&x, f)| std::iter::once(x).chain(f[..n].iter().copied()))
+        .collect()
+}
+
+/// Function `k` by hand: linear between the knots, extended linearly beyond the ends;
+/// with its slope.
+fn function_by_hand(k: usize, x: f64) -> (f64, f64) {
+    let segment = if x < KNOTS[1] { 0 } else { 1 };
+    let (x0, x1) = (KNOTS[segment], KNOTS[segment + 1]);
+    let (y0, y1) = (FUNS[segment][k], FUNS[segment + 1][k]);
+    let slope = (y1 - y0) / (x1 - x0);
+    (y0 + slope * (x - x0), slope)
+}
+
+fn check_functions<const N: usize>(gains: [f64; N], points: &[[f64; N]])
+where
+    Functions<N>: Component,
+{
+    let m = Functions::<N>::META;
+    assert_eq!(m.type_name, format!("Functions<{N}>"));
+    assert_eq!((m.nx(), m.nu(), m.ny(), m.ns(), m.nd()), (0, N, N, 0, 0));
+    expect_port(&m.parameters[0], "fun", (0, N + 1, 0), "-", "x, f_1 .. f_N");
+    // (a table counts no scalars in the offsets)
+    expect_port(&m.parameters[1], "gain", (N, 1, 0), "-", "Gains");
+    expect_port(
+        &m.inputs[0],
+        "x",
+        (N, 1, 0),
+        "-",
+        "The variable of each function",
+    );
+    expect_port(&m.outputs[0], "y", (N, 1, 0), "-", "");
+    // y_i depends on x_i only
+    let diagonal: Vec<(u32, u32)> = (0..N as u32).map(|i| (i, i)).collect();
+    assert_eq!(m.dydu, &diagonal[..]);
+    assert!(m.dfdx.is_empty() && m.dfdu.is_empty() && m.dydx.is_empty());
+
+    // the generic Default: every gain 1, a table of one row of N + 1 zeros
+    let mut c = Functions::<N>::default();
+    assert_eq!((c.gain, c.fun.cols(), c.fun.rows()), ([1.0; N], N + 1, 1));
+    c.set_parameter("fun", &function_table(N)).unwrap();
+    c.set_parameter("gain", &gains).unwrap();
+    assert_eq!(c.parameter("gain").unwrap(), gains);
+    assert_eq!(
+        c.set_parameter("gain", &[1.0; 5]),
+        Err(ParameterError::WrongLength {
+            component: m.type_name,
+            name: "gain".to_string(),
+            expected: N,
+            given: 5,
+        })
+    );
+    // rows of N + 1 columns, or the table is refused
+    assert!(matches!(
+        c.set_parameter("fun", &function_table(N)[1..]),
+        Err(ParameterError::Table { .. })
+    ));
+    for x in points {
+        let by_hand: Vec<(f64, f64)> = (0..N).map(|k| function_by_hand(k, x[k])).collect();
+        let expected: Vec<f64> = (0..N).map(|k| gains[k] * by_hand[k].0).collect();
+        assert_close(
+            &outputs_of(&c, 0.0, &[], &[], x),
+            &expected,
+            "Functions outputs",
+        );
+        let [_, _, _, yu] = jacobian_of(&c, 0.0, &[], &[], x);
+        let slopes: Vec<f64> = (0..N).map(|k| gains[k] * by_hand[k].1).collect();
+        assert_close(&yu, &slopes, "Functions dy/du");
+        assert_jacobian(&c, 0.0, &[], &[], x);
+    }
+}
+
+#[test]
+fn functions_at_one_and_three_interpolate_their_columns() {
+    // inside both segments and beyond both ends (extrapolated); no point on a knot
+    check_functions::<1>([2.0], &[[0.3], [1.7], [-0.5], [4.2]]);
+    check_functions::<3>(
+        [1.0, -2.0, 0.5],
+        &[[0.3, 1.7, -0.5], [4.2, 0.05, 2.6], [-1.5, 3.5, 0.9]],
+    );
+    // the sizes scale the metadata
+    assert_eq!(Functions::<1>::META.dydu.len(), 1);
+    assert_eq!(Functions::<4>::META.dydu.len(), 4);
+    assert_eq!(Functions::<4>::META.parameters[0].cols, 5);
+}
+
+component! {
+    /// A bank of N first-order lags `x_i' = (u_i - x_i) / tau_i`, and their mean.
+    struct LagBank<const N: usize> where N in 1..=4 {
+        parameters {
+            /// Time constants
+            tau: [f64; N] [s] = 1.0 where > 0.0,
+        }
+        inputs {
+            u: [f64; N] [-] = 0.0,
+        }
+        states {
+            x: [f64; N] [-] = 0.5,
+        }
+        outputs {
+            y: [f64; N] [-],
+            mean: f64 [-],
+        }
+        equations {
+            for i in 0..N {
+                der(x[i]) = (u[i] - x[i]) / tau[i];
+            }
+            y = x;
+            mean = sum(x) / N;
+        }
+    }
+}
+
+fn check_lag_bank<const N: usize>()
+where
+    LagBank<N>: Component,
+{
+    let m = LagBank::<N>::META;
+    assert_eq!(m.type_name, format!("LagBank<{N}>"));
+    assert_eq!((m.nx(), m.nu(), m.ny()), (N, N, N + 1));
+    assert_eq!(
+        (m.state_initial, m.input_defaults),
+        (&[0.5; N][..], &[0.0; N][..])
+    );
+    expect_port(&m.parameters[0], "tau", (N, 1, 0), "s", "Time constants");
+    expect_port(&m.states[0], "x", (N, 1, 0), "-", "");
+    // exactly diagonal: each lag on its own state and input
+    let diagonal: Vec<(u32, u32)> = (0..N as u32).map(|i| (i, i)).collect();
+    assert_eq!(m.dfdx, &diagonal[..]);
+    assert_eq!(m.dfdu, &diagonal[..]);
+    // y = x, then the mean on every state
+    let mut dydx = diagonal.clone();
+    dydx.extend((0..N as u32).map(|j| (N as u32, j)));
+    assert_eq!(m.dydx, &dydx[..]);
+    assert!(m.dydu.is_empty());
+
+    let mut c = LagBank::<N>::default();
+    assert_eq!(c.tau, [1.0; N]);
+    let tau: Vec<f64> = (0..N).map(|i| 0.5 + i as f64).collect();
+    c.set_parameter("tau", &tau).unwrap();
+    let mut refused = tau.clone();
+    refused[N - 1] = 0.0;
+    assert!(matches!(
+        c.set_parameter("tau", &refused),
+        Err(ParameterError::OutOfRange { value, .. }) if value == 0.0
+    ));
+    let x: Vec<f64> = (0..N).map(|i| 0.3 - 0.7 * i as f64).collect();
+    let u: Vec<f64> = (0..N).map(|i| 1.5 + 0.25 * i as f64).collect();
+    let mean = x.iter().sum::<f64>() / N as f64;
+    let derivatives: Vec<f64> = (0..N).map(|i| (u[i] - x[i]) / tau[i]).collect();
+    let outputs: Vec<f64> = x.iter().copied().chain([mean]).collect();
+    assert_evaluates((&c, 0.0, &x, &[], &u), &outputs, &derivatives, "LagBank");
+    let [fx, fu, yx, _] = jacobian_of(&c, 0.0, &x, &[], &u);
+    let inverse: Vec<f64> = tau.iter().map(|t| 1.0 / t).collect();
+    assert_close(&fu, &inverse, "LagBank df/du");
+    assert_close(
+        &fx,
+        &inverse.iter().map(|v| -v).collect::<Vec<_>>(),
+        "LagBank df/dx",
+    );
+    let mut expected_yx = vec![1.0; N];
+    expected_yx.extend(vec![1.0 / N as f64; N]);
+    assert_close(&yx, &expected_yx, "LagBank dy/dx");
+    assert_eq!(assert_jacobian(&c, 0.0, &x, &[], &u), 4 * N);
+}
+
+#[test]
+fn a_bank_of_lags_has_its_exact_diagonal_jacobian_at_two_and_four() {
+    check_lag_bank::<2>();
+    check_lag_bank::<4>();
+}
+
+component! {
+    /// GA-like: N streams of white noise, each of its own RMS, held for `tau`.
+    struct Streams<const N: usize> where N in 1..=3 {
+        parameters {
+            tau: f64 [s] = 0.1,
+            rms: [f64; N] [-] = 1.0,
+        }
+        samples(tau) {
+            w: [f64; N] [-] = 0.0,
+        }
+        outputs {
+            y: [f64; N] [-],
+        }
+        equations {
+            for i in 0..N {
+                update(w[i]) = rms[i] * normal();
+            }
+            y = w;
+        }
+    }
+}
+
+#[test]
+fn noise_streams_draw_in_element_order() {
+    let m = Streams::<3>::META;
+    assert_eq!((m.nd(), m.ny(), m.sample_initial), (3, 3, &[0.0; 3][..]));
+    assert_eq!(m.dydd, &[(0, 0), (1, 1), (2, 2)]);
+    // a draw is a constant: the updates depend on nothing
+    assert!(m.dgdd.is_empty() && m.dgdx.is_empty() && m.dgdu.is_empty());
+    let mut c = Streams::<3>::default();
+    let rms = [0.5, 2.0, -1.5];
+    c.set_parameter("rms", &rms).unwrap();
+    for seed in [1, 7, 42] {
+        let mut hand = Stream::new(seed, "test");
+        let draws = [hand.normal(), hand.normal(), hand.normal()];
+        let expected: Vec<f64> = (0..3).map(|i| rms[i] * draws[i]).collect();
+        assert_eq!(
+            sample_update_of(&c, seed, (0.0, &[], &[0.0; 3], &[])),
+            expected,
+            "seed {seed}"
+        );
+        // one draw per element, no more
+        let mut rng = Stream::new(seed, "test");
+        c.sample_update(0.0, &[], &[0.0; 3], &[], &mut rng, &mut [0.0; 3]);
+        assert_eq!(rng, hand);
+    }
+    assert_eq!(c.sample_clock(0.0, &[], &[0.0; 3], &[]), [0.1, 0.0]);
+    assert_eq!(
+        outputs_of(&c, 0.0, &[], &[0.25, -1.0, 3.0], &[]),
+        [0.25, -1.0, 3.0]
+    );
+    // one stream: one draw
+    let one = Streams::<1>::default();
+    let expected = Stream::new(5, "test").normal();
+    assert_eq!(
+        sample_update_of(&one, 5, (0.0, &[], &[0.0], &[])),
+        [expected]
+    );
+}
+
+component! {
+    /// Equations of elements: partial assignment, switches and resets per element,
+    /// nested `for`s over a matrix, a `let` per iteration, indices read as numbers.
+    struct Elements<const N: usize> where N in 2..=3 {
+        inputs {
+            m: [[f64; 3]; N] [-] = 0.0,
+        }
+        states {
+            x: [f64; N] [-] = 2.0,
+        }
+        switches {
+            hits: [f64; N] [-] = 0.0,
+        }
+        outputs {
+            ends: [f64; 2] [-],
+            p: [[f64; 3]; N] [-],
+            rows: [f64; N] [-],
+        }
+        equations {
+            ends[1] = x[N - 1];
+            ends[0] = 2.0 * x[0];
+            for i in 0..N {
+                let r = m[i];
+                rows[i] = sum(r) + i;
+                for j in 0..3 {
+                    let w = i + j;
+                    p[i][j] = w * r[j] * x[i];
+                }
+                der(x[i]) = -x[i] * (i + 1);
+                crossing(hits[i]) = falling(x[i] - 1.0);
+                update(hits[i]) = hits[i] + 1.0;
+                reset(x[i], hits[i]) = 2.0 * (i + 1);
+            }
+        }
+    }
+}
+
+fn check_elements<const N: usize>()
+where
+    Elements<N>: Component,
+{
+    let m = Elements::<N>::META;
+    assert_eq!((m.nx(), m.nu(), m.ns(), m.ny()), (N, 3 * N, N, 2 + 4 * N));
+    expect_port(&m.inputs[0], "m", (N, 3, 0), "-", "");
+    expect_port(&m.outputs[1], "p", (N, 3, 2), "-", "");
+    assert_eq!(m.directions, &[Direction::Falling; N][..]);
+    let c = Elements::<N>::default();
+    let x: Vec<f64> = (0..N).map(|i| 0.4 + 0.9 * i as f64).collect();
+    let u: Vec<f64> = (0..3 * N).map(|k| (k as f64 * 0.37).sin()).collect();
+    let s: Vec<f64> = (0..N).map(|i| i as f64).collect();
+    let mut outputs = vec![2.0 * x[0], x[N - 1]];
+    for i in 0..N {
+        for j in 0..3 {
+            outputs.push((i + j) as f64 * u[3 * i + j] * x[i]);
+        }
+    }
+    for i in 0..N {
+        outputs.push(u[3 * i] + u[3 * i + 1] + u[3 * i + 2] + i as f64);
+    }
+    let derivatives: Vec<f64> = (0..N).map(|i| -x[i] * (i + 1) as f64).collect();
+    assert_evaluates((&c, 0.0, &x, &s, &u), &outputs, &derivatives, "Elements");
+    let crossings: Vec<f64> = x.iter().map(|v| v - 1.0).collect();
+    assert_close(
+        &crossings_of(&c, 0.0, &x, &s, &u),
+        &crossings,
+        "Elements crossings",
+    );
+    // element 1 fires: its own update and reset only
+    let mut fired = vec![false; N];
+    fired[1] = true;
+    let (s_new, x_new) = switch_updates_of(&c, &fired, (0.0, &x, &s, &u));
+    let mut s_expected = vec![None; N];
+    s_expected[1] = Some(s[1] + 1.0);
+    let mut x_expected = vec![None; N];
+    x_expected[1] = Some(4.0);
+    assert_written(&s_new, &s_expected, "Elements update");
+    assert_written(&x_new, &x_expected, "Elements reset");
+    let diagonal: Vec<(u32, u32)> = (0..N as u32).map(|i| (i, i)).collect();
+    assert_eq!(m.dfdx, &diagonal[..]);
+    assert_jacobian(&c, 0.0, &x, &s, &u);
+}
+
+#[test]
+fn element_equations_switches_and_resets_per_element() {
+    check_elements::<2>();
+    check_elements::<3>();
+}
+
+component! {
+    /// Equations of whole vectors.
+    struct ByVectors {
+        inputs {
+            u: [f64; 3] [-] = 0.0,
+        }
+        states {
+            x: [f64; 3] [-] = 0.0,
+        }
+        outputs {
+            y: [f64; 3] [-],
+        }
+        equations {
+            der(x) = u - 2.0 * x;
+            y = [x[0] * u[0], x[1] * u[1], x[2] * u[2]];
+        }
+    }
+}
+
+component! {
+    /// The same equations by elements, in pieces and in another order.
+    struct ByElements {
+        inputs {
+            u: [f64; 3] [-] = 0.0,
+        }
+        states {
+            x: [f64; 3] [-] = 0.0,
+        }
+        outputs {
+            y: [f64; 3] [-],
+        }
+        equations {
+            for i in 0..3 {
+                der(x[i]) = u[i] - 2.0 * x[i];
+            }
+            y[2] = x[2] * u[2];
+            for i in 0..=1 {
+                y[i] = x[i] * u[i];
+            }
+        }
+    }
+}
+
+#[test]
+fn equations_by_elements_equal_equations_by_vectors() {
+    let (v, e) = (ByVectors::META, ByElements::META);
+    assert_eq!(
+        (v.dfdx, v.dfdu, v.dydx, v.dydu),
+        (e.dfdx, e.dfdu, e.dydx, e.dydu)
+    );
+    let (cv, ce) = (ByVectors::default(), ByElements::default());
+    for (x, u) in [
+        ([0.3, -1.2, 2.0], [1.0, 0.5, -0.25]),
+        ([4.0, 0.0, -3.5], [0.1, 0.2, 0.3]),
+    ] {
+        assert_eq!(
+            outputs_of(&cv, 0.0, &x, &[], &u),
+            outputs_of(&ce, 0.0, &x, &[], &u)
+        );
+        assert_eq!(
+            derivatives_of(&cv, 0.0, &x, &[], &u),
+            derivatives_of(&ce, 0.0, &x, &[], &u)
+        );
+        assert_eq!(
+            jacobian_of(&cv, 0.0, &x, &[], &u),
+            jacobian_of(&ce, 0.0, &x, &[], &u)
+        );
+    }
+}
+
+component! {
+    /// Two sizes: an N x M gain matrix, for every (N, M) in the ranges.
+    struct Gains<const N: usize, const M: usize> where N in 1..=2, M in 2..=3 {
+        parameters {
+            k: [[f64; M]; N] [-] = 1.0,
+        }
+        inputs {
+            u: [f64; M] [-] = 0.0,
+        }
+        outputs {
+            y: [f64; N] [-],
+        }
+        equations {
+            y = k * u;
+        }
+    }
+}
+
+#[test]
+fn two_sizes_give_an_impl_for_every_pair() {
+    let m = Gains::<2, 3>::META;
+    assert_eq!(m.type_name, "Gains<2, 3>");
+    expect_port(&m.parameters[0], "k", (2, 3, 0), "-", "");
+    assert_eq!(m.dydu.len(), 6);
+    let mut c = Gains::<2, 3>::default();
+    assert_eq!(c.k, [[1.0; 3]; 2]);
+    c.set_parameter("k", &[1.0, 2.0, 3.0, -1.0, 0.5, 4.0])
+        .unwrap();
+    assert_eq!(c.k, [[1.0, 2.0, 3.0], [-1.0, 0.5, 4.0]]);
+    let u = [0.5, -2.0, 1.5];
+    assert_close(
+        &outputs_of(&c, 0.0, &[], &[], &u),
+        &[0.5 - 4.0 + 4.5, -0.5 - 1.0 + 6.0],
+        "Gains<2, 3>",
+    );
+    assert_jacobian(&c, 0.0, &[], &[], &u);
+    // a 1 x 2 matrix: a row, stored as [[f64; 2]; 1]
+    let mut c = Gains::<1, 2>::default();
+    c.set_parameter("k", &[3.0, -1.0]).unwrap();
+    assert_eq!(c.parameter("k").unwrap(), [3.0, -1.0]);
+    assert_eq!(outputs_of(&c, 0.0, &[], &[], &[2.0, 5.0]), [1.0]);
+    assert_eq!(Gains::<1, 2>::META.parameters[0].rows, 1);
+    assert_eq!(Gains::<2, 2>::META.dydu.len(), 4);
+}
+
+ae::model! {
+    /// Sized components as parts: three lags feed three functions, element by element.
+    struct SizedParts { bank: LagBank<3>, fu: Functions<3> }
+    connect { bank.y => fu.x; }
+}
+
+#[test]
+fn sized_components_are_parts_of_models() {
+    let mut model = SizedParts::default().build().unwrap();
+    assert_eq!(model.n_states(), 3);
+    model
+        .set_parameter("fu", "fun", &function_table(3))
+        .unwrap();
+    model
+        .set_parameter("bank", "tau", &[0.5, 2.0, 4.0])
+        .unwrap();
+    // at x = 0.5 (the initial state) every function is on its first segment
+    let x0 = model.initial_state().to_vec();
+    assert_eq!(x0, [0.5; 3]);
+    let lin = model.linearize(0.0, &x0, &[], &["fu.y"]).unwrap();
+    for i in 0..3 {
+        assert_eq!(lin.a[(i, i)], -1.0 / [0.5, 2.0, 4.0][i]);
+        assert_eq!(lin.c[(i, i)], function_by_hand(i, 0.5).1);
+    }
+    assert_eq!(lin.c[(0, 1)], 0.0);
+}
+
 mod documented_example {
     //! The syntax summary in `ae_macros::component`'s documentation, compiled as written.
     use ae::component;
@@ -2470,5 +2971,64 @@ mod documented_example {
         c.sample_update(0.0, &x, &s, &u, &mut Stream::new(3, "name"), &mut s_new);
         let noise = Stream::new(3, "name").normal();
         assert_eq!(s_new, [1.0, 0.5 * 0.25 + 7.0 + 0.1 * noise]);
+    }
+}
+
+mod documented_sized_example {
+    //! The example of sizes in `ae_macros::component`'s documentation, compiled as
+    //! written.
+    use ae::component;
+    use ae::runtime::check::component_jacobian;
+    use ae::runtime::random::Stream;
+    use ae::runtime::Component;
+
+    component! {
+        /// N first-order lags.
+        pub struct Bank<const N: usize> where N in 1..=12 {
+            parameters { tau: [f64; N] [s] = 1.0 where > 0.0,
+                         k: [[f64; 3]; N] [-] = 0.5,
+                         fun: Table<{N + 1}> [-], }
+            inputs     { u: [f64; N] [-] = 0.0, }
+            states     { x: [f64; N] [-] = 0.0, }
+            samples(0.1) { w: [f64; N] [-] = 0.0, }
+            outputs    { y: [f64; N] [-], mean: f64 [-], ends: [f64; 2] [-], }
+            equations {
+                for i in 0..N {
+                    let e = u[i] - x[i] + w[i];
+                    der(x[i]) = e / tau[i];
+                    y[i] = lookup(fun, x[i])[i] + dot(k[i], [1.0, 0.0, i]);
+                    update(w[i]) = 0.1 * normal();
+                }
+                mean = sum(x) / N;
+                ends[0] = x[0];
+                ends[1] = x[N - 1];
+            }
+        }
+    }
+
+    #[test]
+    fn the_documented_sized_example_compiles_and_differentiates() {
+        let mut bank = Bank::<4>::default();
+        assert_eq!(Bank::<4>::META.type_name, "Bank<4>");
+        assert_eq!(Bank::<12>::META.nx(), 12);
+        // f_i(x) = i + 1 + x: rows [x, f1 .. f4] at x = 0 and 1
+        let mut rows = vec![0.0, 1.0, 2.0, 3.0, 4.0];
+        rows.extend([1.0, 2.0, 3.0, 4.0, 5.0]);
+        bank.set_parameter("fun", &rows).unwrap();
+        let (x, u) = ([0.5, -1.0, 2.0, 0.25], [1.0, 2.0, 3.0, 4.0]);
+        let s = [0.1, 0.2, 0.3, 0.4];
+        let mut dx = [0.0; 4];
+        bank.derivatives(0.0, &x, &s, &u, &mut dx);
+        assert_eq!(dx, [0.6, 3.2, 1.3, 4.15]);
+        // y_i = (i + 1 + x_i) + 0.5 (1 + i), then the mean and the ends
+        let mut y = [0.0; 7];
+        bank.outputs(0.0, &x, &s, &u, &mut y);
+        assert_eq!(y, [2.0, 2.0, 6.5, 6.25, 1.75 / 4.0, 0.5, 0.25]);
+        let check = component_jacobian(&bank, 0.0, &x, &s, &u);
+        assert!(check.max_error < 1e-8, "{}", check.worst);
+        let mut s_new = [0.0; 4];
+        bank.sample_update(0.0, &x, &s, &u, &mut Stream::new(3, "bank"), &mut s_new);
+        let mut hand = Stream::new(3, "bank");
+        assert_eq!(s_new, [(); 4].map(|_| 0.1 * hand.normal()));
     }
 }

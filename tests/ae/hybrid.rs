@@ -135,7 +135,7 @@ fn the_bouncing_ball_written_the_obvious_way_bounces_at_the_closed_form_times() 
         let opts = options(method, t_stop, 0.005);
         let mut model = Bouncing::default().build().unwrap();
         let run = model.simulate(&opts, &["ball.height"]).unwrap();
-        let times: Vec<f64> = run.summary.events.iter().map(|e| e.t).collect();
+        let times: Vec<f64> = run.events.iter().map(|e| e.t).collect();
         let lowest = run
             .history
             .rows
@@ -147,7 +147,7 @@ fn the_bouncing_ball_written_the_obvious_way_bounces_at_the_closed_form_times() 
 
         let mut model = BouncingDown::default().build().unwrap();
         let run = model.simulate(&opts, &["ball.height"]).unwrap();
-        let times: Vec<f64> = run.summary.events.iter().map(|e| e.t).collect();
+        let times: Vec<f64> = run.events.iter().map(|e| e.t).collect();
         let lowest = run
             .history
             .rows
@@ -227,7 +227,7 @@ fn a_step_pushes_a_latch_across_its_threshold_at_the_same_instant() {
         let run = model
             .simulate(&options(method, 3.0, 0.5), &["latch.x", "latch.latched"])
             .unwrap();
-        let fired: Vec<(usize, f64)> = run.summary.events.iter().map(|e| (e.index, e.t)).collect();
+        let fired: Vec<(usize, f64)> = run.events.iter().map(|e| (e.index, e.t)).collect();
         assert_eq!(fired.len(), 2, "{method:?}: {fired:?}");
         assert_eq!((fired[0].0, fired[1].0), (0, 1));
         assert!((fired[1].1 - 1.0).abs() < 1e-14, "{method:?}: {fired:?}");
@@ -321,7 +321,7 @@ fn a_three_mode_actuator_follows_its_piecewise_closed_form() {
         let run = model
             .simulate(&options(method, 1.5, 0.01), &["act.pos"])
             .unwrap();
-        let modes: Vec<f64> = run.summary.events.iter().map(|e| e.t).collect();
+        let modes: Vec<f64> = run.events.iter().map(|e| e.t).collect();
         assert_eq!(modes.len(), 3, "{method:?}: {modes:?}");
         assert!((modes[0] - 0.5).abs() < 1e-15, "{method:?}: {modes:?}");
         assert!((modes[1] - 0.9).abs() < 1e-9, "{method:?}: {modes:?}");
@@ -412,7 +412,7 @@ fn a_sampled_filter_matches_its_difference_equation_at_every_sample() {
             .unwrap();
         let (mut y0, mut y1) = (0.1, -0.2);
         assert_eq!(run.history.len(), 41);
-        assert_eq!(run.summary.stats.samples, 41, "{method:?}");
+        assert_eq!(run.stats.samples, 41, "{method:?}");
         for (k, (&t, row)) in run.history.time.iter().zip(&run.history.rows).enumerate() {
             let u = (3.0 * k as f64 * tau).sin();
             (y0, y1) = (1.5 * y0 - 0.7 * y1 + 0.2 * u, y0);
@@ -735,7 +735,7 @@ fn a_relay_without_states_sees_every_crossing() {
         let run = model
             .simulate(&options(method, 10.5, 0.1), &["relay.y"])
             .unwrap();
-        let times: Vec<f64> = run.summary.events.iter().map(|e| e.t).collect();
+        let times: Vec<f64> = run.events.iter().map(|e| e.t).collect();
         assert_eq!(times.len(), 4, "{method:?}: {times:?}");
         for (t, e) in times.iter().zip(expected) {
             assert!((t - e).abs() < 1e-12, "{method:?}: {times:?}");

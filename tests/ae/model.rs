@@ -209,7 +209,7 @@ fn wiring_mistakes_are_refused_with_names() {
     let e = error_of(UnknownPort::default().build());
     assert_eq!(
         e.to_string(),
-        "component `inner.lag` (Lag) has no output named `z`"
+        "component `inner.lag` (Lag) has no output named `z`; did you mean `y`?"
     );
 
     let e = error_of(UnknownInstance::default().build());

@@ -95,7 +95,6 @@ fn a_zero_order_hold_holds_the_sample_taken_at_each_tau() {
     // multiple of tau. (The clock accumulates `next + tau`, so its twentieth tick
     // falls a rounding error after t_stop = 1; sample states count their ticks.)
     let ticks: Vec<f64> = run
-        .summary
         .events
         .iter()
         .filter(|e| e.index == 0)

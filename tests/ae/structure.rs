@@ -310,3 +310,63 @@ fn an_ambiguous_short_name_is_refused_with_the_candidates() {
          could be pods[0].en or pods[1].en"
     );
 }
+
+#[test]
+fn a_typo_in_a_name_gets_a_suggestion() {
+    let mut model = EngineBank::default().build().unwrap();
+    let error = model.set_parameter("en[1]", "tmxx", &[1.0]).unwrap_err();
+    assert_eq!(
+        error.to_string(),
+        "component `en[1]` (Engine) has no parameter named `tmxx`; did you mean `tmx`?"
+    );
+    let error = model.signal("xf[2].mm").unwrap_err();
+    assert_eq!(
+        error.to_string(),
+        "`xf[2].mm` is not an output, a state or a sample state of any instance; did you \
+         mean `xf[2].m`?"
+    );
+}
+
+#[test]
+fn switch_initial_values_are_set_per_instance() {
+    // Expected: demo 1's gusts (TST = 1 s, LEN = 5 s, demo1_gusts.ax). The longitudinal
+    // one, its switch set to 1 (during the gust), blows from t = 0 and ends at
+    // TST + LEN = 6 s, with no start event; the lateral one, untouched, starts at 1 s.
+    let mut model = Demo1Nested::default().build().unwrap();
+    demo1::configure(&mut model, &data_dir()).unwrap();
+    model.set_initial("lon.gu.sw", &[1.0]).unwrap();
+    let options = SimOptions {
+        t_stop: 8.0,
+        dt_out: 0.5,
+        ..SimOptions::default()
+    };
+    let run = model
+        .simulate(&options, &["lon.gu.wm(3)", "lat.gu11.wm(2)"])
+        .unwrap();
+    let first = &run.history.rows[0];
+    assert!(
+        first[0] != 0.0,
+        "the longitudinal gust is on from the start: {first:?}"
+    );
+    assert_eq!(first[1], 0.0, "the lateral gust waits for its start");
+    let events: Vec<(String, f64)> = run
+        .events
+        .iter()
+        .map(|e| (model.switch_label(e.index), e.t))
+        .collect();
+    let expect = |name: &str, t: f64| {
+        events
+            .iter()
+            .filter(|(n, _)| n == name)
+            .map(|(_, te)| *te)
+            .any(|te| (te - t).abs() < 1e-9)
+    };
+    assert!(
+        expect("lon.gu.sw", 6.0) && !expect("lon.gu.sw", 1.0),
+        "{events:?}"
+    );
+    assert!(
+        expect("lat.gu11.sw", 1.0) && expect("lat.gu11.sw", 6.0),
+        "{events:?}"
+    );
+}

@@ -59,6 +59,14 @@ impl<C: Part> Model<C> {
         (0..self.nd).map(|j| self.s[self.sample_slot(j)]).collect()
     }
 
+    /// Where switch scalar `i` lives in the discrete vector.
+    pub(super) fn switch_slot(&self, i: usize) -> usize {
+        // The last instance starting at or before `i` owns it: instances without
+        // switches before the owner share its start, those after start beyond `i`.
+        let k = self.offsets.partition_point(|o| o.z <= i).saturating_sub(1);
+        self.offsets[k].s + i - self.offsets[k].z
+    }
+
     /// Number of switch scalars (zero-crossing functions).
     pub fn n_switches(&self) -> usize {
         self.nz

@@ -27,7 +27,7 @@ pub use parts::{checks, join_path, Instance, Link, Part, Step};
 
 use discrete::Clock;
 use jacobian::{block_starts, ChainOp, SparseRows};
-use names::{Kind, EMPTY_PORT};
+use names::{did_you_mean, unknown_port, Kind, EMPTY_PORT};
 use wiring::{evaluation_order, owners, resolve_links};
 
 use crate::random::Stream;
@@ -40,14 +40,16 @@ use crate::component::{
 /// Why a model could not be built or addressed.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum ModelError {
-    #[error("no component instance named `{0}`")]
-    UnknownInstance(String),
-    #[error("component `{instance}` ({type_name}) has no {kind} named `{port}`")]
+    #[error("no component instance named `{name}`{hint}")]
+    UnknownInstance { name: String, hint: String },
+    #[error("component `{instance}` ({type_name}) has no {kind} named `{port}`{hint}")]
     UnknownPort {
         instance: String,
         type_name: &'static str,
         kind: &'static str,
         port: String,
+        /// `; did you mean ...?` when a name is close.
+        hint: String,
     },
     #[error("cannot connect {from} ({from_len} values) to {to} ({to_len} values)")]
     SizeMismatch {
@@ -74,8 +76,8 @@ pub enum ModelError {
     InputConnected { input: String, source_port: String },
     #[error("`{name}` names no parameter, free input or state of any instance{hint}")]
     UnknownName { name: String, hint: String },
-    #[error("`{name}` is not an output, a state or a sample state of any instance")]
-    UnknownSignal { name: String },
+    #[error("`{name}` is not an output, a state or a sample state of any instance{hint}")]
+    UnknownSignal { name: String, hint: String },
     #[error("{instance}.{name} holds {expected} values, {given} were given")]
     WrongLength {
         instance: String,

@@ -3,6 +3,48 @@
 
 use super::*;
 
+/// `"; did you mean `x`?"` for the candidate closest to `name` (case-insensitive
+/// Damerau-Levenshtein distance at most a third of the name, and at least 1), or "".
+pub(super) fn did_you_mean<'c>(name: &str, candidates: impl Iterator<Item = &'c str>) -> String {
+    let lower = name.to_ascii_lowercase();
+    let limit = (name.len() / 3).max(1);
+    candidates
+        .map(|c| {
+            (
+                strsim::damerau_levenshtein(&lower, &c.to_ascii_lowercase()),
+                c,
+            )
+        })
+        .filter(|&(d, _)| d <= limit)
+        .min_by_key(|&(d, _)| d)
+        .map(|(_, c)| format!("; did you mean `{c}`?"))
+        .unwrap_or_default()
+}
+
+/// No instance `name` among `instances`.
+pub(super) fn unknown_instance(name: &str, instances: &[Instance]) -> ModelError {
+    ModelError::UnknownInstance {
+        name: name.to_string(),
+        hint: did_you_mean(name, instances.iter().map(|i| i.name.as_str())),
+    }
+}
+
+/// Instance `inst` has no `kind` named `port` among `ports`.
+pub(super) fn unknown_port(
+    inst: &Instance,
+    kind: &'static str,
+    port: &str,
+    ports: &'static [Port],
+) -> ModelError {
+    ModelError::UnknownPort {
+        instance: inst.name.clone(),
+        type_name: inst.meta.type_name,
+        kind,
+        port: port.to_string(),
+        hint: did_you_mean(port, ports.iter().map(|p| p.name)),
+    }
+}
+
 pub(super) const EMPTY_PORT: Port = Port {
     name: "",
     rows: 0,
@@ -20,6 +62,7 @@ pub(super) enum Kind {
     State,
     Input,
     Sample,
+    Switch,
 }
 
 pub(super) fn split_element(name: &str) -> (&str, Option<usize>) {
@@ -183,7 +226,7 @@ impl<C: Part> Model<C> {
             .collect();
         match ending[..] {
             [k] => Ok(k),
-            [] => Err(ModelError::UnknownInstance(name.to_string())),
+            [] => Err(unknown_instance(name, &self.instances)),
             _ => Err(ModelError::UnknownName {
                 name: name.to_string(),
                 hint: format!(
@@ -212,6 +255,7 @@ impl<C: Part> Model<C> {
             Kind::State => meta.states,
             Kind::Input => meta.inputs,
             Kind::Sample => meta.samples,
+            Kind::Switch => meta.switches,
         };
         let (k, port_name) = match path.rsplit_once('.') {
             Some((instance, port)) => (self.instance_index(instance)?, port.to_string()),
@@ -237,6 +281,7 @@ impl<C: Part> Model<C> {
                 Kind::State => "state",
                 Kind::Input => "input",
                 Kind::Sample => "sample state",
+                Kind::Switch => "switch state",
             },
         );
         let base = match kind {
@@ -244,13 +289,10 @@ impl<C: Part> Model<C> {
             Kind::State => self.offsets[k].x,
             Kind::Input => self.offsets[k].u,
             Kind::Sample => self.offsets[k].d,
+            Kind::Switch => self.offsets[k].z,
         };
-        let port = find_port(ports, port_name).ok_or_else(|| ModelError::UnknownPort {
-            instance: inst.name.to_string(),
-            type_name: inst.meta.type_name,
-            kind: kind_name,
-            port: port_name.to_string(),
-        })?;
+        let port = find_port(ports, port_name)
+            .ok_or_else(|| unknown_port(inst, kind_name, port_name, ports))?;
         let indices: Vec<usize> = (0..port.len()).map(|e| base + port.offset + e).collect();
         match element {
             None => Ok(indices),
@@ -286,18 +328,23 @@ impl<C: Part> Model<C> {
     pub fn set_initial(&mut self, name: &str, values: &[f64]) -> Result<(), ModelError> {
         let indices = match self.resolve(name, Kind::State) {
             Ok(indices) => indices,
-            Err(state_error) => match self.resolve(name, Kind::Sample) {
-                Ok(samples) => {
-                    check_length(name, &samples, values)?;
-                    values.iter().try_for_each(|&v| finite(name, v))?;
-                    for (&j, &v) in samples.iter().zip(values) {
-                        let slot = self.sample_slot(j);
-                        self.s_initial[slot] = v;
-                    }
-                    return Ok(());
+            Err(state_error) => {
+                // Discrete states: the slots of sample states, then of switches.
+                let slots: Vec<usize> = match (
+                    self.resolve(name, Kind::Sample),
+                    self.resolve(name, Kind::Switch),
+                ) {
+                    (Ok(samples), _) => samples.iter().map(|&j| self.sample_slot(j)).collect(),
+                    (_, Ok(switches)) => switches.iter().map(|&i| self.switch_slot(i)).collect(),
+                    _ => return Err(state_error),
+                };
+                check_length(name, &slots, values)?;
+                values.iter().try_for_each(|&v| finite(name, v))?;
+                for (&slot, &v) in slots.iter().zip(values) {
+                    self.s_initial[slot] = v;
                 }
-                Err(_) => return Err(state_error),
-            },
+                return Ok(());
+            }
         };
         check_length(name, &indices, values)?;
         values.iter().try_for_each(|&v| finite(name, v))?;
@@ -315,11 +362,17 @@ impl<C: Part> Model<C> {
         values: &[f64],
     ) -> Result<(), ModelError> {
         let k = self.instance_index(instance)?;
+        let inst = &self.instances[k];
         self.components
-            .set_parameter(&self.instances[k].route, name, values)
-            .map_err(|source| ModelError::Parameter {
-                instance: self.instances[k].name.to_string(),
-                source,
+            .set_parameter(&inst.route, name, values)
+            .map_err(|source| match source {
+                ParameterError::Unknown { .. } => {
+                    unknown_port(inst, "parameter", name, inst.meta.parameters)
+                }
+                source => ModelError::Parameter {
+                    instance: inst.name.to_string(),
+                    source,
+                },
             })
     }
 
@@ -328,11 +381,9 @@ impl<C: Part> Model<C> {
         let k = self.instance_index(instance)?;
         self.components
             .parameter(&self.instances[k].route, name)
-            .ok_or_else(|| ModelError::UnknownPort {
-                instance: self.instances[k].name.to_string(),
-                type_name: self.instances[k].meta.type_name,
-                kind: "parameter",
-                port: name.to_string(),
+            .ok_or_else(|| {
+                let inst = &self.instances[k];
+                unknown_port(inst, "parameter", name, inst.meta.parameters)
             })
     }
 
@@ -355,8 +406,23 @@ impl<C: Part> Model<C> {
         }
         self.resolve(name, Kind::Sample)
             .map(Signal::Samples)
-            .map_err(|_| ModelError::UnknownSignal {
-                name: name.to_string(),
+            .map_err(|_| {
+                let (path, _) = split_element(name);
+                let signals: Vec<String> = self
+                    .instances
+                    .iter()
+                    .flat_map(|inst| {
+                        let m = inst.meta;
+                        [m.outputs, m.states, m.samples]
+                            .into_iter()
+                            .flatten()
+                            .map(move |p| format!("{}.{}", inst.name, p.name))
+                    })
+                    .collect();
+                ModelError::UnknownSignal {
+                    name: name.to_string(),
+                    hint: did_you_mean(path, signals.iter().map(String::as_str)),
+                }
             })
     }
 

@@ -32,7 +32,10 @@ pub(super) fn endpoint<'a>(
             port: None,
         });
     }
-    let unknown = || ModelError::UnknownInstance(path.to_string());
+    let unknown = || ModelError::UnknownInstance {
+        name: path.to_string(),
+        hint: did_you_mean(path, by_name.keys().map(String::as_str)),
+    };
     let (owner, port) = path.rsplit_once('.').ok_or_else(unknown)?;
     let &instance = by_name.get(&key(owner)).ok_or_else(unknown)?;
     let port = match port.split_once('[') {
@@ -98,11 +101,14 @@ pub(super) fn resolve_links(
                 pairs
             }
             (from_port, to_port) => {
-                let unknown = |kind, port: &str, k: usize| ModelError::UnknownPort {
-                    instance: instances[k].name.clone(),
-                    type_name: instances[k].meta.type_name,
-                    kind,
-                    port: port.to_string(),
+                let unknown = |kind, port: &str, k: usize| {
+                    let meta = instances[k].meta;
+                    let ports = if kind == "output" {
+                        meta.outputs
+                    } else {
+                        meta.inputs
+                    };
+                    unknown_port(&instances[k], kind, port, ports)
                 };
                 // A port on one side only: the same-named port on the other.
                 let (out_name, out_element) = from_port.or(to_port).unwrap_or(("", None));

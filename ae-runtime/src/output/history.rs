@@ -17,6 +17,15 @@ pub struct TimeHistory {
     pub rows: Vec<Vec<f64>>,
 }
 
+impl<'a> IntoIterator for &'a TimeHistory {
+    type Item = (f64, &'a [f64]);
+    type IntoIter = Box<dyn Iterator<Item = (f64, &'a [f64])> + 'a>;
+
+    fn into_iter(self) -> Self::IntoIter {
+        Box::new(self.iter())
+    }
+}
+
 impl TimeHistory {
     /// An empty history of the variables `names` with their `units`; missing units
     /// are left empty and surplus ones dropped.
@@ -61,6 +70,27 @@ impl TimeHistory {
     /// True when nothing has been pushed.
     pub fn is_empty(&self) -> bool {
         self.time.is_empty()
+    }
+
+    /// The rows with their times, in time order: `for (t, row) in history.iter()`.
+    pub fn iter(&self) -> impl Iterator<Item = (f64, &[f64])> + '_ {
+        self.time
+            .iter()
+            .copied()
+            .zip(self.rows.iter().map(Vec::as_slice))
+    }
+
+    /// The variables, each with its values at every output time:
+    /// `for (name, values) in history.signals()`.
+    pub fn signals(&self) -> impl Iterator<Item = (&str, Vec<f64>)> + '_ {
+        self.names.iter().enumerate().map(|(j, name)| {
+            let values = self
+                .rows
+                .iter()
+                .map(|row| row.get(j).copied().unwrap_or(f64::NAN))
+                .collect();
+            (name.as_str(), values)
+        })
     }
 
     /// Index of variable `name`, if there is one.
