@@ -585,6 +585,11 @@ pub fn expand(model: &ModelDecl) -> TokenStream {
         nothing.clone(),
         false,
     );
+    let initial_values = dispatch(
+        quote!(#rt::Part::initial_values(part, rest, x, s)),
+        nothing.clone(),
+        false,
+    );
     let clock = dispatch(
         quote!(#rt::Part::sample_clock(part, rest, t, x, s, u)),
         quote!([f64::INFINITY, 0.0]),
@@ -659,6 +664,7 @@ pub fn expand(model: &ModelDecl) -> TokenStream {
             fn jacobian(&self, route: &[#rt::Step], t: f64, x: &[f64], s: &[f64], u: &[f64], jac: #rt::JacobianBlocks<'_>) { #jacobian }
             fn zero_crossings(&self, route: &[#rt::Step], t: f64, x: &[f64], s: &[f64], u: &[f64], z: &mut [f64]) { #crossings }
             fn switch_updates(&self, route: &[#rt::Step], fired: &[bool], t: f64, x: &[f64], s: &[f64], u: &[f64], s_new: &mut [f64], x_new: &mut [f64]) { #switch_updates }
+            fn initial_values(&self, route: &[#rt::Step], x: &mut [f64], s: &mut [f64]) { #initial_values }
             fn sample_clock(&self, route: &[#rt::Step], t: f64, x: &[f64], s: &[f64], u: &[f64]) -> [f64; 2] { #clock }
             fn sample_update(&self, route: &[#rt::Step], t: f64, x: &[f64], s: &[f64], u: &[f64], rng: &mut #rt::random::Stream, s_new: &mut [f64]) { #sample_update }
             fn sample_jacobian(&self, route: &[#rt::Step], t: f64, x: &[f64], s: &[f64], u: &[f64], jac: #rt::SampleJacobianBlocks<'_>) { #sample_jacobian }

@@ -255,6 +255,17 @@ pub trait Component: Clone {
         s_new: &mut [f64],
         x_new: &mut [f64],
     );
+    /// The initial values of the states (`x`) and of the discrete states (`s`: switches,
+    /// then sample states) under the current parameters. The declaration's literals
+    /// by default; a declaration whose initial values are expressions of parameters
+    /// computes them here.
+    fn initial_values(&self, x: &mut [f64], s: &mut [f64]) {
+        let m = Self::META;
+        x.copy_from_slice(m.state_initial);
+        let (switches, samples) = s.split_at_mut(m.ns());
+        switches.copy_from_slice(m.switch_initial);
+        samples.copy_from_slice(m.sample_initial);
+    }
     /// Period and offset `[tau, offset]` of the component's sample clock at `(t, x, s,
     /// u)` (samples at `t_start + offset`, then every `tau`); `[inf, 0]` without
     /// sample states.

@@ -108,6 +108,7 @@ impl<C: Part> Model<C> {
                     let instance = self.instances[k].name.to_string();
                     located(first, ModelError::Parameter { instance, source })
                 })?;
+            self.refresh_initial_values(k);
         }
         Ok(())
     }

@@ -158,6 +158,10 @@ pub struct Model<C: Part> {
     seed: u64,
     streams: Vec<Stream>,
     x_initial: Vec<f64>,
+    /// Initial values the user set by name: a parameter change that moves an instance's
+    /// computed initial values leaves these as they are.
+    x_initial_set: Vec<bool>,
+    s_initial_set: Vec<bool>,
     local_jac: Vec<f64>,
     /// Rows of dy/d(columns) for every global output, then of df/d(columns) for
     /// every state: one sparse structure, filled by `tape`.
@@ -292,6 +296,8 @@ impl<C: Part> Model<C> {
             seed: 0,
             streams,
             x_initial: defaults(|m| m.state_initial),
+            x_initial_set: vec![false; total.x],
+            s_initial_set: vec![false; total.s],
             local_jac: vec![0.0; total.jac],
             rows: SparseRows::default(),
             values: Vec::new(),
@@ -310,8 +316,32 @@ impl<C: Part> Model<C> {
             nd: total.d,
             first_sample_column,
         };
+        for k in 0..model.instances.len() {
+            model.refresh_initial_values(k);
+        }
+        model.s.copy_from_slice(&model.s_initial);
         model.build_tape();
         Ok(model)
+    }
+
+    /// Instance `k`'s initial values from its parameters, except those set by name.
+    fn refresh_initial_values(&mut self, k: usize) {
+        let meta = self.instances[k].meta;
+        let (o, nd) = (&self.offsets[k], meta.ns() + meta.nd());
+        let (xr, sr) = (o.x..o.x + meta.nx(), o.s..o.s + nd);
+        let (mut x, mut s) = (vec![0.0; meta.nx()], vec![0.0; nd]);
+        self.components
+            .initial_values(&self.instances[k].route, &mut x, &mut s);
+        for (i, v) in xr.zip(x) {
+            if !self.x_initial_set[i] {
+                self.x_initial[i] = v;
+            }
+        }
+        for (i, v) in sr.zip(s) {
+            if !self.s_initial_set[i] {
+                self.s_initial[i] = v;
+            }
+        }
     }
 
     pub fn n_states(&self) -> usize {

@@ -342,6 +342,7 @@ impl<C: Part> Model<C> {
                 values.iter().try_for_each(|&v| finite(name, v))?;
                 for (&slot, &v) in slots.iter().zip(values) {
                     self.s_initial[slot] = v;
+                    self.s_initial_set[slot] = true;
                 }
                 return Ok(());
             }
@@ -350,6 +351,7 @@ impl<C: Part> Model<C> {
         values.iter().try_for_each(|&v| finite(name, v))?;
         for (&i, &v) in indices.iter().zip(values) {
             self.x_initial[i] = v;
+            self.x_initial_set[i] = true;
         }
         Ok(())
     }
@@ -373,7 +375,9 @@ impl<C: Part> Model<C> {
                     instance: inst.name.to_string(),
                     source,
                 },
-            })
+            })?;
+        self.refresh_initial_values(k);
+        Ok(())
     }
 
     /// A parameter's flat values.

@@ -94,6 +94,7 @@ pub trait Part: Clone {
         s_new: &mut [f64],
         x_new: &mut [f64],
     );
+    fn initial_values(&self, route: &[Step], x: &mut [f64], s: &mut [f64]);
     fn sample_clock(&self, route: &[Step], t: f64, x: &[f64], s: &[f64], u: &[f64]) -> [f64; 2];
     #[allow(clippy::too_many_arguments)]
     fn sample_update(
@@ -184,6 +185,9 @@ impl<C: Component> Part for C {
         x_new: &mut [f64],
     ) {
         Component::switch_updates(self, fired, t, x, s, u, s_new, x_new)
+    }
+    fn initial_values(&self, _: &[Step], x: &mut [f64], s: &mut [f64]) {
+        Component::initial_values(self, x, s)
     }
     fn sample_clock(&self, _: &[Step], t: f64, x: &[f64], s: &[f64], u: &[f64]) -> [f64; 2] {
         Component::sample_clock(self, t, x, s, u)
