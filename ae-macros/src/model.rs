@@ -61,12 +61,19 @@ struct LinkDecl {
     to: Endpoint,
 }
 
+/// `alias = path;` in `expose { .. }`: a port of a part, under a name of the model's.
+struct Exposed {
+    alias: Ident,
+    target: Endpoint,
+}
+
 pub struct ModelDecl {
     attrs: Vec<Attribute>,
     vis: Visibility,
     name: Ident,
     fields: Vec<Field>,
     links: Vec<LinkDecl>,
+    exposed: Vec<Exposed>,
 }
 
 fn key(ident: &Ident) -> String {
@@ -168,12 +175,35 @@ impl Parse for ModelDecl {
             }
             content.parse::<Token![;]>()?;
         }
+        let mut exposed = Vec::new();
+        if !input.is_empty() {
+            let keyword: Ident = input.parse()?;
+            if keyword != "expose" {
+                return Err(syn::Error::new(
+                    keyword.span(),
+                    "expected `expose { name = part.port; ... }` or the end of the model",
+                ));
+            }
+            let content;
+            braced!(content in input);
+            while !content.is_empty() {
+                let alias: Ident = content.parse()?;
+                content.parse::<Token![=]>()?;
+                let target: Endpoint = content.parse()?;
+                exposed.push(Exposed { alias, target });
+                if content.is_empty() {
+                    break;
+                }
+                content.parse::<Token![;]>()?;
+            }
+        }
         Ok(ModelDecl {
             attrs,
             vis,
             name,
             fields,
             links,
+            exposed,
         })
     }
 }
@@ -224,6 +254,21 @@ impl ModelDecl {
     /// do not index a field array, two links into one port.
     fn check(&self) -> Vec<syn::Error> {
         let mut errors = Vec::new();
+        for exposed in &self.exposed {
+            let first = &exposed.target.segments[0];
+            if self.field(&first.name).is_none() {
+                errors.push(syn::Error::new(
+                    first.name.span(),
+                    format!("`{}` is not a field of this model", key(&first.name)),
+                ));
+            }
+            if exposed.target.segments.len() < 2 || exposed.target.loop_variable().is_some() {
+                errors.push(syn::Error::new(
+                    exposed.alias.span(),
+                    "an exposed name stands for one port: `name = part.port;`",
+                ));
+            }
+        }
         let mut targets: Vec<(String, Span)> = Vec::new();
         for link in &self.links {
             for end in [&link.from, &link.to] {
@@ -459,6 +504,7 @@ pub fn expand(model: &ModelDecl) -> TokenStream {
         name,
         fields,
         links,
+        exposed,
     } = model;
     let field_defs = fields.iter().map(|f| {
         let (attrs, name, ty) = (&f.attrs, &f.name, &f.ty);
@@ -471,7 +517,8 @@ pub fn expand(model: &ModelDecl) -> TokenStream {
     };
     // On an error the links are left out and everything else is emitted, so that the
     // uses of the model do not add errors of their own.
-    let links: &[LinkDecl] = if errors.is_empty() { links } else { &[] };
+    let valid = errors.is_empty();
+    let links: &[LinkDecl] = if valid { links } else { &[] };
     let errors = errors.iter().map(syn::Error::to_compile_error);
 
     let instances = fields.iter().enumerate().map(|(i, f)| {
@@ -524,6 +571,32 @@ pub fn expand(model: &ModelDecl) -> TokenStream {
                 quote! { for #k in 0..self.#array.len() { #push } }
             }
             None => push,
+        }
+    });
+
+    let child_exposed = fields.iter().map(|f| {
+        let (field, label) = (&f.name, key(&f.name));
+        match f.holding {
+            Holding::One => quote! {
+                #rt::Part::exposed(&self.#field, &#rt::model::join_path(path, #label), out);
+            },
+            Holding::Many => quote! {
+                for (element, part) in self.#field.iter().enumerate() {
+                    let name = ::std::format!("{}[{}]", #rt::model::join_path(path, #label), element);
+                    #rt::Part::exposed(part, &name, out);
+                }
+            },
+        }
+    });
+    let exposed: &[Exposed] = if valid { exposed } else { &[] };
+    let own_exposed = exposed.iter().map(|e| {
+        let alias = key(&e.alias);
+        let target = e.target.path_code();
+        quote! {
+            out.push((
+                #rt::model::join_path(path, #alias),
+                #rt::model::join_path(path, &#target),
+            ));
         }
     });
 
@@ -653,6 +726,10 @@ pub fn expand(model: &ModelDecl) -> TokenStream {
             fn links(&self, path: &str, out: &mut ::std::vec::Vec<#rt::Link>) {
                 #(#child_links)*
                 #(#own_links)*
+            }
+            fn exposed(&self, path: &str, out: &mut ::std::vec::Vec<(::std::string::String, ::std::string::String)>) {
+                #(#child_exposed)*
+                #(#own_exposed)*
             }
             #[inline]
             fn outputs(&self, route: &[#rt::Step], t: f64, x: &[f64], s: &[f64], u: &[f64], y: &mut [f64]) { #outputs }

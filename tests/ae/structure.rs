@@ -370,3 +370,105 @@ fn switch_initial_values_are_set_per_instance() {
         "{events:?}"
     );
 }
+
+ae::model! {
+    /// A pod that shows only its moment and its throttle.
+    pub struct SealedPod { en: Engine, xf: Mount }
+    connect { en => xf; }
+    expose { moment = xf.m; throttle = en.tp; }
+}
+
+ae::model! {
+    /// Two sealed pods; the second's throttle follows a probe of the first's moment.
+    pub struct TwoPods { left: SealedPod, right: SealedPod, probe: Probe }
+    connect {
+        left.moment[2] => probe.u;
+    }
+}
+
+#[test]
+fn a_submodel_exposes_ports_under_its_own_names() {
+    // Expected: `left.moment` is `left.xf.m` (r x f = (0, 0, -y T) with r = (0, 5, 0) and
+    // T = 45500 N at t = 0: -227500 N m), in links and in signals; `right.throttle` is
+    // `right.en.tp`, settable by its exposed name.
+    let mut model = TwoPods::default().build().unwrap();
+    model
+        .set_parameter("left.xf", "r", &[0.0, 5.0, 0.0])
+        .unwrap();
+    model.set_input("right.throttle", &[0.5]).unwrap();
+    let options = SimOptions {
+        t_stop: 1.0,
+        dt_out: 1.0,
+        rtol: 1e-10,
+        atol: 1e-8,
+        ..SimOptions::default()
+    };
+    let run = model
+        .simulate(&options, &["left.moment(3)", "probe.y", "right.en.th"])
+        .unwrap();
+    assert_eq!(
+        run.history.names,
+        ["left.xf.m(3)", "probe.y", "right.en.th"]
+    );
+    assert_eq!(run.history.rows[0], [-227500.0, -227500.0, 45500.0]);
+    // th(1) = 0.5 * 70000 + (45500 - 35000) e^-1 (closed form of the lag).
+    let th = 35000.0 + 10500.0 * (-1.0_f64).exp();
+    assert!((run.history.rows[1][2] - th).abs() < 1e-5 * th);
+}
+
+ae::model! {
+    /// A same-name link and an explicit one into the same input.
+    pub struct TwoGustsIntoOne { ll: LinearLongitudinal, gu: Gust, gu2: Gust }
+    connect { gu => ll; gu2.wm => ll.wm; }
+}
+
+#[test]
+fn names_that_are_close_or_of_another_kind_or_past_an_array_say_so() {
+    // Two sources, one by name and one explicit: refused (it used to let the explicit
+    // link win, silently cutting the other).
+    let error = TwoGustsIntoOne::default().build().unwrap_err();
+    assert_eq!(
+        error.to_string(),
+        "input ll.wm has two sources: gu2.wm and gu.wm"
+    );
+    // A parameter that is an input, an index past the end of an array, an ambiguous
+    // short name asked for as a signal.
+    let mut model = Fleet {
+        pods: vec![Pod::default(); 7],
+    }
+    .build()
+    .unwrap();
+    let error = model.set_parameter("pods[3].en", "tp", &[0.5]).unwrap_err();
+    assert_eq!(
+        error.to_string(),
+        "component `pods[3].en` (Engine) has no parameter named `tp`; `tp` is an input of \
+         pods[3].en (set it with `set_input`)"
+    );
+    let error = model
+        .set_parameter("pods[7].en", "tmx", &[1.0])
+        .unwrap_err();
+    assert_eq!(
+        error.to_string(),
+        "no component instance named `pods[7].en`; `pods` has 7 elements, counted from 0"
+    );
+    let error = model.signal("en.th").unwrap_err();
+    assert!(
+        error.to_string().contains(
+            "it could be pods[0].en, pods[1].en, pods[2].en, pods[3].en, pods[4].en or 2 more"
+        ),
+        "{error}"
+    );
+}
+
+#[test]
+fn a_recorded_signal_is_found_by_the_shorter_name_it_was_asked_for() {
+    let mut model = Demo1Nested::default().build().unwrap();
+    demo1::configure(&mut model, &data_dir()).unwrap();
+    let options = SimOptions {
+        t_stop: 1.0,
+        ..SimOptions::default()
+    };
+    let run = model.simulate(&options, &["ll.q", "gu11.wm(2)"]).unwrap();
+    assert_eq!(run.history.column("ll.q"), run.history.column("lon.ll.q"));
+    assert!(run.history.column("gu11.wm(2)").is_some());
+}

@@ -222,7 +222,7 @@ impl<C: Part> Model<C> {
         let mut c = nalgebra::DMatrix::zeros(p, n + nd);
         c.view_mut((0, 0), (p, n)).copy_from(&b.c_x);
         c.view_mut((0, n), (p, nd)).copy_from(&b.c_d);
-        Ok(crate::linear::LinearModel {
+        let linear = crate::linear::LinearModel {
             a,
             b: input,
             c,
@@ -231,7 +231,40 @@ impl<C: Part> Model<C> {
             input_names,
             output_names,
             frozen_states: self.frozen_names(),
-        })
+        };
+        // A non-finite entry (a singular inertia, a division by zero at this point) is an
+        // error naming the entry, not a matrix to analyse.
+        if let Err(e) = linear.check() {
+            let named = match e {
+                crate::linear::LinearError::NotFinite {
+                    matrix,
+                    row,
+                    col,
+                    value,
+                } => {
+                    let rows = if matrix == "C" || matrix == "D" {
+                        &linear.output_names
+                    } else {
+                        &linear.state_names
+                    };
+                    let cols = if matrix == "B" || matrix == "D" {
+                        &linear.input_names
+                    } else {
+                        &linear.state_names
+                    };
+                    let name =
+                        |names: &[String], k: usize| names.get(k - 1).cloned().unwrap_or_default();
+                    format!(
+                        "{matrix}({row}, {col}) = {value}: d {} / d {} is not finite at t = {t}",
+                        name(rows, row),
+                        name(cols, col)
+                    )
+                }
+                other => format!("at t = {t}: {other}"),
+            };
+            return Err(ModelError::OperatingPoint(named));
+        }
+        Ok(linear)
     }
 
     /// The exact discrete-time linear model at `(t, x)` of a model with sample states

@@ -37,6 +37,26 @@ use crate::component::{
     ComponentMeta, Direction, JacobianBlocks, ParameterError, Port, SampleJacobianBlocks,
 };
 
+/// `path` with an exposed name replaced by the path it stands for (repeatedly, as a
+/// submodel may expose what its own submodel exposes); an element suffix `[k]` or `(k)`
+/// is kept.
+fn unalias(aliases: &std::collections::HashMap<String, String>, path: &str) -> String {
+    let mut path = path.to_string();
+    for _ in 0..16 {
+        let cut = path
+            .rfind(|c| c == '[' || c == '(')
+            .filter(|_| path.ends_with(']') || path.ends_with(')'))
+            .filter(|&i| !path[i..].contains('.'))
+            .unwrap_or(path.len());
+        let (head, suffix) = path.split_at(cut);
+        match aliases.get(&head.to_ascii_lowercase()) {
+            Some(target) => path = format!("{target}{suffix}"),
+            None => break,
+        }
+    }
+    path
+}
+
 /// Why a model could not be built or addressed.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum ModelError {
@@ -158,6 +178,8 @@ pub struct Model<C: Part> {
     seed: u64,
     streams: Vec<Stream>,
     x_initial: Vec<f64>,
+    /// Exposed port names of submodels, lower case, to the paths they stand for.
+    aliases: std::collections::HashMap<String, String>,
     /// Initial values the user set by name: a parameter change that moves an instance's
     /// computed initial values leaves these as they are.
     x_initial_set: Vec<bool>,
@@ -204,6 +226,16 @@ impl<C: Part> Model<C> {
         components.instances("", &mut Vec::new(), &mut instances);
         let mut links = Vec::new();
         components.links("", &mut links);
+        let mut exposed = Vec::new();
+        components.exposed("", &mut exposed);
+        let aliases: std::collections::HashMap<String, String> = exposed
+            .into_iter()
+            .map(|(alias, target)| (alias.to_ascii_lowercase(), target))
+            .collect();
+        for link in &mut links {
+            link.from = unalias(&aliases, &link.from);
+            link.to = unalias(&aliases, &link.to);
+        }
         let instances = &instances[..];
         let links = &links[..];
         let mut offsets = Vec::with_capacity(instances.len());
@@ -296,6 +328,7 @@ impl<C: Part> Model<C> {
             seed: 0,
             streams,
             x_initial: defaults(|m| m.state_initial),
+            aliases,
             x_initial_set: vec![false; total.x],
             s_initial_set: vec![false; total.s],
             local_jac: vec![0.0; total.jac],

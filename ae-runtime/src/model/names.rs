@@ -25,7 +25,34 @@ pub(super) fn did_you_mean<'c>(name: &str, candidates: impl Iterator<Item = &'c 
 pub(super) fn unknown_instance(name: &str, instances: &[Instance]) -> ModelError {
     ModelError::UnknownInstance {
         name: name.to_string(),
-        hint: did_you_mean(name, instances.iter().map(|i| i.name.as_str())),
+        hint: array_hint(name, instances.iter().map(|i| i.name.as_str()))
+            .unwrap_or_else(|| did_you_mean(name, instances.iter().map(|i| i.name.as_str()))),
+    }
+}
+
+/// For a path indexing an array past its end (`pods[1000]`), how long the array is.
+pub(super) fn array_hint<'c>(name: &str, names: impl Iterator<Item = &'c str>) -> Option<String> {
+    let open = name.find('[')?;
+    let prefix = &name[..=open];
+    let count = names
+        .filter_map(|n| {
+            n.get(..prefix.len())
+                .filter(|p| p.eq_ignore_ascii_case(prefix))
+                .map(|_| n)
+        })
+        .filter_map(|n| n[prefix.len()..].split(']').next()?.parse::<usize>().ok())
+        .max()?
+        + 1;
+    let index: usize = name[open + 1..].split(']').next()?.parse().ok()?;
+    (index >= count).then(|| format!("; `{}` has {count} elements, counted from 0", &name[..open]))
+}
+
+/// A list of names for a message: all of them up to 6, else the first 5 and a count.
+pub(super) fn some_of(names: &[&str]) -> String {
+    if names.len() <= 6 {
+        names.join(" or ")
+    } else {
+        format!("{} or {} more", names[..5].join(", "), names.len() - 5)
     }
 }
 
@@ -36,12 +63,34 @@ pub(super) fn unknown_port(
     port: &str,
     ports: &'static [Port],
 ) -> ModelError {
+    let m = inst.meta;
+    let kinds = [
+        ("a parameter", m.parameters, "set_parameter"),
+        ("an input", m.inputs, "set_input"),
+        ("an output", m.outputs, ""),
+        ("a state", m.states, "set_initial"),
+        ("a switch state", m.switches, "set_initial"),
+        ("a sample state", m.samples, "set_initial"),
+    ];
+    let other = kinds
+        .iter()
+        .find(|(_, list, _)| !std::ptr::eq(*list, ports) && find_port(list, port).is_some());
+    let hint = match other {
+        Some((what, _, "")) => format!("; `{port}` is {what} of {}", inst.name),
+        Some((what, _, setter)) => {
+            format!(
+                "; `{port}` is {what} of {} (set it with `{setter}`)",
+                inst.name
+            )
+        }
+        None => did_you_mean(port, ports.iter().map(|p| p.name)),
+    };
     ModelError::UnknownPort {
         instance: inst.name.clone(),
         type_name: inst.meta.type_name,
         kind,
         port: port.to_string(),
-        hint: did_you_mean(port, ports.iter().map(|p| p.name)),
+        hint,
     }
 }
 
@@ -231,11 +280,12 @@ impl<C: Part> Model<C> {
                 name: name.to_string(),
                 hint: format!(
                     " unambiguously: it could be {}",
-                    ending
-                        .iter()
-                        .map(|&k| self.instances[k].name.as_str())
-                        .collect::<Vec<_>>()
-                        .join(" or ")
+                    some_of(
+                        &ending
+                            .iter()
+                            .map(|&k| self.instances[k].name.as_str())
+                            .collect::<Vec<_>>()
+                    )
                 ),
             }),
         }
@@ -249,7 +299,8 @@ impl<C: Part> Model<C> {
 
     /// Resolve `instance.port` or `instance.port(k)` (1-based element) among `kind`.
     pub(super) fn resolve(&self, name: &str, kind: Kind) -> Result<Vec<usize>, ModelError> {
-        let (path, element) = split_element(name);
+        let unaliased = super::unalias(&self.aliases, name);
+        let (path, element) = split_element(&unaliased);
         let ports_of = |meta: &ComponentMeta| match kind {
             Kind::Output => meta.outputs,
             Kind::State => meta.states,
@@ -394,11 +445,11 @@ impl<C: Part> Model<C> {
     /// Indices of outputs, states or sample states (tried in that order) by name, for
     /// recording and C/D.
     pub fn signal(&self, name: &str) -> Result<Signal, ModelError> {
-        let not_this_kind = |e: &ModelError| {
-            matches!(
-                e,
-                ModelError::UnknownPort { .. } | ModelError::UnknownName { .. }
-            )
+        // An ambiguous instance name is reported as such, whatever the kind.
+        let not_this_kind = |e: &ModelError| match e {
+            ModelError::UnknownName { hint, .. } => !hint.starts_with(" unambiguously"),
+            ModelError::UnknownPort { .. } => true,
+            _ => false,
         };
         match self.resolve(name, Kind::Output) {
             Ok(indices) => return Ok(Signal::Outputs(indices)),

@@ -49,6 +49,11 @@ pub trait Part: Clone {
     /// Appends the connections declared in this part and its submodels, with their
     /// endpoints named under `path`.
     fn links(&self, path: &str, out: &mut Vec<Link>);
+    /// Appends the ports this part and its submodels expose under names of their own,
+    /// as `(alias, target)` paths under `path` (`lon.q` for `lon.ll.q`).
+    fn exposed(&self, path: &str, out: &mut Vec<(String, String)>) {
+        let _ = (path, out);
+    }
     fn outputs(&self, route: &[Step], t: f64, x: &[f64], s: &[f64], u: &[f64], y: &mut [f64]);
     fn derivatives(&self, route: &[Step], t: f64, x: &[f64], s: &[f64], u: &[f64], dx: &mut [f64]);
     #[allow(clippy::too_many_arguments)]

@@ -66,7 +66,6 @@ pub(super) fn resolve_links(
         .map(|(k, i)| (i.name.to_ascii_lowercase(), k))
         .collect();
     let mut source: Vec<Option<usize>> = vec![None; nu];
-    let mut explicit = vec![false; nu];
     let mut resolved = Vec::with_capacity(links.len());
     for link in links {
         resolved.push((
@@ -75,12 +74,12 @@ pub(super) fn resolve_links(
             endpoint(&link.to, &by_name)?,
         ));
     }
-    // Explicit port links first: they override the same-name ones.
+    // Explicit port links first, so that a same-name link into an input one of them
+    // already feeds is reported as the second source.
     resolved.sort_by_key(|(_, _, to)| to.port.is_none());
     for (link, from, to) in resolved {
         let (a, b) = (from.instance, to.instance);
         let (ma, mb) = (instances[a].meta, instances[b].meta);
-        let is_explicit = to.port.is_some();
         // (output port, element or all; input port, element or all)
         type Side<'p> = (&'p Port, Option<usize>);
         let pairs: Vec<(Side, Side)> = match (from.port, to.port) {
@@ -157,9 +156,6 @@ pub(super) fn resolve_links(
             }
             let u0 = offsets[b].u + u_start;
             let y0 = offsets[a].y + y_start;
-            if !is_explicit && explicit[u0] {
-                continue;
-            }
             if let Some(existing) = source[u0] {
                 let first_k = owners(instances, |m| m.ny())[existing];
                 let first_port = ComponentMeta::locate(
@@ -176,7 +172,6 @@ pub(super) fn resolve_links(
             }
             for e in 0..u_len {
                 source[u0 + e] = Some(y0 + e);
-                explicit[u0 + e] = is_explicit;
             }
         }
     }

@@ -93,9 +93,19 @@ impl TimeHistory {
         })
     }
 
-    /// Index of variable `name`, if there is one.
+    /// Index of variable `name`, if there is one: its full name (`lon.ll.q`), or the end
+    /// of one after a `.` when only one name ends so (`ll.q`), as a signal may be asked
+    /// for by a shorter path than the one recorded.
     pub fn index_of(&self, name: &str) -> Option<usize> {
-        self.names.iter().position(|n| n == name)
+        if let Some(j) = self.names.iter().position(|n| n == name) {
+            return Some(j);
+        }
+        let ending = format!(".{name}");
+        let mut matches = (0..self.names.len()).filter(|&j| self.names[j].ends_with(&ending));
+        match (matches.next(), matches.next()) {
+            (Some(j), None) => Some(j),
+            _ => None,
+        }
     }
 
     /// The values of variable `name` at every output time; `"time"` (unless a
