@@ -413,10 +413,24 @@ impl ModelDecl {
                               kind: &str,
                               owner: &str| {
                 let (name, span, element) = port.as_ref()?;
+                // The port of the other kind: the link runs the wrong way round.
+                let other = if kind == "output" { "input" } else { "output" };
+                let reversed = format!(
+                    "`{owner}.{name}` is an {other}, not an {kind}: a link runs from an output \
+                     (left of `=>`) to an input (right)"
+                );
                 let message = format!("`{owner}` has no {kind} port `{name}`");
                 checks.push(quote_spanned! {*span=>
                     const _: () = ::core::assert!(
-                        !#both || #rt::model::checks::has_port(<#ty as #rt::Part>::META, #kind, #name),
+                        !#both
+                            || #rt::model::checks::has_port(<#ty as #rt::Part>::META, #kind, #name)
+                            || !#rt::model::checks::has_port(<#ty as #rt::Part>::META, #other, #name),
+                        #reversed
+                    );
+                    const _: () = ::core::assert!(
+                        !#both
+                            || #rt::model::checks::has_port(<#ty as #rt::Part>::META, #kind, #name)
+                            || #rt::model::checks::has_port(<#ty as #rt::Part>::META, #other, #name),
                         #message
                     );
                 });
