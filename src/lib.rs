@@ -14,7 +14,7 @@
 #![doc = include_str!("../README.md")]
 
 pub use ae_components as components;
-pub use ae_macros::{component, model};
+pub use ae_macros::{component, library, model};
 pub use ae_runtime as runtime;
 
 pub mod demos;

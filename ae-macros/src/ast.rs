@@ -503,6 +503,9 @@ pub struct Component {
     pub sizes_wrong: bool,
     /// In an instance, the value of every size (empty for an unsized component).
     pub assignment: Vec<usize>,
+    /// The functions of the `library!` the component is declared in (none for a
+    /// standalone `component!`), inlined where the equations call them.
+    pub library: std::rc::Rc<crate::library::Library>,
 }
 
 /// `samples(tau)` or `samples(tau, offset)`.
@@ -590,11 +593,13 @@ impl Component {
         instance.parse_errors.clear();
         let env = instance.size_env();
         let mut errors = Vec::new();
-        for (_, _, items) in &mut instance.sections {
+        for (section, _, items) in &mut instance.sections {
             for item in items {
                 let Some(spec) = &item.spec else { continue };
                 let number = matches!(&item.default, Some(d) if is_number(d));
-                if !number {
+                // An initial value computed from the parameters is lowered per instance.
+                let computed = crate::lower::is_computed(*section, item);
+                if !number && !computed {
                     // reported on the declaration (`sized::declaration_errors`)
                     item.default = None;
                 }
@@ -634,6 +639,7 @@ impl Parse for Component {
             sizes,
             sizes_wrong,
             assignment: Vec::new(),
+            library: Default::default(),
         };
         while !body.is_empty() {
             let keyword: Ident = body.parse()?;

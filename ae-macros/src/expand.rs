@@ -201,12 +201,43 @@ pub fn component_impl(component: &Component, mut lowered: Lowered) -> TokenStrea
             .map(Literal::f64_suffixed)
             .collect()
     };
-    let (input_defaults, state_initial, switch_initial, sample_initial) = (
-        flat_defaults(Section::Inputs),
-        flat_defaults(Section::States),
-        flat_defaults(Section::Switches),
-        flat_defaults(Section::Samples),
-    );
+    let (input_defaults, state_initial, switch_initial, sample_initial) = match &lowered.initial {
+        None => (
+            flat_defaults(Section::Inputs),
+            flat_defaults(Section::States),
+            flat_defaults(Section::Switches),
+            flat_defaults(Section::Samples),
+        ),
+        // Computed initial values: META holds them at the parameters' defaults.
+        Some(initial) => {
+            let (nx, ns) = (lowered.nx, lowered.ns);
+            let literals = |values: &[f64]| -> Vec<Literal> {
+                values.iter().map(|&v| Literal::f64_suffixed(v)).collect()
+            };
+            (
+                flat_defaults(Section::Inputs),
+                literals(&initial.values[..nx]),
+                literals(&initial.values[nx..nx + ns]),
+                literals(&initial.values[nx + ns..]),
+            )
+        }
+    };
+    // `initial_values` when some initial value depends on the parameters: every state,
+    // then every switch and sample state, under the current parameters.
+    let initial_function = lowered
+        .initial
+        .as_ref()
+        .filter(|initial| initial.computed)
+        .map(|initial| {
+            let nx = lowered.nx;
+            let (xs, ss) = (initial.ids[..nx].to_vec(), initial.ids[nx..].to_vec());
+            let body = assignments(g, &emit, &[(quote!(x), &xs, 0), (quote!(s), &ss, 0)]);
+            quote! {
+                fn initial_values(&self, x: &mut [f64], s: &mut [f64]) {
+                    #body
+                }
+            }
+        });
     let (type_name, type_args) = if component.assignment.is_empty() {
         (key(name), quote!())
     } else {
@@ -284,6 +315,8 @@ pub fn component_impl(component: &Component, mut lowered: Lowered) -> TokenStrea
             fn switch_updates(&self, fired: &[bool], t: f64, x: &[f64], s: &[f64], u: &[f64], s_new: &mut [f64], x_new: &mut [f64]) {
                 #switch_updates_body
             }
+
+            #initial_function
 
             #sample_functions
 
@@ -589,6 +622,14 @@ fn doc_tables(component: &Component) -> String {
                 (None, shape) => shape_text(shape),
             };
             let default = match &item.default {
+                Some(d) if crate::lower::is_computed(*section, item) => {
+                    let text = d.to_token_stream().to_string();
+                    if text.len() <= 40 && !text.contains('|') {
+                        format!("`{text}`")
+                    } else {
+                        "from the parameters (see source)".to_string()
+                    }
+                }
                 Some(d) => match default_values(item, d) {
                     Ok(v) if v.len() == 1 || v.iter().all(|x| *x == v[0]) => format!("{}", v[0]),
                     Ok(_) => "see source".to_string(),

@@ -529,6 +529,58 @@ impl Graph {
         }
     }
 
+    /// The values of `roots` with every leaf given by `leaf`, each node evaluated once
+    /// (in the cone's topological order), as the generated code evaluates it: a draw
+    /// is its mean, and a table lookup NaN (no table is known at compile time).
+    /// Used for the initial values at the parameters' defaults.
+    pub fn evaluate(&self, roots: &[Id], leaf: &dyn Fn(Leaf) -> f64) -> Vec<f64> {
+        let mut values: HashMap<Id, f64> = HashMap::new();
+        let b = |x: bool| if x { 1.0 } else { 0.0 };
+        for id in self.cone(roots) {
+            let v = |k: Id| values[&k];
+            let value = match self.nodes[id] {
+                Node::Const(bits) => f64::from_bits(bits),
+                Node::Leaf(l) => leaf(l),
+                Node::Draw(draw, _) => draw.mean(),
+                Node::Add(a, c) => v(a) + v(c),
+                Node::Sub(a, c) => v(a) - v(c),
+                Node::Mul(a, c) => v(a) * v(c),
+                Node::Div(a, c) => v(a) / v(c),
+                Node::Neg(a) => -v(a),
+                Node::Call(f, a) => eval_func(f, v(a)),
+                Node::Call2(f, a, c) => eval_func2(f, v(a), v(c)),
+                Node::Powi(a, n) => v(a).powi(n),
+                Node::Cmp(op, a, c) => {
+                    let (x, y) = (v(a), v(c));
+                    b(match op {
+                        Cmp::Lt => x < y,
+                        Cmp::Le => x <= y,
+                        Cmp::Gt => x > y,
+                        Cmp::Ge => x >= y,
+                        Cmp::Eq => x == y,
+                        Cmp::Ne => x != y,
+                    })
+                }
+                Node::And(a, c) => b(v(a) != 0.0 && v(c) != 0.0),
+                Node::Or(a, c) => b(v(a) != 0.0 || v(c) != 0.0),
+                Node::Not(a) => b(v(a) == 0.0),
+                Node::Select(c, a, d) => {
+                    if v(c) != 0.0 {
+                        v(a)
+                    } else {
+                        v(d)
+                    }
+                }
+                Node::Lookup { .. }
+                | Node::Slope { .. }
+                | Node::Lookup2 { .. }
+                | Node::Slope2 { .. } => f64::NAN,
+            };
+            values.insert(id, value);
+        }
+        roots.iter().map(|id| values[id]).collect()
+    }
+
     /// Evaluate with all leaves given (for tests of the engine).
     #[cfg(test)]
     pub fn eval(&self, id: Id, leaf: &dyn Fn(Leaf) -> f64) -> f64 {
@@ -712,6 +764,25 @@ mod tests {
         assert_eq!(g.draw_in(&[x, d]), None);
         // in evaluation (and the sample Jacobian) a draw is its mean
         assert_eq!(g.eval(f, &|_| 2.0), 2.0 * 0.0 + 2.0 * 0.5);
+    }
+
+    #[test]
+    fn evaluate_agrees_with_eval_and_shares_nodes() {
+        // f = sin(x) * y^3 + atan2(y, x), g = if x < y { f } else { -f }
+        let mut g = Graph::default();
+        let (x, y) = (g.leaf(X), g.leaf(Y));
+        let sx = g.call(Func::Sin, x);
+        let y3 = g.powi(y, 3);
+        let p = g.mul(sx, y3);
+        let a = g.call2(Func2::Atan2, y, x);
+        let f = g.add(p, a);
+        let c = g.cmp(Cmp::Lt, x, y);
+        let nf = g.neg(f);
+        let s = g.select(c, f, nf);
+        for (xv, yv) in [(0.7, -1.3), (-0.2, 0.4)] {
+            let values = g.evaluate(&[f, s, x], &at(xv, yv));
+            assert_eq!(values, [g.eval(f, &at(xv, yv)), g.eval(s, &at(xv, yv)), xv]);
+        }
     }
 
     #[test]

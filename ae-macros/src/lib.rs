@@ -57,7 +57,8 @@ use proc_macro::TokenStream;
 ///
 /// Functions: `sin cos tan asin acos atan atan2 sqrt exp ln abs powi powf hypot min max
 /// dot cross norm sum transpose qmul det inv solve lookup lookup2` (also as methods,
-/// `x.sin()`), with `PI` and the time `t`; random draws `normal() uniform()` (see below).
+/// `x.sin()`), with `PI` and the time `t`; random draws `normal() uniform()` (see below);
+/// in a [`library!`](macro@library), the library's functions too.
 /// The generated type implements `ae_runtime::Component`: outputs, derivatives, zero
 /// crossings, switch updates and resets, the sample clock and update, and the exact
 /// Jacobian blocks with their sparsity patterns.
@@ -95,6 +96,41 @@ use proc_macro::TokenStream;
 ///   value after each sample. Sample states can be read in every equation and are
 ///   differentiated like states (the sample Jacobian blocks `df/dd`, `dy/dd`, `dg/dx`,
 ///   `dg/dd`, `dg/du`).
+/// - **Initial values from parameters**: the default of a state, switch or sample state
+///   may be an expression of the parameters instead of a number: numbers, `PI`, the
+///   sizes, the functions, `if .. else`, and in a `library!` its functions. A scalar is
+///   given to every element, anything else has the item's shape. A quaternion from
+///   initial Euler angles:
+///
+///   ```text
+///   parameters { phi0: f64 [rad] = 0.0, theta0: f64 [rad] = 0.05, psi0: f64 [rad] = 0.0, }
+///   states {
+///       q: [f64; 4] [-] = [
+///           cos(phi0 / 2.0) * cos(theta0 / 2.0) * cos(psi0 / 2.0)
+///               + sin(phi0 / 2.0) * sin(theta0 / 2.0) * sin(psi0 / 2.0),
+///           sin(phi0 / 2.0) * cos(theta0 / 2.0) * cos(psi0 / 2.0)
+///               - cos(phi0 / 2.0) * sin(theta0 / 2.0) * sin(psi0 / 2.0),
+///           cos(phi0 / 2.0) * sin(theta0 / 2.0) * cos(psi0 / 2.0)
+///               + sin(phi0 / 2.0) * cos(theta0 / 2.0) * sin(psi0 / 2.0),
+///           cos(phi0 / 2.0) * cos(theta0 / 2.0) * sin(psi0 / 2.0)
+///               - sin(phi0 / 2.0) * sin(theta0 / 2.0) * cos(psi0 / 2.0),
+///       ],
+///       h: f64 [m] = h0 + 10.0 * k,                   // a scalar expression
+///       #[frozen] dist: [f64; N] [m] = d0,            // sized: per size, d0 a [f64; N]
+///   }
+///   switches { mode: f64 [-] = if k > 1.0 { 1.0 } else { 0.0 }, }
+///   ```
+///
+///   The component then implements `Component::initial_values`, which writes every
+///   state, then every switch and sample state, from the current parameters; the model
+///   calls it when it is built and after every `set_parameter` of the instance (values
+///   set by name are kept). `META`'s `state_initial`, `switch_initial` and
+///   `sample_initial` hold the values at the parameters' defaults, computed at compile
+///   time by the same operations (a value that is not finite there is a compile error).
+///   Reading a state, an input, a switch, a sample state, an output or `t` is a compile
+///   error on the name (`an initial value can use parameters and numbers only`), and so
+///   are a table lookup and a random draw. A component whose defaults are all numbers
+///   expands as before (the trait's `initial_values` copies `META`'s).
 /// - **Random draws**: `normal()` (standard normal) and `uniform()` (on `[0, 1)`) can
 ///   only be used in what an `update(d)` of a sample state computes (also through a
 ///   `let`). Every call site is one draw per sample (a `let` bound to a draw and used
@@ -239,6 +275,7 @@ pub fn component(input: TokenStream) -> TokenStream {
 ///         en[k] => xf[k];                 // element-wise, for every k of `en`
 ///         lon.ll.q => lat.ld.q;           // paths through submodels
 ///     }
+///     expose { moment = xf.m; }           // optional: `airframe.moment` is `airframe.xf.m`
 /// }
 /// let model = Airframe::default().build()?;
 /// ```
@@ -252,4 +289,80 @@ pub fn component(input: TokenStream) -> TokenStream {
 pub fn model(input: TokenStream) -> TokenStream {
     let model = syn::parse_macro_input!(input as model::ModelDecl);
     model::expand(&model).into()
+}
+
+mod library;
+
+/// Declare functions of the equation language once, with the components that use them.
+///
+/// ```text
+/// ae::library! {
+///     /// Saturation of `x` to [lo, hi] (element by element for a vector `x`).
+///     fn sat(x, lo, hi) = min(max(x, lo), hi);
+///     /// Dynamic pressure.
+///     fn qbar(rho, v) = 0.5 * rho * v * v;
+///     /// A function of functions (defined in any order).
+///     fn qbar_limited(rho, v, qmax) = sat(qbar(rho, norm(v)), 0.0, qmax);
+///
+///     component! {
+///         /// A saturated lag.
+///         pub struct Limiter {
+///             parameters { lim: f64 [-] = 1.0, }
+///             inputs     { u: [f64; 3] [-] = 0.0, }
+///             states     { x: f64 [-] = sat(2.0 * lim, 0.0, 1.5), } // an initial value
+///             outputs    { y: [f64; 3] [-], m: f64 [-], }
+///             equations {
+///                 der(x) = sat(u[0] - x, -lim, lim);
+///                 y = sat(u * x, -lim, lim);                      // a vector argument
+///                 m = u[1].sat(-0.5, 0.5);                        // as a method
+///             }
+///         }
+///     }
+///     component! {
+///         /// A drag lag on the dynamic pressure.
+///         pub struct Drag {
+///             parameters { rho: f64 [kg/m^3] = 1.225, cd: f64 [-] = 0.3,
+///                          qmax: f64 [Pa] = 500.0, }
+///             inputs     { v: [f64; 3] [m/s] = 0.0, }
+///             states     { d: f64 [N] = 0.0, }
+///             outputs    { q: f64 [Pa], }
+///             equations {
+///                 der(d) = cd * qbar(rho, v[0]) - d;
+///                 q = qbar_limited(rho, v, qmax);
+///             }
+///         }
+///     }
+/// }
+/// ```
+///
+/// - **Functions**: `fn name(a, b, ...) = expression;`, with doc comments. The body is
+///   one expression of the equation language that reads its arguments, numbers and `PI`
+///   only: not the items of a component, `t`, the sizes or a table (pass values as
+///   arguments; call `lookup` in the component and pass what it gives). It may call the
+///   built-in functions and the library's others, defined before or after it.
+/// - **Shapes**: an argument has no type; it takes the value passed, a scalar, a vector,
+///   a matrix or a condition, and the body is lowered with those values, so one
+///   function serves every shape its body allows (`sat(u * x, -lim, lim)` saturates
+///   each element). A mistake that depends on them (`dot` of a vector and a scalar) is
+///   reported in the body, with the call that made it.
+/// - **Inlined**: every call is expanded symbolically into the component's expression
+///   graph, as if the body were written out with the arguments in place: Jacobians stay
+///   exact, sparsity patterns are those of the written-out equations, and
+///   subexpressions are shared with the rest of the component (the generated code is
+///   the same). A `normal()` or `uniform()` in a function is one draw per call.
+/// - **Where**: in equations, as methods (`u.sat(lo, hi)`), in the sample clock and in
+///   initial values. Each `component!` inside expands exactly as a standalone
+///   `component!` would, with the functions; components outside the `library!` do not
+///   see them.
+/// - **Errors**, at compile time on your token: a function named as a built-in one or
+///   defined twice, an argument named twice, a body reading a name that is not an
+///   argument, calling an unknown function or another with the wrong number of
+///   arguments, or reading a table, and recursion (`f` calling itself, or `f -> g ->
+///   f`), all on the definition (calls of such a function report nothing more); a call
+///   of an unknown function (the library's functions are listed, the closest one
+///   suggested) or with the wrong number of arguments (`` `sat(x, lo, hi)` takes 3
+///   arguments, 2 given ``).
+#[proc_macro]
+pub fn library(input: TokenStream) -> TokenStream {
+    library::expand(input.into()).into()
 }

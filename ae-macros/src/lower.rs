@@ -74,9 +74,54 @@ pub struct Lowered {
     pub sample_updates: Vec<Id>,
     /// Period and offset of the sample clock, with a `samples` section.
     pub clock: Option<[Id; 2]>,
+    /// The initial values, when a default of a state, switch or sample state is an
+    /// expression of the parameters (`None` when all are numbers).
+    pub initial: Option<Initial>,
     pub nx: usize,
     pub nu: usize,
     pub ns: usize,
+}
+
+/// The initial value of every state, switch and sample-state scalar, in that order
+/// (the order of `x`, then of `s`), when some default is an expression of parameters.
+pub struct Initial {
+    /// One node per scalar: the expression, or the declared number as a constant.
+    pub ids: Vec<Id>,
+    /// Their values at the parameters' defaults (all finite): `META`'s literals.
+    pub values: Vec<f64>,
+    /// Some value depends on a parameter: `initial_values` is generated.
+    pub computed: bool,
+}
+
+/// Where an expression is being lowered, which decides what its names can be.
+#[derive(Clone, PartialEq)]
+enum Scope {
+    /// The equations (and the sample clock): every declared item, `let`s, `t`.
+    Equations,
+    /// A default of a state, switch or sample state: parameters and numbers only.
+    Initial,
+    /// The body of the library function of this name: its arguments only.
+    Function(String),
+}
+
+/// The functions built into the language, as messages list them.
+#[rustfmt::skip]
+pub const BUILTINS: &[&str] = &[
+    "sin", "cos", "tan", "asin", "acos", "atan", "atan2", "sqrt", "exp", "ln", "abs", "powi",
+    "powf", "hypot", "min", "max", "dot", "cross", "norm", "sum", "transpose", "qmul", "det",
+    "inv", "solve", "lookup", "lookup2", "normal", "uniform",
+];
+
+/// The default of a state, switch or sample state that is not a number or an array of
+/// numbers: an expression of the parameters, computed by `initial_values`.
+pub fn is_computed(section: Section, item: &Item) -> bool {
+    matches!(
+        section,
+        Section::States | Section::Switches | Section::Samples
+    ) && item
+        .default
+        .as_ref()
+        .is_some_and(|d| constant_array(d).is_err())
 }
 
 /// The slots the equations fill, one per scalar.
@@ -106,6 +151,10 @@ struct Lowering<'a> {
     consts: crate::ast::Sizes,
     /// The names of the sizes (the other `consts` are `for` indices).
     size_names: std::collections::HashSet<String>,
+    /// What the names of the expression being lowered can be.
+    scope: Scope,
+    /// How many library function calls are being inlined, one in another.
+    depth: usize,
 }
 
 /// The scalars an equation gives values to: a whole declared item or an element.
@@ -131,6 +180,8 @@ pub fn lower(component: &Component) -> Result<Lowered, Vec<syn::Error>> {
         duplicates: Default::default(),
         consts: component.size_env(),
         size_names: component.size_env().into_keys().collect(),
+        scope: Scope::Equations,
+        depth: 0,
     };
     lowering.declare_all();
     let sizes = |section| -> usize { component.items(section).map(|i| i.shape.len()).sum() };
@@ -162,6 +213,8 @@ pub fn lower(component: &Component) -> Result<Lowered, Vec<syn::Error>> {
         };
         [tau, offset]
     });
+    // Last, so that the other nodes are numbered as without computed initial values.
+    let initial = lowering.initial_values();
     lowering.require_all(Section::States, &targets.derivatives, "der({})", "");
     lowering.require_all(Section::Outputs, &targets.outputs, "{} = ...", "");
     lowering.require_all(
@@ -209,6 +262,7 @@ pub fn lower(component: &Component) -> Result<Lowered, Vec<syn::Error>> {
         resets,
         sample_updates: flat(targets.sample_updates),
         clock,
+        initial,
         nx,
         nu,
         ns,
@@ -275,7 +329,11 @@ impl Lowering<'_> {
                         )));
                     }
                 }
-                if let Some(default) = &item.default {
+                if let Some(default) = item
+                    .default
+                    .as_ref()
+                    .filter(|_| !is_computed(*section, item))
+                {
                     match default_values(item, default) {
                         Err(e) => self.errors.push(e),
                         Ok(values) => {
@@ -838,6 +896,176 @@ impl Lowering<'_> {
         v.ids[0]
     }
 
+    /// The initial value of every state, switch and sample-state scalar, when some
+    /// default is an expression of the parameters (lowered with the parameters as
+    /// leaves), with the values at the parameters' defaults.
+    fn initial_values(&mut self) -> Option<Initial> {
+        const SECTIONS: [Section; 3] = [Section::States, Section::Switches, Section::Samples];
+        let component = self.component;
+        let any = SECTIONS.iter().any(|&section| {
+            component
+                .items(section)
+                .any(|item| is_computed(section, item))
+        });
+        if !any {
+            return None;
+        }
+        // The `let`s and outputs of the equations are not seen from here.
+        let locals = std::mem::take(&mut self.locals);
+        let poisoned = std::mem::take(&mut self.poisoned);
+        let scope = std::mem::replace(&mut self.scope, Scope::Initial);
+        let defaults = self.parameter_defaults();
+        let (mut ids, mut values) = (Vec::new(), Vec::new());
+        for section in SECTIONS {
+            for item in component.items(section) {
+                let zero = self.graph.constant(0.0);
+                let zeros = vec![zero; item.shape.len()];
+                let computed = is_computed(section, item);
+                let item_ids = match &item.default {
+                    Some(default) if computed => self.initial_value(item, default).unwrap_or(zeros),
+                    // (a wrong number is reported where it is declared)
+                    Some(default) => match default_values(item, default) {
+                        Ok(numbers) => numbers.iter().map(|&v| self.graph.constant(v)).collect(),
+                        Err(_) => zeros,
+                    },
+                    None => zeros,
+                };
+                let item_values = self.graph.evaluate(&item_ids, &|leaf| match leaf {
+                    Leaf::Param { param, element } => defaults
+                        .get(param)
+                        .and_then(|v| v.get(element))
+                        .copied()
+                        .unwrap_or(f64::NAN),
+                    _ => f64::NAN,
+                });
+                if let (Some(default), true) = (&item.default, computed) {
+                    if let Some(k) = item_values.iter().position(|v| !v.is_finite()) {
+                        let element = if item_values.len() > 1 {
+                            format!(" (element {k})")
+                        } else {
+                            String::new()
+                        };
+                        self.errors.push(syn::Error::new_spanned(
+                            default,
+                            format!(
+                                "the initial value of `{}`{element} is {} at the parameters' \
+                                 defaults: it must be a finite number",
+                                key(&item.name),
+                                item_values[k]
+                            ),
+                        ));
+                    }
+                }
+                ids.extend(item_ids);
+                values.extend(item_values);
+            }
+        }
+        self.locals = locals;
+        self.poisoned = poisoned;
+        self.scope = scope;
+        let computed = ids.iter().any(|&id| self.graph.value_of(id).is_none());
+        Some(Initial {
+            ids,
+            values,
+            computed,
+        })
+    }
+
+    /// The scalars of an initial value given by an expression: a scalar is given to
+    /// every element, anything else has the item's shape (reported if not).
+    fn initial_value(&mut self, item: &Item, default: &Expr) -> Option<Vec<Id>> {
+        let value = self.expr(default)?;
+        if self.draws_in(default, &value) {
+            return None;
+        }
+        let Shape::Real { rows, cols } = item.shape else {
+            return None;
+        };
+        if value.is_scalar() && !value.boolean {
+            return Some(vec![value.ids[0]; rows * cols]);
+        }
+        let label = key(&item.name);
+        if !self.check_shape(&label, default.span(), rows, cols, &value) {
+            return None;
+        }
+        Some(value.ids)
+    }
+
+    /// The default values of every parameter, by parameter number (zeros without one,
+    /// as in the generated `Default`).
+    fn parameter_defaults(&self) -> Vec<Vec<f64>> {
+        let mut defaults: Vec<Option<Vec<f64>>> = vec![None; self.declared.len()];
+        for item in self.component.items(Section::Parameters) {
+            let Some(declared) = self.declared.get(&key(&item.name)) else {
+                continue;
+            };
+            if declared.section != Section::Parameters {
+                continue;
+            }
+            let zeros = || vec![0.0; item.shape.len()];
+            let values = match &item.default {
+                Some(d) => default_values(item, d).unwrap_or_else(|_| zeros()),
+                None => zeros(),
+            };
+            defaults[declared.offset].get_or_insert(values);
+        }
+        defaults
+            .into_iter()
+            .map(Option::unwrap_or_default)
+            .collect()
+    }
+
+    /// A call of a library function: the arguments' values (in the caller's scope) are
+    /// bound to its arguments' names and its body is lowered with them, so that the
+    /// call is inlined symbolically. An error in the body is noted at the call too.
+    fn inline(
+        &mut self,
+        name: &Ident,
+        function: &crate::library::Function,
+        args: &[&Expr],
+    ) -> Option<Value> {
+        let fname = key(name);
+        if args.len() != function.args.len() {
+            let message = crate::library::arity_message(function, args.len());
+            self.error(name.span(), message);
+            return None;
+        }
+        let values: Vec<Option<Value>> = args.iter().map(|a| self.expr(a)).collect();
+        let values: Vec<Value> = values.into_iter().collect::<Option<_>>()?;
+        // Reported where it is defined.
+        if function.broken {
+            return None;
+        }
+        const MAX_DEPTH: usize = 64;
+        if self.depth >= MAX_DEPTH {
+            self.error(
+                name.span(),
+                format!("library functions are nested more than {MAX_DEPTH} deep here"),
+            );
+            return None;
+        }
+        let bound: HashMap<String, Value> = function.args.iter().map(key).zip(values).collect();
+        let locals = std::mem::replace(&mut self.locals, bound);
+        let poisoned = std::mem::take(&mut self.poisoned);
+        let consts = std::mem::take(&mut self.consts);
+        let scope = std::mem::replace(&mut self.scope, Scope::Function(key(&function.name)));
+        self.depth += 1;
+        let first = self.errors.len();
+        let value = self.expr(&function.body);
+        self.depth -= 1;
+        self.locals = locals;
+        self.poisoned = poisoned;
+        self.consts = consts;
+        self.scope = scope;
+        for error in &mut self.errors[first..] {
+            error.combine(syn::Error::new(
+                name.span(),
+                format!("in this call of `{fname}`"),
+            ));
+        }
+        value
+    }
+
     /// Report a random draw in a value that is not a sample update, on its right side.
     fn draws_in(&mut self, expr: &Expr, value: &Value) -> bool {
         match self.graph.draw_in(&value.ids) {
@@ -1148,7 +1376,28 @@ impl Lowering<'_> {
                 if self.poisoned.contains(&name) {
                     return None;
                 }
+                if let Scope::Function(function) = &self.scope {
+                    // (Reported where the function is defined: not reached.)
+                    if name == "PI" {
+                        return Some(Value::scalar(self.graph.constant(std::f64::consts::PI)));
+                    }
+                    let message = format!("`{name}` is not an argument of `{function}`");
+                    self.error(ident.span(), message);
+                    return None;
+                }
+                let initial = self.scope == Scope::Initial;
                 if let Some(&declared) = self.declared.get(&name) {
+                    if initial && declared.section != Section::Parameters {
+                        self.error(
+                            ident.span(),
+                            format!(
+                                "an initial value can use parameters and numbers only: `{name}` \
+                                 is declared under `{}`",
+                                declared.section.keyword()
+                            ),
+                        );
+                        return None;
+                    }
                     return self.leaf_value(declared, ident.span(), &name);
                 }
                 // A size or the index of a `for`: a number.
@@ -1156,8 +1405,26 @@ impl Lowering<'_> {
                     return Some(Value::scalar(self.graph.constant(value as f64)));
                 }
                 match name.as_str() {
+                    "t" if initial => {
+                        self.error(
+                            ident.span(),
+                            "an initial value can use parameters and numbers only: `t` is the \
+                             simulation time",
+                        );
+                        None
+                    }
                     "t" => Some(Value::scalar(self.graph.leaf(Leaf::Time))),
                     "PI" => Some(Value::scalar(self.graph.constant(std::f64::consts::PI))),
+                    _ if initial => {
+                        self.error(
+                            ident.span(),
+                            format!(
+                                "`{name}` is not declared: an initial value can use parameters \
+                                 and numbers only"
+                            ),
+                        );
+                        None
+                    }
                     _ => {
                         self.error(
                             ident.span(),
@@ -1476,6 +1743,10 @@ impl Lowering<'_> {
 
     fn call(&mut self, name: &Ident, args: &[&Expr]) -> Option<Value> {
         let fname = key(name);
+        let component = self.component;
+        if let Some(function) = component.library.find(&fname) {
+            return self.inline(name, function, args);
+        }
         let unary = match fname.as_str() {
             "sin" => Some(Func::Sin),
             "cos" => Some(Func::Cos),
@@ -1506,14 +1777,8 @@ impl Lowering<'_> {
             "powi" | "dot" | "cross" | "qmul" | "lookup" | "solve" => 2,
             "lookup2" => 3,
             _ => {
-                self.error(
-                    name.span(),
-                    format!(
-                        "unknown function `{fname}`: available are sin cos tan asin acos atan atan2 sqrt exp \
-                         ln abs powi powf hypot min max dot cross norm sum transpose qmul det inv solve lookup \
-                         lookup2 normal uniform"
-                    ),
-                );
+                let message = crate::library::unknown_function(&fname, &component.library);
+                self.error(name.span(), message);
                 return None;
             }
         };
@@ -1808,6 +2073,26 @@ impl Lowering<'_> {
     /// every function of the table at the point, as a vector.
     fn lookup(&mut self, name: &Ident, args: &[&Expr]) -> Option<Value> {
         let two = key(name) == "lookup2";
+        match &self.scope {
+            Scope::Equations => {}
+            Scope::Initial => {
+                self.error(
+                    name.span(),
+                    format!(
+                        "an initial value can use parameters and numbers only: `{name}` reads a \
+                         table, whose values are not known at compile time (where the initial \
+                         values at the defaults are computed)"
+                    ),
+                );
+                return None;
+            }
+            // (Reported where the function is defined: not reached.)
+            Scope::Function(function) => {
+                let message = format!("`{function}` cannot read a table");
+                self.error(name.span(), message);
+                return None;
+            }
+        }
         let table = match args[0] {
             Expr::Path(p) => p
                 .path

@@ -64,14 +64,18 @@ fn declaration_errors(component: &Component) -> Vec<syn::Error> {
                         ),
                     ))
                 }
-                (ShapeSpec::Real(_), Some(default)) if !crate::ast::is_number(default) => errors
-                    .push(syn::Error::new_spanned(
+                (ShapeSpec::Real(_), Some(default))
+                    if !crate::ast::is_number(default)
+                        && !crate::lower::is_computed(*section, item) =>
+                {
+                    errors.push(syn::Error::new_spanned(
                         default,
                         format!(
                             "`{name}` is sized by the component's sizes: its default is one \
                              number, given to every element"
                         ),
-                    )),
+                    ))
+                }
                 _ => {}
             }
             if *section != Section::Parameters {

@@ -3032,3 +3032,466 @@ mod documented_sized_example {
         assert_eq!(s_new, [(); 4].map(|_| 0.1 * hand.normal()));
     }
 }
+
+// ---------------------------------------------------------------------------------
+// Initial values computed from the parameters
+// ---------------------------------------------------------------------------------
+
+component! {
+    /// A quaternion from initial Euler angles, and initial values of every kind from
+    /// the parameters, next to literal ones.
+    struct EulerStart {
+        parameters {
+            /// Initial roll
+            phi0: f64 [rad] = 0.1,
+            /// Initial pitch
+            theta0: f64 [rad] = 0.05,
+            /// Initial yaw
+            psi0: f64 [rad] = -0.2,
+            /// Body rates
+            w: [f64; 3] [rad/s] = [0.01, 0.02, 0.03],
+            /// A scale
+            k: f64 [-] = 2.0,
+            /// An option
+            n: i64 [-] = 3 where 1..=4,
+        }
+        states {
+            /// Attitude quaternion, scalar first, from the 3-2-1 Euler angles
+            q: [f64; 4] [-] = [
+                cos(phi0 / 2.0) * cos(theta0 / 2.0) * cos(psi0 / 2.0)
+                    + sin(phi0 / 2.0) * sin(theta0 / 2.0) * sin(psi0 / 2.0),
+                sin(phi0 / 2.0) * cos(theta0 / 2.0) * cos(psi0 / 2.0)
+                    - cos(phi0 / 2.0) * sin(theta0 / 2.0) * sin(psi0 / 2.0),
+                cos(phi0 / 2.0) * sin(theta0 / 2.0) * cos(psi0 / 2.0)
+                    + sin(phi0 / 2.0) * cos(theta0 / 2.0) * sin(psi0 / 2.0),
+                cos(phi0 / 2.0) * cos(theta0 / 2.0) * sin(psi0 / 2.0)
+                    - sin(phi0 / 2.0) * sin(theta0 / 2.0) * cos(psi0 / 2.0),
+            ],
+            /// A literal among computed ones
+            lit: f64 [-] = 0.5,
+            /// A scalar expression, with the integer option
+            h: f64 [m] = k * 10.0 + n,
+        }
+        switches {
+            /// A condition of the parameters
+            mode: f64 [-] = if k > 1.0 { 1.0 } else { 0.0 },
+            /// A literal switch
+            fixed: f64 [-] = 2.0,
+        }
+        samples(0.1) {
+            /// A vector parameter times a scalar one
+            held: [f64; 3] [rad/s] = w * k,
+            /// A scalar expression of numbers only (a constant) given to every element
+            quarter: [f64; 2] [-] = PI / 4.0,
+        }
+        outputs {
+            /// Norm of the quaternion
+            qn: f64 [-],
+        }
+        equations {
+            der(q) = 0.5 * qmul(q, [0.0, w[0], w[1], w[2]]);
+            der(lit) = -lit;
+            der(h) = -k * h;
+            crossing(mode) = h - 1.0;
+            crossing(fixed) = h - 2.0;
+            update(mode) = 0.0;
+            update(fixed) = 3.0;
+            update(held) = held + w;
+            update(quarter) = quarter;
+            qn = norm(q) + sum(quarter) + fixed;
+        }
+    }
+}
+
+/// The scalar-first quaternion of the 3-2-1 Euler angles (phi, theta, psi), by hand.
+fn quaternion_by_hand(phi: f64, theta: f64, psi: f64) -> [f64; 4] {
+    let (sf, cf) = (phi / 2.0).sin_cos();
+    let (st, ct) = (theta / 2.0).sin_cos();
+    let (sp, cp) = (psi / 2.0).sin_cos();
+    [
+        cf * ct * cp + sf * st * sp,
+        sf * ct * cp - cf * st * sp,
+        cf * st * cp + sf * ct * sp,
+        cf * ct * sp - sf * st * cp,
+    ]
+}
+
+/// `(x, s)` of `initial_values`, starting from NaN so that an element it does not
+/// write is caught.
+fn initial_values_of<C: Component>(c: &C) -> (Vec<f64>, Vec<f64>) {
+    let m = C::META;
+    let mut x = vec![f64::NAN; m.nx()];
+    let mut s = vec![f64::NAN; m.ns() + m.nd()];
+    c.initial_values(&mut x, &mut s);
+    (x, s)
+}
+
+/// Agreement to 1e-15 (absolute: the values here are of order 1 to 30).
+fn assert_within_1e15(actual: &[f64], expected: &[f64], what: &str) {
+    assert_eq!(actual.len(), expected.len(), "{what}: length");
+    for (k, (a, e)) in actual.iter().zip(expected).enumerate() {
+        assert!(
+            (a - e).abs() <= 1e-15 * e.abs().max(1.0),
+            "{what}[{k}]: {a:e} against {e:e}"
+        );
+    }
+}
+
+/// EulerStart's `(x, s)` by hand from its parameters.
+fn euler_start_by_hand(
+    (phi, theta, psi): (f64, f64, f64),
+    w: [f64; 3],
+    k: f64,
+    n: f64,
+) -> (Vec<f64>, Vec<f64>) {
+    let mut x = quaternion_by_hand(phi, theta, psi).to_vec();
+    x.extend([0.5, k * 10.0 + n]);
+    let mode = if k > 1.0 { 1.0 } else { 0.0 };
+    let quarter = std::f64::consts::PI / 4.0;
+    let s = vec![mode, 2.0, w[0] * k, w[1] * k, w[2] * k, quarter, quarter];
+    (x, s)
+}
+
+#[test]
+fn initial_values_are_computed_from_the_current_parameters() {
+    // Expected: the same formulas by hand, at the defaults and after set_parameter.
+    let mut c = EulerStart::default();
+    let (x, s) = initial_values_of(&c);
+    let (hx, hs) = euler_start_by_hand((0.1, 0.05, -0.2), [0.01, 0.02, 0.03], 2.0, 3.0);
+    assert_within_1e15(&x, &hx, "x at the defaults");
+    assert_within_1e15(&s, &hs, "s at the defaults");
+    // META's literals are the values at the defaults, computed at compile time by the
+    // same operations in the same order (equal bit for bit where the macro runs on
+    // the machine the tests run on).
+    let m = EulerStart::META;
+    assert_eq!(m.state_initial, x, "META.state_initial");
+    assert_eq!(m.switch_initial, &s[..2], "META.switch_initial");
+    assert_eq!(m.sample_initial, &s[2..], "META.sample_initial");
+    assert_eq!(m.state_initial[4], 0.5);
+    assert_eq!((m.nx(), m.ns(), m.nd()), (6, 2, 5));
+    // After set_parameter the values follow, META (a constant) does not.
+    c.set_parameter("theta0", &[0.3]).unwrap();
+    c.set_parameter("PSI0", &[1.25]).unwrap();
+    c.set_parameter("w", &[-0.5, 0.25, 4.0]).unwrap();
+    c.set_parameter("k", &[0.75]).unwrap();
+    c.set_parameter("n", &[1.0]).unwrap();
+    let (x, s) = initial_values_of(&c);
+    let (hx, hs) = euler_start_by_hand((0.1, 0.3, 1.25), [-0.5, 0.25, 4.0], 0.75, 1.0);
+    assert_within_1e15(&x, &hx, "x after set_parameter");
+    assert_within_1e15(&s, &hs, "s after set_parameter");
+    let q = &x[..4];
+    let norm = q.iter().map(|v| v * v).sum::<f64>().sqrt();
+    assert!((norm - 1.0).abs() < 1e-15, "a unit quaternion: {norm}");
+    assert_eq!(EulerStart::META.state_initial, m.state_initial);
+    // The equations are those of any component.
+    assert_jacobian(&c, 0.0, &x, &s, &[]);
+}
+
+#[test]
+fn a_component_with_literal_defaults_only_keeps_the_default_initial_values() {
+    // Expected: the trait's default, META's literals (no `initial_values` generated).
+    let c = Lag::default();
+    assert_eq!(initial_values_of(&c), (vec![1.0], vec![]));
+}
+
+component! {
+    /// x' = -k x + u, y = k x (literal initial value).
+    struct Lag {
+        parameters { /// gain
+            k: f64 [-] = 2.0, }
+        inputs { /// input
+            u: f64 [-] = 0.0, }
+        states { /// state
+            x: f64 [-] = 1.0, }
+        outputs { /// output
+            y: f64 [-], }
+        equations { der(x) = -k * x + u; y = k * x; }
+    }
+}
+
+ae::model! {
+    /// The quaternion start as a part of a model.
+    struct EulerModel { e: EulerStart }
+    connect {}
+}
+
+#[test]
+fn models_take_the_computed_initial_values_and_refresh_them_on_set_parameter() {
+    // Expected: the hand formula; the model calls `initial_values` at build and after
+    // every set_parameter of the instance.
+    let mut model = EulerModel::default().build().unwrap();
+    let (hx, _) = euler_start_by_hand((0.1, 0.05, -0.2), [0.01, 0.02, 0.03], 2.0, 3.0);
+    assert_within_1e15(model.initial_state(), &hx, "model at the defaults");
+    model.set_parameter("e", "phi0", &[-0.4]).unwrap();
+    let (hx, _) = euler_start_by_hand((-0.4, 0.05, -0.2), [0.01, 0.02, 0.03], 2.0, 3.0);
+    assert_within_1e15(model.initial_state(), &hx, "model after set_parameter");
+}
+
+component! {
+    /// A bank of lags starting from a vector parameter, scaled by a parameter and the size.
+    pub struct StartBank<const N: usize> where N in 1..=3 {
+        parameters { /// starts
+            x0: [f64; N] [-] = 0.5, /// scale
+            g: f64 [-] = 2.0, }
+        states { /// lags
+            x: [f64; N] [-] = x0 * (g + N), }
+        outputs { /// sum
+            total: f64 [-], }
+        equations {
+            der(x) = -x;
+            total = sum(x);
+        }
+    }
+}
+
+#[test]
+fn sized_components_compute_their_initial_values_per_size() {
+    // Expected: x0 (g + N) element by element, at the defaults (0.5 (2 + N)) and after
+    // setting x0 or g.
+    assert_eq!(StartBank::<1>::META.state_initial, [1.5]);
+    assert_eq!(StartBank::<2>::META.state_initial, [2.0, 2.0]);
+    let mut c = StartBank::<2>::default();
+    c.set_parameter("x0", &[1.0, -2.0]).unwrap();
+    assert_eq!(initial_values_of(&c), (vec![4.0, -8.0], vec![]));
+    let mut c = StartBank::<3>::default();
+    c.set_parameter("g", &[0.5]).unwrap();
+    assert_eq!(initial_values_of(&c).0, [1.75; 3]);
+}
+
+// ---------------------------------------------------------------------------------
+// Library functions: written once, inlined into every component that calls them
+// ---------------------------------------------------------------------------------
+
+ae::library! {
+    /// Saturation of `x` to [lo, hi] (element by element for a vector `x`).
+    fn sat(x, lo, hi) = min(max(x, lo), hi);
+    /// Dynamic pressure.
+    fn qbar(rho, v) = 0.5 * rho * v * v;
+    /// The dynamic pressure of a velocity vector, saturated: a function of functions.
+    fn qbar_limited(rho, v, qmax) = sat(qbar(rho, norm(v)), 0.0, qmax);
+
+    component! {
+        /// Saturations of scalars and vectors, in equations and in an initial value.
+        struct LibSat {
+            parameters { /// limit
+                lim: f64 [-] = 1.0, }
+            inputs { /// a scalar
+                u: f64 [-] = 0.0, /// a vector
+                v: [f64; 3] [-] = 0.0, }
+            states { /// a saturated lag
+                x: f64 [-] = sat(3.0 * lim, 0.0, 2.0), }
+            outputs { /// saturated product
+                y: f64 [-], /// saturated vector
+                yv: [f64; 3] [-], /// method syntax
+                m: f64 [-], }
+            equations {
+                der(x) = sat(u - x, -lim, lim);
+                y = sat(u * x, -lim, lim);
+                yv = sat(v * x, -lim, lim);
+                m = u.sat(-0.5, 0.5);
+            }
+        }
+    }
+
+    component! {
+        /// A drag lag on the dynamic pressure.
+        struct LibDrag {
+            parameters { /// density
+                rho: f64 [kg/m^3] = 1.225, /// drag coefficient
+                cd: f64 [-] = 0.3, /// a limit
+                qmax: f64 [Pa] = 500.0, }
+            inputs { /// airspeed vector
+                v: [f64; 3] [m/s] = 0.0, }
+            states { /// drag
+                d: f64 [N] = 0.0, }
+            outputs { /// dynamic pressure
+                q: f64 [Pa], /// limited
+                ql: f64 [Pa], }
+            equations {
+                der(d) = cd * qbar(rho, v[0]) - d;
+                q = qbar(rho, norm(v));
+                ql = qbar_limited(rho, v, qmax);
+            }
+        }
+    }
+}
+
+component! {
+    /// LibSat written out without the library.
+    struct PlainSat {
+        parameters { /// limit
+            lim: f64 [-] = 1.0, }
+        inputs { /// a scalar
+            u: f64 [-] = 0.0, /// a vector
+            v: [f64; 3] [-] = 0.0, }
+        states { /// a saturated lag
+            x: f64 [-] = 2.0, }
+        outputs { /// saturated product
+            y: f64 [-], /// saturated vector
+            yv: [f64; 3] [-], /// method syntax
+            m: f64 [-], }
+        equations {
+            der(x) = min(max(u - x, -lim), lim);
+            y = min(max(u * x, -lim), lim);
+            yv = min(max(v * x, -lim), lim);
+            m = min(max(u, -0.5), 0.5);
+        }
+    }
+}
+
+fn sat_by_hand(x: f64, lo: f64, hi: f64) -> f64 {
+    x.max(lo).min(hi)
+}
+
+#[test]
+fn library_functions_evaluate_as_written_by_hand() {
+    // Expected: the functions' formulas by hand, inside and outside the limits.
+    let mut c = LibSat::default();
+    assert_eq!(LibSat::META.state_initial, [2.0]);
+    for (lim, x, u, v) in [
+        (1.0, 0.5, 0.3, [0.4, -3.0, 1.5]),
+        (0.2, -1.5, 2.5, [-0.1, 0.05, 0.7]),
+        (3.0, 2.0, -0.8, [1.0, 2.0, -2.5]),
+    ] {
+        c.set_parameter("lim", &[lim]).unwrap();
+        let mut u_all = vec![u];
+        u_all.extend(v);
+        let mut y = vec![sat_by_hand(u * x, -lim, lim)];
+        y.extend(v.map(|vi| sat_by_hand(vi * x, -lim, lim)));
+        y.push(sat_by_hand(u, -0.5, 0.5));
+        let dx = [sat_by_hand(u - x, -lim, lim)];
+        assert_evaluates((&c, 0.0, &[x], &[], &u_all), &y, &dx, "LibSat");
+        assert_eq!(initial_values_of(&c).0, [sat_by_hand(3.0 * lim, 0.0, 2.0)]);
+    }
+    let mut c = LibDrag::default();
+    c.set_parameter("qmax", &[40.0]).unwrap();
+    for (d, v) in [(1.0, [3.0f64, 4.0, 0.0]), (-2.0, [10.0, -2.0, 5.0])] {
+        let speed = (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt();
+        let q = 0.5 * 1.225 * speed * speed;
+        let y = [q, sat_by_hand(q, 0.0, 40.0)];
+        let dx = [0.3 * 0.5 * 1.225 * v[0] * v[0] - d];
+        assert_evaluates((&c, 0.0, &[d], &[], &v), &y, &dx, "LibDrag");
+    }
+}
+
+#[test]
+fn library_functions_have_exact_jacobians() {
+    // Expected: central differences (points away from the kinks of min and max), and
+    // exactly the patterns of the functions written out.
+    let c = LibSat::default();
+    for (x, u) in [(0.5, [0.3, 0.4, -3.0, 1.5]), (-1.5, [2.5, -0.1, 0.05, 0.7])] {
+        assert_jacobian(&c, 0.0, &[x], &[], &u);
+    }
+    let mut c = LibDrag::default();
+    c.set_parameter("qmax", &[40.0]).unwrap();
+    for (d, v) in [(1.0, [3.0, 4.0, 1.0]), (-2.0, [10.0, -2.0, 5.0])] {
+        assert_jacobian(&c, 0.0, &[d], &[], &v);
+    }
+    // y depends on x and u, yv[i] on x and v[i] only, m on u: exact sparsity.
+    let m = LibSat::META;
+    assert_eq!(m.dydu, [(0, 0), (1, 1), (2, 2), (3, 3), (4, 0)]);
+    assert_eq!(m.dydx, [(0, 0), (1, 0), (2, 0), (3, 0)]);
+    // ql saturates q: both depend on all three speeds; the drag on v[0] alone.
+    assert_eq!(LibDrag::META.dfdu, [(0, 0)]);
+    assert_eq!(LibDrag::META.dydu.len(), 6);
+}
+
+#[test]
+fn a_library_function_inlines_to_the_code_written_out() {
+    // Expected: LibSat and PlainSat are one graph, so their values and Jacobians are
+    // equal bit for bit, with the same patterns.
+    let (lib, plain) = (LibSat::default(), PlainSat::default());
+    let (a, b) = (LibSat::META, PlainSat::META);
+    assert_eq!(
+        (a.dfdx, a.dfdu, a.dydx, a.dydu),
+        (b.dfdx, b.dfdu, b.dydx, b.dydu)
+    );
+    for (x, u) in [(0.5, [0.3, 0.4, -3.0, 1.5]), (-1.5, [2.5, -0.1, 0.05, 0.7])] {
+        assert_eq!(
+            outputs_of(&lib, 0.0, &[x], &[], &u),
+            outputs_of(&plain, 0.0, &[x], &[], &u)
+        );
+        assert_eq!(
+            derivatives_of(&lib, 0.0, &[x], &[], &u),
+            derivatives_of(&plain, 0.0, &[x], &[], &u)
+        );
+        assert_eq!(
+            jacobian_of(&lib, 0.0, &[x], &[], &u),
+            jacobian_of(&plain, 0.0, &[x], &[], &u)
+        );
+    }
+}
+
+mod documented_library_example {
+    //! The example in `ae_macros::library`'s documentation, compiled as written.
+    use ae::runtime::check::component_jacobian;
+    use ae::runtime::Component;
+
+    ae::library! {
+        /// Saturation of `x` to [lo, hi] (element by element for a vector `x`).
+        fn sat(x, lo, hi) = min(max(x, lo), hi);
+        /// Dynamic pressure.
+        fn qbar(rho, v) = 0.5 * rho * v * v;
+        /// A function of functions (defined in any order).
+        fn qbar_limited(rho, v, qmax) = sat(qbar(rho, norm(v)), 0.0, qmax);
+
+        component! {
+            /// A saturated lag.
+            pub struct Limiter {
+                parameters { lim: f64 [-] = 1.0, }
+                inputs     { u: [f64; 3] [-] = 0.0, }
+                states     { x: f64 [-] = sat(2.0 * lim, 0.0, 1.5), } // an initial value
+                outputs    { y: [f64; 3] [-], m: f64 [-], }
+                equations {
+                    der(x) = sat(u[0] - x, -lim, lim);
+                    y = sat(u * x, -lim, lim);                      // a vector argument
+                    m = u[1].sat(-0.5, 0.5);                        // as a method
+                }
+            }
+        }
+        component! {
+            /// A drag lag on the dynamic pressure.
+            pub struct Drag {
+                parameters { rho: f64 [kg/m^3] = 1.225, cd: f64 [-] = 0.3,
+                             qmax: f64 [Pa] = 500.0, }
+                inputs     { v: [f64; 3] [m/s] = 0.0, }
+                states     { d: f64 [N] = 0.0, }
+                outputs    { q: f64 [Pa], }
+                equations {
+                    der(d) = cd * qbar(rho, v[0]) - d;
+                    q = qbar_limited(rho, v, qmax);
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn the_documented_library_example_compiles_and_differentiates() {
+        // Expected: the formulas by hand. Limiter starts at sat(2, 0, 1.5) = 1.5, and
+        // at lim = 0.5 at sat(1, 0, 1.5) = 1.
+        let mut c = Limiter::default();
+        assert_eq!(Limiter::META.state_initial, [1.5]);
+        c.set_parameter("lim", &[0.5]).unwrap();
+        let mut x = [f64::NAN];
+        c.initial_values(&mut x, &mut []);
+        assert_eq!(x, [1.0]);
+        let (x, u) = ([0.8], [1.0, -2.0, 0.25]);
+        let mut y = [0.0; 4];
+        c.outputs(0.0, &x, &[], &u, &mut y);
+        assert_eq!(y, [0.5, -0.5, 0.2, -0.5]);
+        let mut dx = [0.0];
+        c.derivatives(0.0, &x, &[], &u, &mut dx);
+        assert_eq!(dx, [1.0f64 - 0.8]);
+        let check = component_jacobian(&c, 0.0, &x, &[], &u);
+        assert!(check.max_error < 1e-8, "{}", check.worst);
+        // q = 0.5 rho |v| |v| (|v| = 5) below the limit, qmax = 500 above it.
+        let c = Drag::default();
+        let mut y = [0.0];
+        c.outputs(0.0, &[0.0], &[], &[3.0, 4.0, 0.0], &mut y);
+        assert_eq!(y, [0.5 * 1.225 * 5.0 * 5.0]);
+        c.outputs(0.0, &[0.0], &[], &[30.0, 40.0, 0.0], &mut y);
+        assert_eq!(y, [500.0]);
+        let check = component_jacobian(&c, 0.0, &[2.0], &[], &[3.0, 4.0, 1.0]);
+        assert!(check.max_error < 1e-8, "{}", check.worst);
+    }
+}

@@ -44,7 +44,7 @@ fn unalias(aliases: &std::collections::HashMap<String, String>, path: &str) -> S
     let mut path = path.to_string();
     for _ in 0..16 {
         let cut = path
-            .rfind(|c| c == '[' || c == '(')
+            .rfind(['[', '('])
             .filter(|_| path.ends_with(']') || path.ends_with(')'))
             .filter(|&i| !path[i..].contains('.'))
             .unwrap_or(path.len());
