@@ -4,7 +4,6 @@
 use faer::MatMut;
 
 use crate::component::Direction;
-use crate::solve::SolveError;
 
 /// The structural non-zeros of a sparse `df/dx`, compressed by column: the rows of
 /// column `j` are `row_idx[col_ptr[j]..col_ptr[j + 1]]`, strictly increasing.
@@ -71,4 +70,30 @@ pub trait OdeSystem {
     fn state_name(&self, i: usize) -> String {
         format!("x[{i}]")
     }
+}
+
+/// Why a run stopped early.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum SolveError {
+    #[error("step size {h:e} too small at t = {t} s")]
+    StepSizeTooSmall { t: f64, h: f64 },
+    #[error("state {state} became non-finite ({value}) at t = {t} s")]
+    NonFinite { t: f64, state: String, value: f64 },
+    #[error("more than {max_steps} steps before t = {t} s")]
+    TooManySteps { t: f64, max_steps: usize },
+    #[error("invalid options: {0}")]
+    BadOptions(String),
+    #[error(
+        "switch {switch} chatters at t = {t} s: it still fires after {rounds} rounds of \
+         updates at that instant"
+    )]
+    Chattering {
+        t: f64,
+        switch: String,
+        rounds: usize,
+    },
+    #[error(
+        "{instance}: sample interval tau = {tau} at t = {t} s; it must be positive and finite"
+    )]
+    SampleInterval { t: f64, instance: String, tau: f64 },
 }

@@ -20,6 +20,7 @@ pub use newton::SPARSE_THRESHOLD;
 pub use rk4::rk4;
 
 use crate::ode::OdeSystem;
+pub use crate::ode::SolveError;
 
 /// Which integrator to use.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
@@ -103,32 +104,6 @@ pub struct Stats {
     pub events: usize,
     /// Instants at which sample states were updated.
     pub samples: usize,
-}
-
-/// Why a run stopped early.
-#[derive(Debug, Clone, PartialEq, thiserror::Error)]
-pub enum SolveError {
-    #[error("step size {h:e} too small at t = {t} s")]
-    StepSizeTooSmall { t: f64, h: f64 },
-    #[error("state {state} became non-finite ({value}) at t = {t} s")]
-    NonFinite { t: f64, state: String, value: f64 },
-    #[error("more than {max_steps} steps before t = {t} s")]
-    TooManySteps { t: f64, max_steps: usize },
-    #[error("invalid options: {0}")]
-    BadOptions(String),
-    #[error(
-        "switch {switch} chatters at t = {t} s: it still fires after {rounds} rounds of \
-         updates at that instant"
-    )]
-    Chattering {
-        t: f64,
-        switch: String,
-        rounds: usize,
-    },
-    #[error(
-        "{instance}: sample interval tau = {tau} at t = {t} s; it must be positive and finite"
-    )]
-    SampleInterval { t: f64, instance: String, tau: f64 },
 }
 
 /// A switch event: the zero-crossing function `index` changed sign at `t`.
