@@ -779,18 +779,9 @@ fn parse_sizes(
                     format!("expected the range of sizes of `{size}`: {FORM}"),
                 )
             })?;
-            let inclusive = if input.peek(Token![..=]) {
-                input.parse::<Token![..=]>()?;
-                true
-            } else if input.peek(Token![..]) {
-                input.parse::<Token![..]>()?;
-                false
-            } else {
-                return Err(syn::Error::new(
-                    input.span(),
-                    format!("expected `..=` or `..` in the range of sizes of `{size}`: {FORM}"),
-                ));
-            };
+            let inclusive = range_operator(input, || {
+                format!("expected `..=` or `..` in the range of sizes of `{size}`: {FORM}")
+            })?;
             let high: syn::LitInt = input.parse().map_err(|e| {
                 syn::Error::new(
                     e.span(),
@@ -1112,18 +1103,9 @@ fn parse_range(input: ParseStream) -> syn::Result<Range> {
         (kind, last)
     } else if input.peek(syn::Lit) || input.peek(Token![-]) {
         let (low, _) = parse_bound(input)?;
-        let inclusive = if input.peek(Token![..=]) {
-            input.parse::<Token![..=]>()?;
-            true
-        } else if input.peek(Token![..]) {
-            input.parse::<Token![..]>()?;
-            false
-        } else {
-            return Err(syn::Error::new(
-                input.span(),
-                format!("expected `..=` or `..` in the range: {RANGES}"),
-            ));
-        };
+        let inclusive = range_operator(input, || {
+            format!("expected `..=` or `..` in the range: {RANGES}")
+        })?;
         let (high, last) = parse_bound(input)?;
         (
             RangeKind::Between {
@@ -1506,4 +1488,17 @@ pub fn doc_lines(attrs: &[Attribute]) -> Vec<String> {
             _ => None,
         })
         .collect()
+}
+
+/// `..=` (true) or `..` (false), or the error `expected` describes.
+fn range_operator(input: ParseStream, expected: impl FnOnce() -> String) -> syn::Result<bool> {
+    if input.peek(Token![..=]) {
+        input.parse::<Token![..=]>()?;
+        Ok(true)
+    } else if input.peek(Token![..]) {
+        input.parse::<Token![..]>()?;
+        Ok(false)
+    } else {
+        Err(syn::Error::new(input.span(), expected()))
+    }
 }

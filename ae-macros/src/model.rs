@@ -535,38 +535,35 @@ pub fn expand(model: &ModelDecl) -> TokenStream {
     let links: &[LinkDecl] = if valid { links } else { &[] };
     let errors = errors.iter().map(syn::Error::to_compile_error);
 
-    let instances = fields.iter().enumerate().map(|(i, f)| {
-        let (field, label, index) = (&f.name, key(&f.name), i as u32);
-        match f.holding {
-            Holding::One => quote! {
-                route.push(#rt::Step { field: #index, element: 0 });
-                #rt::Part::instances(&self.#field, &#rt::model::join_path(path, #label), route, out);
-                route.pop();
-            },
-            Holding::Many => quote! {
-                for (element, part) in self.#field.iter().enumerate() {
-                    route.push(#rt::Step { field: #index, element: element as u32 });
-                    let name = ::std::format!("{}[{}]", #rt::model::join_path(path, #label), element);
-                    #rt::Part::instances(part, &name, route, out);
-                    route.pop();
-                }
-            },
-        }
+    // For every part of every field (an array's every element): `body`, with `part`
+    // the part, `name` its path and `step` its route step in scope.
+    let each_part = |body: TokenStream| {
+        let per_field = fields.iter().enumerate().map(|(i, f)| {
+            let (field, label, index) = (&f.name, key(&f.name), i as u32);
+            match f.holding {
+                Holding::One => quote! {{
+                    let (part, step) = (&self.#field, #rt::Step { field: #index, element: 0 });
+                    let name = #rt::model::join_path(path, #label);
+                    #body
+                }},
+                Holding::Many => quote! {
+                    for (element, part) in self.#field.iter().enumerate() {
+                        let step = #rt::Step { field: #index, element: element as u32 };
+                        let name = ::std::format!("{}[{}]", #rt::model::join_path(path, #label), element);
+                        #body
+                    }
+                },
+            }
+        });
+        quote!(#(#per_field)*)
+    };
+    let instances = each_part(quote! {
+        route.push(step);
+        #rt::Part::instances(part, &name, route, out);
+        route.pop();
     });
-    let child_links = fields.iter().map(|f| {
-        let (field, label) = (&f.name, key(&f.name));
-        match f.holding {
-            Holding::One => quote! {
-                #rt::Part::links(&self.#field, &#rt::model::join_path(path, #label), out);
-            },
-            Holding::Many => quote! {
-                for (element, part) in self.#field.iter().enumerate() {
-                    let name = ::std::format!("{}[{}]", #rt::model::join_path(path, #label), element);
-                    #rt::Part::links(part, &name, out);
-                }
-            },
-        }
-    });
+    let child_links = each_part(quote!(#rt::Part::links(part, &name, out);));
+    let child_exposed = each_part(quote!(#rt::Part::exposed(part, &name, out);));
     let own_links = links.iter().map(|link| {
         let (from, to) = (link.from.path_code(), link.to.path_code());
         let push = quote! {
@@ -588,20 +585,6 @@ pub fn expand(model: &ModelDecl) -> TokenStream {
         }
     });
 
-    let child_exposed = fields.iter().map(|f| {
-        let (field, label) = (&f.name, key(&f.name));
-        match f.holding {
-            Holding::One => quote! {
-                #rt::Part::exposed(&self.#field, &#rt::model::join_path(path, #label), out);
-            },
-            Holding::Many => quote! {
-                for (element, part) in self.#field.iter().enumerate() {
-                    let name = ::std::format!("{}[{}]", #rt::model::join_path(path, #label), element);
-                    #rt::Part::exposed(part, &name, out);
-                }
-            },
-        }
-    });
     let exposed: &[Exposed] = if valid { exposed } else { &[] };
     let own_exposed = exposed.iter().map(|e| {
         let alias = key(&e.alias);
@@ -735,14 +718,14 @@ pub fn expand(model: &ModelDecl) -> TokenStream {
         #[allow(clippy::all, unused_variables)]
         impl #rt::Part for #name {
             fn instances(&self, path: &str, route: &mut ::std::vec::Vec<#rt::Step>, out: &mut ::std::vec::Vec<#rt::Instance>) {
-                #(#instances)*
+                #instances
             }
             fn links(&self, path: &str, out: &mut ::std::vec::Vec<#rt::Link>) {
-                #(#child_links)*
+                #child_links
                 #(#own_links)*
             }
             fn exposed(&self, path: &str, out: &mut ::std::vec::Vec<(::std::string::String, ::std::string::String)>) {
-                #(#child_exposed)*
+                #child_exposed
                 #(#own_exposed)*
             }
             #[inline]

@@ -94,6 +94,31 @@ pub fn mode_table_of(modes: &[Mode]) -> String {
 /// top, entries with 4-5 significant figures as EASY5 prints matrices
 /// (`-6.8701E-03`, `-0.3151`, `235.9`). Wide matrices are split into blocks of six
 /// columns. Missing labels are replaced by the 1-based index.
+/// The four matrices of a state-space model, each titled and labelled as
+/// [`format_matrix`] prints it, separated by blank lines: `titles` and `matrices` in
+/// the order system, input, output, feedthrough.
+pub fn format_state_space(
+    titles: [&str; 4],
+    matrices: [&DMatrix<f64>; 4],
+    states: &[String],
+    inputs: &[String],
+    outputs: &[String],
+) -> String {
+    let labels = [
+        (states, states),
+        (states, inputs),
+        (outputs, states),
+        (outputs, inputs),
+    ];
+    let blocks: Vec<String> = titles
+        .iter()
+        .zip(matrices)
+        .zip(labels)
+        .map(|((title, m), (rows, cols))| format_matrix(title, m, rows, cols))
+        .collect();
+    blocks.join("\n")
+}
+
 pub fn format_matrix(
     title: &str,
     m: &DMatrix<f64>,

@@ -36,7 +36,7 @@ mod modes;
 mod sampled;
 mod structure;
 
-pub use format::{easy5_number, format_matrix, fortran_g, mode_table_of};
+pub use format::{easy5_number, format_matrix, format_state_space, fortran_g, mode_table_of};
 pub use modes::{EigenDecomposition, Mode};
 pub use sampled::{zero_order_hold, SampledBlocks, SampledLinearModel};
 pub use structure::{rank, rank_with_tolerance};
@@ -215,32 +215,17 @@ impl LinearModel {
             out.push_str(&format!("FROZEN: {}\n", self.frozen_states.join(", ")));
         }
         out.push('\n');
-        out.push_str(&format_matrix(
-            "SYSTEM MATRIX - A",
-            &self.a,
-            &states,
-            &states,
-        ));
-        out.push('\n');
-        out.push_str(&format_matrix(
-            "CONTROL MATRIX - B",
-            &self.b,
+        out.push_str(&format_state_space(
+            [
+                "SYSTEM MATRIX - A",
+                "CONTROL MATRIX - B",
+                "OUTPUT MATRIX - C",
+                "FEEDTHROUGH MATRIX - D",
+            ],
+            [&self.a, &self.b, &self.c, &self.d],
             &states,
             &inputs,
-        ));
-        out.push('\n');
-        out.push_str(&format_matrix(
-            "OUTPUT MATRIX - C",
-            &self.c,
             &outputs,
-            &states,
-        ));
-        out.push('\n');
-        out.push_str(&format_matrix(
-            "FEEDTHROUGH MATRIX - D",
-            &self.d,
-            &outputs,
-            &inputs,
         ));
         out.push_str("\nSYSTEM EIGENVALUES\n");
         out.push_str(&self.mode_table());

@@ -20,7 +20,7 @@
 
 use nalgebra::{Complex, DMatrix};
 
-use super::format::{easy5_number, format_matrix, mode_table_of};
+use super::format::{easy5_number, format_state_space, mode_table_of};
 use super::modes::{self, Mode};
 
 /// `z[k+1] = F z[k] + G w[k]`, `y[k] = C z[k] + D w[k]` at sample interval `tau`; the
@@ -180,32 +180,17 @@ impl SampledLinearModel {
             out.push_str(&format!("FROZEN: {}\n", self.frozen_states.join(", ")));
         }
         out.push('\n');
-        out.push_str(&format_matrix(
-            "TRANSITION MATRIX - F",
-            &self.f,
-            &states,
-            &states,
-        ));
-        out.push('\n');
-        out.push_str(&format_matrix(
-            "INPUT MATRIX - G",
-            &self.g,
+        out.push_str(&format_state_space(
+            [
+                "TRANSITION MATRIX - F",
+                "INPUT MATRIX - G",
+                "OUTPUT MATRIX - C",
+                "FEEDTHROUGH MATRIX - D",
+            ],
+            [&self.f, &self.g, &self.c, &self.d],
             &states,
             &inputs,
-        ));
-        out.push('\n');
-        out.push_str(&format_matrix(
-            "OUTPUT MATRIX - C",
-            &self.c,
             &outputs,
-            &states,
-        ));
-        out.push('\n');
-        out.push_str(&format_matrix(
-            "FEEDTHROUGH MATRIX - D",
-            &self.d,
-            &outputs,
-            &inputs,
         ));
         out.push_str("\nZ-PLANE EIGENVALUES\n           REAL      IMAGINARY            |Z|\n");
         for z in self.z_eigenvalues() {

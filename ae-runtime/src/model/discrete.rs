@@ -61,9 +61,9 @@ impl<C: Part> Model<C> {
 
     /// Where switch scalar `i` lives in the discrete vector.
     pub(super) fn switch_slot(&self, i: usize) -> usize {
-        // The last instance starting at or before `i` owns it: instances without
-        // switches before the owner share its start, those after start beyond `i`.
-        let k = self.offsets.partition_point(|o| o.z <= i).saturating_sub(1);
+        let (k, _, _) = self
+            .owner_port(i, |o| o.z, |m| m.switches)
+            .unwrap_or((0, &EMPTY_PORT, 0));
         self.offsets[k].s + i - self.offsets[k].z
     }
 

@@ -140,11 +140,25 @@ impl<C: Part> Model<C> {
             .map(|&j| self.first_sample_column + j)
             .collect();
         let dense = |rows: &[usize], columns: &[usize]| self.dense(rows, columns);
+        // Output rows of the Jacobian in one pass; a state or sample state asked for as
+        // an output is a unit entry in its own column.
+        let jacobian_rows: Vec<usize> = out_rows
+            .iter()
+            .filter_map(|row| match *row {
+                OutputRow::Row(row) => Some(row),
+                OutputRow::Column(_) => None,
+            })
+            .collect();
         let output_block = |columns: &[usize]| {
+            let from_jacobian = self.dense(&jacobian_rows, columns);
             let mut m = nalgebra::DMatrix::zeros(out_rows.len(), columns.len());
+            let mut next = 0;
             for (r, row) in out_rows.iter().enumerate() {
                 match *row {
-                    OutputRow::Row(row) => m.row_mut(r).copy_from(&self.dense(&[row], columns)),
+                    OutputRow::Row(_) => {
+                        m.row_mut(r).copy_from(&from_jacobian.row(next));
+                        next += 1;
+                    }
                     OutputRow::Column(c) => {
                         if let Some(j) = columns.iter().position(|&column| column == c) {
                             m[(r, j)] = 1.0;

@@ -236,11 +236,9 @@ impl<C: Part> Model<C> {
             link.from = unalias(&aliases, &link.from);
             link.to = unalias(&aliases, &link.to);
         }
-        let instances = &instances[..];
-        let links = &links[..];
         let mut offsets = Vec::with_capacity(instances.len());
         let mut total = Offsets::default();
-        for inst in instances {
+        for inst in &instances {
             offsets.push(total.clone());
             total.x += inst.meta.nx();
             total.u += inst.meta.nu();
@@ -250,7 +248,7 @@ impl<C: Part> Model<C> {
             total.d += inst.meta.nd();
             total.jac += block_starts(inst.meta)[9];
         }
-        let source = resolve_links(instances, &offsets, total.u, links)?;
+        let source = resolve_links(&instances, &offsets, total.u, &links)?;
         for (k, inst) in instances.iter().enumerate() {
             for port in inst.meta.inputs.iter().filter(|p| p.required) {
                 if source[offsets[k].u + port.offset].is_none() {
@@ -260,8 +258,8 @@ impl<C: Part> Model<C> {
                 }
             }
         }
-        let owner_of_output = owners(instances, |m| m.ny());
-        let order = evaluation_order(instances, &offsets, &source, &owner_of_output)?;
+        let owner_of_output = owners(&instances, |m| m.ny());
+        let order = evaluation_order(&instances, &offsets, &source, &owner_of_output)?;
         let gathers = (0..instances.len())
             .map(|k| {
                 let range = offsets[k].u..offsets[k].u + instances[k].meta.nu();
@@ -304,8 +302,11 @@ impl<C: Part> Model<C> {
             .copied()
             .collect();
         let first_sample_column = total.x + free_inputs.len();
-        let instances = instances.to_vec();
-        let offsets_len = instances.len();
+        let (input_defaults, state_initial) = (
+            defaults(|m| m.input_defaults),
+            defaults(|m| m.state_initial),
+        );
+        let clocks = vec![None; instances.len()];
         let streams = instances.iter().map(|i| Stream::new(0, &i.name)).collect();
         let mut model = Model {
             components,
@@ -317,17 +318,17 @@ impl<C: Part> Model<C> {
             inputs_ready,
             free_column,
             free_inputs,
-            u: defaults(|m| m.input_defaults),
+            u: input_defaults,
             y: vec![0.0; total.y],
             s: discrete_initial.clone(),
             s_new: discrete_initial.clone(),
             s_initial: discrete_initial,
             x_new: vec![0.0; total.x],
-            clocks: vec![None; offsets_len],
+            clocks,
             next_sample: None,
             seed: 0,
             streams,
-            x_initial: defaults(|m| m.state_initial),
+            x_initial: state_initial,
             aliases,
             x_initial_set: vec![false; total.x],
             s_initial_set: vec![false; total.s],

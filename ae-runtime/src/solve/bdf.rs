@@ -358,10 +358,15 @@ impl Bdf {
     /// Changes the step size by `ratio`, rescaling the differences to it; this is the
     /// controller's choice from now on.
     fn rescale_step(&mut self, ratio: f64) {
-        self.differences.rescale(self.order, ratio);
-        self.h *= ratio;
+        self.resize(ratio);
         self.h_wanted = self.h;
         self.equal_steps = 0;
+    }
+
+    /// The differences rescaled to the step `h * ratio`, nothing else.
+    fn resize(&mut self, ratio: f64) {
+        self.differences.rescale(self.order, ratio);
+        self.h *= ratio;
     }
 
     /// Takes one step from `t`, retrying with smaller steps until the corrector
@@ -390,15 +395,12 @@ impl Bdf {
             let (h, t_new) = events::step_towards(t, self.h_wanted, limit);
             if h != self.h {
                 // Shortened to land (or back from a landing): the controller's choice
-                // stays what it was.
-                let (wanted, equal_steps) = (self.h_wanted, self.equal_steps);
+                // stays what it was. Landing on successive samples changes the step by
+                // rounding only, which must not hold back the order and step selection.
                 let ratio = h / self.h;
-                self.rescale_step(ratio);
-                self.h_wanted = wanted;
-                // Landing on successive samples changes the step by rounding only:
-                // that must not hold back the order and step selection.
-                if (ratio - 1.0).abs() < 1e-9 {
-                    self.equal_steps = equal_steps;
+                self.resize(ratio);
+                if (ratio - 1.0).abs() >= 1e-9 {
+                    self.equal_steps = 0;
                 }
             }
             self.predict();

@@ -221,13 +221,9 @@ pub(super) fn step_towards(t: f64, h: f64, horizon: Horizon) -> (f64, f64) {
     } else if horizon.sample {
         // As in landing, a step may stretch by 1 %: so that rounding in `rest` cannot
         // turn n equal steps into n + 1.
-        let pieces = (rest / (STRETCH_TO_STOP * h)).ceil();
-        let h_even = rest / pieces;
-        if pieces <= 1.0 {
-            (rest, horizon.t)
-        } else {
-            (h_even, t + h_even)
-        }
+        // (Here rest > 1.01 h, so there are at least two pieces.)
+        let h_even = rest / (rest / (STRETCH_TO_STOP * h)).ceil();
+        (h_even, t + h_even)
     } else {
         (h, t + h)
     }
