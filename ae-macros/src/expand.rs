@@ -871,11 +871,13 @@ fn get_value(field: &Ident, shape: Shape) -> TokenStream {
     }
 }
 
-/// Structurally non-zero entries (row, column, node) of d roots / d vars.
+/// Structurally non-zero entries (row, column, node) of d roots / d vars, by column
+/// then row: the order of a compressed-column matrix, so that an instance's own block
+/// of the model's df/dx is one run of its local entries.
 fn jacobian_block(graph: &mut Graph, roots: &[Id], vars: &[Leaf]) -> Vec<(u32, u32, Id)> {
     let mut entries = Vec::new();
-    for (i, &root) in roots.iter().enumerate() {
-        for (j, &var) in vars.iter().enumerate() {
+    for (j, &var) in vars.iter().enumerate() {
+        for (i, &root) in roots.iter().enumerate() {
             let d = graph.derivative(root, var);
             if graph.value_of(d) != Some(0.0) {
                 entries.push((i as u32, j as u32, d));

@@ -248,6 +248,15 @@ impl Graph {
         }
     }
 
+    /// `a / b` in a derivative: `a * (1/b)`. Every derivative of one quotient divides
+    /// by the same denominator, once per variable; its reciprocal is one node shared by
+    /// all of them, so a Jacobian pays one division per denominator, not one per entry.
+    fn over(&mut self, a: Id, b: Id) -> Id {
+        let one = self.constant(1.0);
+        let reciprocal = self.div(one, b);
+        self.mul(a, reciprocal)
+    }
+
     pub fn neg(&mut self, a: Id) -> Id {
         match self.nodes[a] {
             Node::Const(bits) => self.constant(-f64::from_bits(bits)),
@@ -348,7 +357,7 @@ impl Graph {
                 let (da, db) = (self.derivative(a, var), self.derivative(b, var));
                 let ratio_db = self.mul(id, db);
                 let numerator = self.sub(da, ratio_db);
-                self.div(numerator, b)
+                self.over(numerator, b)
             }
             Node::Neg(a) => {
                 let da = self.derivative(a, var);
@@ -468,19 +477,19 @@ impl Graph {
                 let numerator = self.sub(x_dy, y_dx);
                 let (a2, b2) = (self.powi(a, 2), self.powi(b, 2));
                 let denominator = self.add(a2, b2);
-                self.div(numerator, denominator)
+                self.over(numerator, denominator)
             }
             Func2::Hypot => {
                 let (a_da, b_db) = (self.mul(a, da), self.mul(b, db));
                 let numerator = self.add(a_da, b_db);
-                self.div(numerator, id)
+                self.over(numerator, id)
             }
             Func2::Powf => {
                 // (a^b)' = a^b (b' ln a + b a'/a)
                 let ln_a = self.call(Func::Ln, a);
                 let left = self.mul(db, ln_a);
                 let b_da = self.mul(b, da);
-                let right = self.div(b_da, a);
+                let right = self.over(b_da, a);
                 let inner = if self.is(db, 0.0) {
                     right
                 } else {

@@ -101,7 +101,8 @@ pub struct ComponentMeta {
     /// The direction of each switch's zero-crossing function (one per switch scalar).
     pub directions: &'static [Direction],
     /// Structural non-zeros of the four Jacobian blocks as (row, column) pairs;
-    /// `Component::jacobian` writes the values in this order.
+    /// `Component::jacobian` writes the values in this order (generated components:
+    /// by column, then row).
     pub dfdx: &'static [(u32, u32)],
     pub dfdu: &'static [(u32, u32)],
     pub dydx: &'static [(u32, u32)],

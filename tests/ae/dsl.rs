@@ -736,11 +736,12 @@ fn sparsity_patterns_are_exact() {
     let m = Sparse::META;
     // f0 = x0 u1 depends on x0 and u1 only; f1 = sin(x2) - u0; f2 is constant.
     assert_eq!(m.dfdx, &[(0, 0), (1, 2)]);
-    assert_eq!(m.dfdu, &[(0, 1), (1, 0)]);
+    // (row, column) pairs by column, then row
+    assert_eq!(m.dfdu, &[(1, 0), (0, 1)]);
     // sq = x1 x1 + x1 x1: one entry; gone = x0 u0 - u0 x0 + u1: the products are one
     // node, so they cancel structurally and only u1 remains; `same` has equal branches.
-    assert_eq!(m.dydx, &[(0, 1), (3, 2), (4, 1)]);
-    assert_eq!(m.dydu, &[(1, 1), (2, 0)]);
+    assert_eq!(m.dydx, &[(0, 1), (4, 1), (3, 2)]);
+    assert_eq!(m.dydu, &[(2, 0), (1, 1)]);
     assert!(m.feeds_through(2, 0) && m.feeds_through(1, 1));
     assert!(!m.feeds_through(1, 0) && !m.feeds_through(0, 0));
 
@@ -753,8 +754,8 @@ fn sparsity_patterns_are_exact() {
     for (x, u) in points {
         let [fx, fu, yx, yu] = jacobian_of(&c, 0.0, &x, &[], &u);
         assert_eq!(fx, [u[1], x[2].cos()]);
-        assert_eq!(fu, [x[0], -1.0]);
-        assert_eq!(yx, [4.0 * x[1], 2.0, 1.0]);
+        assert_eq!(fu, [-1.0, x[0]]);
+        assert_eq!(yx, [4.0 * x[1], 1.0, 2.0]);
         assert_eq!(yu, [1.0, 1.0]);
         assert_evaluates(
             (&c, 0.0, &x, &[], &u),
@@ -1661,7 +1662,7 @@ fn sample_jacobian_patterns_and_values_are_exact() {
     assert_eq!(m.dydd, &[(0, 0), (1, 1), (2, 1)]);
     // g_d = a d + u x + sin(d); g_m0 = m0 m1 + x; g_m1 = exp(-m0) + w1 d
     assert_eq!(m.dgdx, &[(0, 0), (1, 0)]);
-    assert_eq!(m.dgdd, &[(0, 0), (1, 1), (1, 2), (2, 0), (2, 1)]);
+    assert_eq!(m.dgdd, &[(0, 0), (2, 0), (1, 1), (2, 1), (1, 2)]);
     assert_eq!(m.dgdu, &[(0, 0), (2, 2)]);
     // and the continuous blocks do not see the sample states
     assert_eq!(m.dfdx, &[(0, 0)]);
@@ -1677,7 +1678,7 @@ fn sample_jacobian_patterns_and_values_are_exact() {
     assert_close(&fd, &[x0, -1.0, m1.cos() * u[0]], "df/dd");
     assert_close(&yd, &[2.0 * d, 1.0, -2.0], "dy/dd");
     assert_close(&gx, &[u[0], 1.0], "dg/dx");
-    assert_close(&gd, &[0.5 + d.cos(), m1, m0, u[2], -(-m0).exp()], "dg/dd");
+    assert_close(&gd, &[0.5 + d.cos(), u[2], m1, -(-m0).exp(), m0], "dg/dd");
     assert_close(&gu, &[x0, d], "dg/du");
 }
 
@@ -2564,8 +2565,9 @@ where
     assert_eq!(m.dfdx, &diagonal[..]);
     assert_eq!(m.dfdu, &diagonal[..]);
     // y = x, then the mean on every state
-    let mut dydx = diagonal.clone();
-    dydx.extend((0..N as u32).map(|j| (N as u32, j)));
+    let dydx: Vec<(u32, u32)> = (0..N as u32)
+        .flat_map(|j| [(j, j), (N as u32, j)])
+        .collect();
     assert_eq!(m.dydx, &dydx[..]);
     assert!(m.dydu.is_empty());
 
@@ -2593,8 +2595,7 @@ where
         &inverse.iter().map(|v| -v).collect::<Vec<_>>(),
         "LagBank df/dx",
     );
-    let mut expected_yx = vec![1.0; N];
-    expected_yx.extend(vec![1.0 / N as f64; N]);
+    let expected_yx: Vec<f64> = (0..N).flat_map(|_| [1.0, 1.0 / N as f64]).collect();
     assert_close(&yx, &expected_yx, "LagBank dy/dx");
     assert_eq!(assert_jacobian(&c, 0.0, &x, &[], &u), 4 * N);
 }
@@ -3389,7 +3390,7 @@ fn library_functions_have_exact_jacobians() {
     }
     // y depends on x and u, yv[i] on x and v[i] only, m on u: exact sparsity.
     let m = LibSat::META;
-    assert_eq!(m.dydu, [(0, 0), (1, 1), (2, 2), (3, 3), (4, 0)]);
+    assert_eq!(m.dydu, [(0, 0), (4, 0), (1, 1), (2, 2), (3, 3)]);
     assert_eq!(m.dydx, [(0, 0), (1, 0), (2, 0), (3, 0)]);
     // ql saturates q: both depend on all three speeds; the drag on v[0] alone.
     assert_eq!(LibDrag::META.dfdu, [(0, 0)]);

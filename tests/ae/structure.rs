@@ -472,3 +472,85 @@ fn a_recorded_signal_is_found_by_the_shorter_name_it_was_asked_for() {
     assert_eq!(run.history.column("ll.q"), run.history.column("lon.ll.q"));
     assert!(run.history.column("gu11.wm(2)").is_some());
 }
+
+ae::model! {
+    /// A loop through feedthrough: the lead engine's thrust, as a moment on its mount
+    /// and through a probe, throttles the follower, whose thrust throttles the lead.
+    pub struct ThrottleLoop { lead: Engine, mount: Mount, probe: Probe, follower: Engine, back: Probe }
+    connect {
+        lead => mount;
+        mount.m[2] => probe.u;
+        probe.y => follower.tp;
+        follower.f[0] => back.u;
+        back.y => lead.tp;
+    }
+}
+
+/// The integrator's sparse df/dx (pattern and values, assembled from copies of local
+/// entries and the chain rule) against the dense Jacobian, entry by entry; the dense
+/// one is zero off the pattern.
+fn assert_sparse_jacobian_is_the_dense_one<S: ae::runtime::OdeSystem>(sys: &mut S, x: &[f64]) {
+    let n = sys.len();
+    let pattern = sys
+        .jacobian_pattern()
+        .expect("models publish their pattern");
+    let mut values = vec![f64::NAN; pattern.row_idx.len()];
+    sys.jacobian_values(0.3, x, &mut values);
+    let mut dense = faer::Mat::<f64>::zeros(n, n);
+    sys.jacobian(0.3, x, dense.as_mut());
+    let mut on_pattern = vec![vec![false; n]; n];
+    for j in 0..n {
+        for p in pattern.col_ptr[j]..pattern.col_ptr[j + 1] {
+            let i = pattern.row_idx[p];
+            on_pattern[i][j] = true;
+            assert_eq!(values[p], dense[(i, j)], "entry ({i}, {j})");
+        }
+    }
+    for (i, row) in on_pattern.iter().enumerate() {
+        for (j, &on) in row.iter().enumerate() {
+            assert!(on || dense[(i, j)] == 0.0, "({i}, {j}) off the pattern");
+        }
+    }
+}
+
+#[test]
+fn the_sparse_jacobian_is_the_dense_one_through_connections_and_copies() {
+    // Expected: the same numbers exactly (the same sums in the same order), and the
+    // loop's two chained entries by hand (below), in a loop, in demo 1 and in a fleet.
+    let mut lp = ThrottleLoop::default();
+    lp.mount.r = [0.0, -2.0, 0.0];
+    lp.probe.k = 1e-5;
+    lp.back.k = 1e-5;
+    let mut model = lp.build().unwrap();
+    let x = vec![40000.0, 52000.0];
+    assert_sparse_jacobian_is_the_dense_one(&mut model, &x);
+    // lead th -> mount m_z = -r_y th = 2 th -> probe 1e-5 -> follower tp: tmx/tce 2e-5.
+    let mut dense = faer::Mat::<f64>::zeros(2, 2);
+    ae::runtime::OdeSystem::jacobian(&mut model, 0.3, &x, dense.as_mut());
+    assert!(
+        (dense[(1, 0)] - 70000.0 * 2e-5).abs() < 1e-12,
+        "{}",
+        dense[(1, 0)]
+    );
+    assert!(
+        (dense[(0, 1)] - 70000.0 * 1e-5).abs() < 1e-12,
+        "{}",
+        dense[(0, 1)]
+    );
+    assert!(system_jacobian(&mut model, 0.3, &x).max_error < 1e-7);
+
+    let mut demo = demo1::build(&data_dir()).unwrap();
+    let x: Vec<f64> = (0..demo.n_states())
+        .map(|i| 0.01 * (i as f64 + 1.0).sin())
+        .collect();
+    assert_sparse_jacobian_is_the_dense_one(&mut demo, &x);
+
+    let mut fleet = ae::demos::b1::fleet(3).unwrap();
+    let x: Vec<f64> = fleet
+        .initial_state()
+        .iter()
+        .enumerate()
+        .map(|(i, v)| v + 1e-3 * (0.3 * i as f64).sin())
+        .collect();
+    assert_sparse_jacobian_is_the_dense_one(&mut fleet, &x);
+}

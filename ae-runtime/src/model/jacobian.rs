@@ -59,6 +59,44 @@ impl SparseRows {
     }
 }
 
+/// How the integrator's df/dx values (the state pattern, by column) are assembled
+/// from the local Jacobians. An entry that is one local entry of an instance's own
+/// state columns is copied from it; only entries that sum along connections go
+/// through the chain rule, on a tape cut down to them and the output rows they read.
+#[derive(Debug, Clone, Default)]
+pub(super) struct Assembly {
+    /// Runs of copied entries: `len` pattern entries from `out` on are the local
+    /// Jacobian entries from `local` on.
+    copies: Vec<Run>,
+    /// The other pattern entries and their positions in `values`.
+    chained: Vec<(usize, usize)>,
+    /// The chain-rule steps the chained entries need, in tape order.
+    tape: Vec<ChainOp>,
+    /// The `values` the tape writes, cleared before it runs.
+    written: Vec<u32>,
+    /// Whether some input is connected: the outputs must then be evaluated first,
+    /// for the local Jacobians read the inputs.
+    needs_outputs: bool,
+    /// Per instance, where its slices and Jacobian blocks lie, worked out once.
+    slots: Vec<Slot>,
+}
+
+#[derive(Debug, Clone)]
+struct Slot {
+    x: std::ops::Range<usize>,
+    s: std::ops::Range<usize>,
+    u: std::ops::Range<usize>,
+    jac: usize,
+    starts: [usize; 10],
+}
+
+#[derive(Debug, Clone, Copy)]
+struct Run {
+    out: usize,
+    local: usize,
+    len: usize,
+}
+
 impl<C: Part> Model<C> {
     /// The chain rule through the connections, in evaluation order, recorded once:
     /// rows of every output (in evaluation order), then of every state derivative
@@ -208,7 +246,118 @@ impl<C: Part> Model<C> {
             col_ptr,
             row_idx: entries.iter().map(|e| e.1).collect(),
         };
-        self.state_pattern_source = entries.iter().map(|e| e.2).collect();
+        let entry: Vec<usize> = entries.iter().map(|e| e.2).collect();
+        self.assembly = self.assembly_of(entry);
+    }
+
+    /// Which pattern entries are plain copies, and the tape the others need.
+    fn assembly_of(&self, entry: Vec<usize>) -> Assembly {
+        let mut ops_into = vec![0u32; self.values.len()];
+        const CHAINED: u32 = u32::MAX;
+        let mut only_op = vec![CHAINED; self.values.len()];
+        for op in &self.state_tape {
+            ops_into[op.dst as usize] += 1;
+            if op.src == DIRECT {
+                only_op[op.dst as usize] = op.local;
+            }
+        }
+        let mut copies: Vec<Run> = Vec::new();
+        let mut chained = Vec::new();
+        // Needed: the chained entries, then (backwards, sources come first) every
+        // output entry a needed step reads.
+        let mut needed = vec![false; self.values.len()];
+        for (out, &e) in entry.iter().enumerate() {
+            let local = only_op[e] as usize;
+            if ops_into[e] != 1 || only_op[e] == CHAINED {
+                chained.push((out, e));
+                needed[e] = true;
+            } else if let Some(run) = copies
+                .last_mut()
+                .filter(|run| run.out + run.len == out && run.local + run.len == local)
+            {
+                run.len += 1;
+            } else {
+                copies.push(Run { out, local, len: 1 });
+            }
+        }
+        for op in self.state_tape.iter().rev() {
+            if needed[op.dst as usize] && op.src != DIRECT {
+                needed[op.src as usize] = true;
+            }
+        }
+        let tape: Vec<ChainOp> = self
+            .state_tape
+            .iter()
+            .copied()
+            .filter(|op| needed[op.dst as usize])
+            .collect();
+        let mut written: Vec<u32> = tape.iter().map(|op| op.dst).collect();
+        written.sort_unstable();
+        written.dedup();
+        Assembly {
+            copies,
+            chained,
+            tape,
+            written,
+            needs_outputs: self.source.iter().any(Option::is_some),
+            slots: (0..self.instances.len())
+                .map(|k| {
+                    let (meta, o) = (self.instances[k].meta, &self.offsets[k]);
+                    Slot {
+                        x: o.x..o.x + meta.nx(),
+                        s: o.s..o.s + meta.ns() + meta.nd(),
+                        u: o.u..o.u + meta.nu(),
+                        jac: self.offsets[k].jac,
+                        starts: block_starts(self.instances[k].meta),
+                    }
+                })
+                .collect(),
+        }
+    }
+
+    /// The integrator's df/dx values at `(t, x)`, in the order of the state pattern.
+    pub(super) fn assemble_state_jacobian(&mut self, t: f64, x: &[f64], out: &mut [f64]) {
+        if self.assembly.needs_outputs {
+            self.evaluate_outputs(t, x);
+        }
+        let assembly = &self.assembly;
+        for (slot, instance) in assembly.slots.iter().zip(&self.instances) {
+            let b = &slot.starts;
+            let local = &mut self.local_jac[slot.jac..slot.jac + b[9]];
+            let [fx, fu, yx, yu, ..] = split_blocks(local, b);
+            let blocks = JacobianBlocks {
+                dfdx: fx,
+                dfdu: fu,
+                dydx: yx,
+                dydu: yu,
+            };
+            self.components.jacobian(
+                &instance.route,
+                t,
+                &x[slot.x.clone()],
+                &self.s[slot.s.clone()],
+                &self.u[slot.u.clone()],
+                blocks,
+            );
+        }
+        for &e in &assembly.written {
+            self.values[e as usize] = 0.0;
+        }
+        for op in &assembly.tape {
+            let factor = if op.src == DIRECT {
+                1.0
+            } else {
+                self.values[op.src as usize]
+            };
+            self.values[op.dst as usize] += self.local_jac[op.local as usize] * factor;
+        }
+        for run in &assembly.copies {
+            out[run.out..run.out + run.len]
+                .copy_from_slice(&self.local_jac[run.local..run.local + run.len]);
+        }
+        for &(position, e) in &assembly.chained {
+            out[position] = self.values[e];
+        }
     }
 
     /// The flattened Jacobian at `(t, x)`: with `states_only`, the state columns of

@@ -26,7 +26,7 @@ pub use names::Signal;
 pub use parts::{checks, join_path, Instance, Link, Part, Step};
 
 use discrete::Clock;
-use jacobian::{block_starts, ChainOp, SparseRows};
+use jacobian::{block_starts, Assembly, ChainOp, SparseRows};
 use names::{did_you_mean, unknown_port, Kind, EMPTY_PORT};
 use wiring::{evaluation_order, owners, resolve_links};
 
@@ -194,10 +194,10 @@ pub struct Model<C: Part> {
     /// needs (an entry's column never changes along the chain rule).
     state_tape: Vec<ChainOp>,
     row_of_output: Vec<usize>,
-    /// df/dx by column (the integrator's sparse pattern), and for each of its entries
-    /// the position in `values` it is read from.
+    /// df/dx by column (the integrator's sparse pattern), and how its values are
+    /// assembled from the local Jacobians.
     state_pattern: crate::ode::SparsityPattern,
-    state_pattern_source: Vec<usize>,
+    assembly: Assembly,
     nx: usize,
     ny: usize,
     /// Zero-crossing functions and sample-state scalars.
@@ -343,7 +343,7 @@ impl<C: Part> Model<C> {
                 col_ptr: Vec::new(),
                 row_idx: Vec::new(),
             },
-            state_pattern_source: Vec::new(),
+            assembly: Assembly::default(),
             nx: total.x,
             ny: total.y,
             nz: total.z,

@@ -75,10 +75,7 @@ impl<C: Part> crate::ode::OdeSystem for Model<C> {
     }
 
     fn jacobian_values(&mut self, t: f64, x: &[f64], values: &mut [f64]) {
-        self.evaluate_jacobian(t, x, true);
-        for (value, &e) in values.iter_mut().zip(&self.state_pattern_source) {
-            *value = self.values[e];
-        }
+        self.assemble_state_jacobian(t, x, values);
     }
 
     fn n_events(&self) -> usize {
