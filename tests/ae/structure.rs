@@ -500,10 +500,10 @@ fn assert_sparse_jacobian_is_the_dense_one<S: ae::runtime::OdeSystem>(sys: &mut 
     sys.jacobian(0.3, x, dense.as_mut());
     let mut on_pattern = vec![vec![false; n]; n];
     for j in 0..n {
-        for p in pattern.col_ptr[j]..pattern.col_ptr[j + 1] {
-            let i = pattern.row_idx[p];
+        let entries = pattern.col_ptr[j]..pattern.col_ptr[j + 1];
+        for (&i, &value) in pattern.row_idx[entries.clone()].iter().zip(&values[entries]) {
             on_pattern[i][j] = true;
-            assert_eq!(values[p], dense[(i, j)], "entry ({i}, {j})");
+            assert_eq!(value, dense[(i, j)], "entry ({i}, {j})");
         }
     }
     for (i, row) in on_pattern.iter().enumerate() {
