@@ -973,15 +973,43 @@ fn assignments(
         .iter()
         .flat_map(|(_, ids, _)| ids.iter().copied())
         .collect();
+    // Every slice cut once to the length the code uses, so that the compiler drops
+    // the bounds check of each element read and stored (one check per slice).
+    let mut used = [0usize; 3]; // x, u, s
+    for id in graph.cone(&all) {
+        let (slice, index) = match graph.nodes[id] {
+            Node::Leaf(Leaf::State(i)) => (0, i),
+            Node::Leaf(Leaf::Input(i)) => (1, i),
+            Node::Leaf(Leaf::Switch(i)) => (2, i),
+            Node::Leaf(Leaf::Sample(i)) => (2, emit.ns + i),
+            _ => continue,
+        };
+        used[slice] = used[slice].max(index + 1);
+    }
+    let cuts = [quote!(x), quote!(u), quote!(s)]
+        .into_iter()
+        .zip(used)
+        .filter(|&(_, len)| len > 0)
+        .map(|(slice, len)| quote!(let #slice = &#slice[..#len];));
     let lets = lets(graph, emit, &all);
-    let stores = targets.iter().flat_map(|(target, ids, offset)| {
-        ids.iter().enumerate().map(move |(k, &id)| {
-            let name = node_name(id);
-            let k = offset + k;
-            quote!(#target[#k] = #name;)
-        })
-    });
-    quote!(#lets #(#stores)*)
+    let stores = targets
+        .iter()
+        .enumerate()
+        .map(|(j, (target, ids, offset))| {
+            let out = format_ident!("__ae_out{}", j);
+            let len = offset + ids.len();
+            let stores = ids.iter().enumerate().map(|(k, &id)| {
+                let name = node_name(id);
+                let k = offset + k;
+                quote!(#out[#k] = #name;)
+            });
+            if ids.is_empty() {
+                quote!()
+            } else {
+                quote!(let #out = &mut #target[..#len]; #(#stores)*)
+            }
+        });
+    quote!(#(#cuts)* #lets #(#stores)*)
 }
 
 fn node_code(graph: &Graph, emit: &Emit, id: Id) -> TokenStream {

@@ -501,7 +501,10 @@ fn assert_sparse_jacobian_is_the_dense_one<S: ae::runtime::OdeSystem>(sys: &mut 
     let mut on_pattern = vec![vec![false; n]; n];
     for j in 0..n {
         let entries = pattern.col_ptr[j]..pattern.col_ptr[j + 1];
-        for (&i, &value) in pattern.row_idx[entries.clone()].iter().zip(&values[entries]) {
+        for (&i, &value) in pattern.row_idx[entries.clone()]
+            .iter()
+            .zip(&values[entries])
+        {
             on_pattern[i][j] = true;
             assert_eq!(value, dense[(i, j)], "entry ({i}, {j})");
         }
