@@ -56,10 +56,7 @@ pub fn component_impl(component: &Component, mut lowered: Lowered) -> TokenStrea
     // are the same as without sample states).
     let states: Vec<Leaf> = (0..lowered.nx).map(Leaf::State).collect();
     let inputs: Vec<Leaf> = (0..lowered.nu).map(Leaf::Input).collect();
-    let dfdx = jacobian_block(&mut lowered.graph, &lowered.derivatives, &states);
-    let dfdu = jacobian_block(&mut lowered.graph, &lowered.derivatives, &inputs);
-    let dydx = jacobian_block(&mut lowered.graph, &lowered.outputs, &states);
-    let dydu = jacobian_block(&mut lowered.graph, &lowered.outputs, &inputs);
+    let [dfdx, dfdu, dydx, dydu] = jacobian_blocks(&mut lowered, &states, &inputs);
     let samples: Vec<Leaf> = (0..lowered.sample_updates.len())
         .map(Leaf::Sample)
         .collect();
@@ -885,6 +882,42 @@ fn jacobian_block(graph: &mut Graph, roots: &[Id], vars: &[Leaf]) -> Vec<(u32, u
         }
     }
     entries
+}
+
+/// The four continuous blocks `df/dx, df/du, dy/dx, dy/du`, accumulated together by
+/// vertex elimination (see [`crate::eliminate`]), each by column then row.
+fn jacobian_blocks(
+    lowered: &mut Lowered,
+    states: &[Leaf],
+    inputs: &[Leaf],
+) -> [Vec<(u32, u32, Id)>; 4] {
+    let nf = lowered.derivatives.len();
+    let roots: Vec<Id> = lowered
+        .derivatives
+        .iter()
+        .chain(&lowered.outputs)
+        .copied()
+        .collect();
+    let vars: Vec<Leaf> = states.iter().chain(inputs).copied().collect();
+    let entries = crate::eliminate::jacobian(&mut lowered.graph, &roots, &vars);
+    let nx = states.len();
+    let block = |rows: std::ops::Range<usize>, cols: std::ops::Range<usize>| {
+        let mut block: Vec<(u32, u32, Id)> = entries
+            .iter()
+            .filter(|((i, j), _)| rows.contains(i) && cols.contains(j))
+            .map(|(&(i, j), &id)| ((i - rows.start) as u32, (j - cols.start) as u32, id))
+            .collect();
+        block.sort_by_key(|&(i, j, _)| (j, i));
+        block
+    };
+    let (f, y) = (0..nf, nf..roots.len());
+    let (x, u) = (0..nx, nx..vars.len());
+    [
+        block(f.clone(), x.clone()),
+        block(f, u.clone()),
+        block(y.clone(), x),
+        block(y, u),
+    ]
 }
 
 fn node_name(id: Id) -> proc_macro2::Ident {

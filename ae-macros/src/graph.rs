@@ -322,6 +322,20 @@ impl Graph {
         self.intern(Node::Lookup2 { param, col, a1, a2 })
     }
 
+    pub fn slope(&mut self, param: usize, col: usize, arg: Id) -> Id {
+        self.intern(Node::Slope { param, col, arg })
+    }
+
+    pub fn slope2(&mut self, param: usize, col: usize, a1: Id, a2: Id, wrt: u8) -> Id {
+        self.intern(Node::Slope2 {
+            param,
+            col,
+            a1,
+            a2,
+            wrt,
+        })
+    }
+
     /// d node / d leaf, memoised; `Const(0)` where structurally zero.
     pub fn derivative(&mut self, id: Id, var: Leaf) -> Id {
         if let Some(&d) = self.derivatives.get(&(id, var)) {
@@ -428,7 +442,7 @@ impl Graph {
     }
 
     /// d f(a) / da, given `id` = f(a) for reuse.
-    fn func_derivative(&mut self, f: Func, a: Id, id: Id) -> Id {
+    pub fn func_derivative(&mut self, f: Func, a: Id, id: Id) -> Id {
         let one = self.constant(1.0);
         match f {
             Func::Sin => self.call(Func::Cos, a),
@@ -468,7 +482,7 @@ impl Graph {
         }
     }
 
-    fn func2_derivative(&mut self, f: Func2, a: Id, b: Id, id: Id, da: Id, db: Id) -> Id {
+    pub fn func2_derivative(&mut self, f: Func2, a: Id, b: Id, id: Id, da: Id, db: Id) -> Id {
         match f {
             Func2::Atan2 => {
                 // atan2(y = a, x = b): (x dy - y dx) / (x^2 + y^2)

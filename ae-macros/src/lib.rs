@@ -10,6 +10,7 @@
 //! See the `ae` crate for the syntax and examples.
 
 mod ast;
+mod eliminate;
 mod expand;
 mod graph;
 mod lower;
