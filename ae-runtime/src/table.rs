@@ -14,6 +14,53 @@ pub enum TableError {
     BadGridSize { index: usize, value: f64 },
     #[error("a 2-D table of this grid needs {expected} values, {given} were given")]
     WrongLength { expected: usize, given: usize },
+    #[error("table has no rows: it needs at least one row of {cols} values (one row is constant)")]
+    Empty { cols: usize },
+    #[error(
+        "independent variable at rows {} and {row} ({prev:?} then {next:?}): the spacing {:?} \
+         or its reciprocal is not a finite number, so the table cannot be interpolated",
+        row - 1, next - prev
+    )]
+    Spacing { row: usize, prev: f64, next: f64 },
+    #[error(
+        "column {col} from row {} to row {row} ({prev:?} then {next:?}): the slope overflows",
+        row - 1
+    )]
+    Slope {
+        row: usize,
+        col: usize,
+        prev: f64,
+        next: f64,
+    },
+    #[error(
+        "grid point {index} of independent variable {axis} ({prev:?} then {next:?}): the \
+         spacing {:?} or its reciprocal is not a finite number, so the table cannot be \
+         interpolated",
+        next - prev
+    )]
+    GridSpacing {
+        axis: usize,
+        index: usize,
+        prev: f64,
+        next: f64,
+    },
+    #[error(
+        "a 2-D table of {n1} x {n2} points for {functions} functions needs more values than \
+         can be counted"
+    )]
+    TooLarge {
+        n1: usize,
+        n2: usize,
+        functions: usize,
+    },
+}
+
+/// Whether linear interpolation between `prev` and `next` is representable: the width
+/// and its reciprocal are finite (1e308 to -1e308 overflows, a subnormal width has an
+/// infinite reciprocal).
+fn spacing_ok(prev: f64, next: f64) -> bool {
+    let width = next - prev;
+    width.is_finite() && (1.0 / width).is_finite()
 }
 
 /// Where a lookup falls in a [`Table1`]: the segment and the offset into it.
@@ -26,7 +73,9 @@ pub struct Segment {
 
 /// Rows of `[x, y_1, ..., y_n]`, x strictly increasing (the LO/LA `COF` layout).
 ///
-/// One row (or none) means constant values (the data sheets' N = 0 or 1).
+/// One row means constant values (the data sheets' N = 0 or 1, where the array collapses
+/// to one row); a table of no rows is refused, as is one whose breakpoints are too close
+/// or too far apart to interpolate between in floating point.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Table1 {
     cols: usize,
@@ -51,18 +100,33 @@ impl Table1 {
                 });
             }
         }
-        let table = Table1 { cols, data };
-        for row in 1..table.rows() {
-            let (prev, next) = (table.x(row - 1), table.x(row));
+        if data.is_empty() {
+            return Err(TableError::Empty { cols });
+        }
+        let rows: Vec<&[f64]> = data.chunks(cols).collect();
+        for (k, pair) in rows.windows(2).enumerate() {
+            let (above, below, row) = (pair[0], pair[1], k + 2);
+            let (prev, next) = (above[0], below[0]);
             if next <= prev {
-                return Err(TableError::NotMonotone {
-                    row: row + 1,
-                    prev,
-                    next,
-                });
+                return Err(TableError::NotMonotone { row, prev, next });
+            }
+            if !spacing_ok(prev, next) {
+                return Err(TableError::Spacing { row, prev, next });
+            }
+            let inv_width = 1.0 / (next - prev);
+            for col in 1..cols {
+                let (prev, next) = (above[col], below[col]);
+                if !((next - prev) * inv_width).is_finite() {
+                    return Err(TableError::Slope {
+                        row,
+                        col: col + 1,
+                        prev,
+                        next,
+                    });
+                }
             }
         }
-        Ok(table)
+        Ok(Table1 { cols, data })
     }
 
     /// A table of zeros with one row: constant outputs of 0.
@@ -234,7 +298,11 @@ impl Table2 {
             }
         };
         let (n1, n2) = (size(0)?, size(1)?);
-        let expected = 2 + n1 + n2 + functions * n1 * n2;
+        let expected = functions
+            .checked_mul(n1)
+            .and_then(|v| v.checked_mul(n2))
+            .and_then(|v| v.checked_add(2 + n1 + n2))
+            .ok_or(TableError::TooLarge { n1, n2, functions })?;
         if flat.len() != expected {
             return Err(TableError::WrongLength {
                 expected,
@@ -250,13 +318,24 @@ impl Table2 {
         }
         let x1 = flat[2..2 + n1].to_vec();
         let x2 = flat[2 + n1..2 + n1 + n2].to_vec();
-        for axis in [&x1, &x2] {
-            if let Some(i) = axis.windows(2).position(|w| w[1] <= w[0]) {
-                return Err(TableError::NotMonotone {
-                    row: i + 2,
-                    prev: axis[i],
-                    next: axis[i + 1],
-                });
+        for (number, axis) in [(1, &x1), (2, &x2)] {
+            for (i, w) in axis.windows(2).enumerate() {
+                let (prev, next) = (w[0], w[1]);
+                if next <= prev {
+                    return Err(TableError::NotMonotone {
+                        row: i + 2,
+                        prev,
+                        next,
+                    });
+                }
+                if !spacing_ok(prev, next) {
+                    return Err(TableError::GridSpacing {
+                        axis: number,
+                        index: i + 2,
+                        prev,
+                        next,
+                    });
+                }
             }
         }
         Ok(Table2 {

@@ -17,7 +17,7 @@ mod tests;
 pub use bdf::bdf;
 pub use dopri::dopri5;
 pub use newton::SPARSE_THRESHOLD;
-pub use rk4::rk4;
+pub use rk4::{rk4, rk4_step_limit, stability_function, Rk4StepLimit};
 
 use crate::ode::OdeSystem;
 pub use crate::ode::SolveError;

@@ -4,10 +4,93 @@
 use super::events::{self, AcceptedStep, AfterStep, Monitor};
 use super::{RunSummary, SimOptions, SolveError, Stats};
 use crate::ode::OdeSystem;
+use nalgebra::Complex;
 
 /// A remainder of the span shorter than this fraction of the step is merged into the
 /// last step rather than taken as a sliver.
 const MERGE_REMAINDER: f64 = 1e-9;
+
+/// RK4's stability function `R(z) = 1 + z + z^2/2 + z^3/6 + z^4/24`: one step of size
+/// `h` multiplies the mode `x' = lambda x` by `R(h lambda)`.
+pub fn stability_function(z: Complex<f64>) -> Complex<f64> {
+    1.0 + z * (1.0 + z * (0.5 + z * (1.0 / 6.0 + z / 24.0)))
+}
+
+/// The largest fixed step with which RK4 keeps every decaying or neutral mode of a
+/// linear model from growing, and the eigenvalue that sets it.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Rk4StepLimit {
+    /// The eigenvalue with the smallest stable step.
+    pub eigenvalue: Complex<f64>,
+    /// The largest stable step on it (and so on all), in the time unit of the model.
+    pub max_step: f64,
+}
+
+/// Along the ray `z = r e^{i arg}`, the stability region `|R(z)| <= 1` ends before
+/// `|z| = 8` (there `|z|^4/24` outweighs the lower terms), scanned in this many samples
+/// before bisecting the first crossing.
+const RAY_END: f64 = 8.0;
+const RAY_SAMPLES: usize = 800;
+
+/// The largest `r` with `|R(r e^{i arg})| <= 1` from the origin on: the first crossing
+/// of the boundary, scanned then bisected to full precision.
+fn stable_radius(direction: Complex<f64>) -> f64 {
+    let stable = |r: f64| stability_function(direction * r).norm() <= 1.0;
+    let mut lo = 0.0;
+    let mut hi = RAY_END;
+    for k in 1..=RAY_SAMPLES {
+        let r = RAY_END * k as f64 / RAY_SAMPLES as f64;
+        if !stable(r) {
+            hi = r;
+            break;
+        }
+        lo = r;
+    }
+    for _ in 0..60 {
+        let mid = 0.5 * (lo + hi);
+        if stable(mid) {
+            lo = mid;
+        } else {
+            hi = mid;
+        }
+    }
+    lo
+}
+
+/// The stability limit of fixed-step RK4 on a linear model with these eigenvalues:
+/// `h` is stable iff `|R(h lambda)| <= 1` for every `lambda`, found by bisection along
+/// each eigenvalue's ray (on the real axis `h |lambda| <= 2.785`, on the imaginary axis
+/// `2 sqrt 2`). A growing mode (`Re lambda > 0`) grows whatever the step: its
+/// oscillation, `i Im lambda`, is what limits the step (a real one limits nothing, nor
+/// does a zero eigenvalue, neutral at any step; so an undamped mode computed with a
+/// real part of +1e-17 is not missed). `None` when no eigenvalue limits the step;
+/// eigenvalues that are not finite are left out.
+///
+/// ```
+/// use ae_runtime::solve::rk4_step_limit;
+/// use nalgebra::Complex;
+/// // x' = -10 x: stable for h <= 0.2785 s
+/// let limit = rk4_step_limit(&[Complex::new(-10.0, 0.0)]).unwrap();
+/// assert!((limit.max_step - 0.27853).abs() < 1e-5);
+/// ```
+pub fn rk4_step_limit(eigenvalues: &[Complex<f64>]) -> Option<Rk4StepLimit> {
+    let mut worst: Option<Rk4StepLimit> = None;
+    for &eigenvalue in eigenvalues {
+        let ray = Complex::new(eigenvalue.re.min(0.0), eigenvalue.im);
+        let size = ray.norm();
+        if !size.is_finite() || size == 0.0 {
+            continue;
+        }
+        let max_step = stable_radius(ray / size) / size;
+        if worst.is_none_or(|w| max_step < w.max_step) {
+            worst = Some(Rk4StepLimit {
+                eigenvalue,
+                max_step,
+            });
+        }
+    }
+    worst
+}
 
 /// Integrates `sys` from `x0` with fixed steps of `step` seconds (the last one, and the
 /// one before an event, shortened to land exactly on `t_stop` or the event).
@@ -198,5 +281,44 @@ impl CubicHermite<'_> {
         for (i, o) in out.iter_mut().enumerate() {
             *o = h00 * self.x0[i] + h * h10 * self.f0[i] + h01 * self.x1[i] + h * h11 * self.f1[i];
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn step_limit_on_the_real_and_imaginary_axes() {
+        // Real axis: |R(z)| = 1 where R(z) = 1 away from 0, the real root of
+        // z^3/24 + z^2/6 + z/2 + 1 = 0, z = -2.7852935634052813 (Hairer & Wanner II,
+        // section IV.2, fig. 2.1).
+        for lambda in [-1.0, -0.561231, -250.0] {
+            let limit = rk4_step_limit(&[Complex::new(lambda, 0.0)]).unwrap();
+            let z = limit.max_step * lambda;
+            assert!((z + 2.7852935634052813).abs() < 1e-12, "z = {z}");
+        }
+        // Imaginary axis: |R(iy)|^2 = 1 - y^6/72 + y^8/576, 1 at y^2 = 8.
+        let limit = rk4_step_limit(&[Complex::new(0.0, 2.0), Complex::new(0.0, -2.0)]).unwrap();
+        assert!((2.0 * limit.max_step - 8f64.sqrt()).abs() < 1e-12);
+        // Nor is it missed when the real part comes out a rounding error above zero.
+        let limit = rk4_step_limit(&[Complex::new(1e-17, 2.0)]).unwrap();
+        assert!((2.0 * limit.max_step - 8f64.sqrt()).abs() < 1e-12);
+        // The smallest limit wins; a growing mode is limited by its oscillation alone
+        // (2 sqrt 2 here), real growing and zero eigenvalues set none.
+        let eigenvalues = [
+            Complex::new(0.3, 1.0),
+            Complex::new(0.0, 0.0),
+            Complex::new(-1.0, 0.0),
+            Complex::new(-4.0, 0.0),
+        ];
+        let limit = rk4_step_limit(&eigenvalues).unwrap();
+        assert_eq!(limit.eigenvalue, Complex::new(-4.0, 0.0));
+        assert!((limit.max_step - 2.7852935634052813 / 4.0).abs() < 1e-12);
+        assert_eq!(rk4_step_limit(&[Complex::new(1.0, 0.0)]), None);
+        // Just inside and just outside the limit, R itself.
+        let z = |h: f64| Complex::new(-4.0 * h, 0.0);
+        assert!(stability_function(z(limit.max_step * (1.0 - 1e-9))).norm() <= 1.0);
+        assert!(stability_function(z(limit.max_step * (1.0 + 1e-9))).norm() > 1.0);
     }
 }
