@@ -18,6 +18,10 @@ component! {
     /// exactly at `t = TST` and at the end of the gust (a located zero crossing).
     /// `flg` other than 1 turns the gust off. `dp` is frozen in linear analysis.
     ///
+    /// `LEN` and `AXS` are parameters here, not inputs as on the data sheet, so that
+    /// their ranges are checked when they are set: a length of zero or less has no
+    /// phase, and an axis other than 1, 2 or 3 would silently apply no gust.
+    ///
     /// Ports: the data sheet's input `WM` (port 1) is `wm_in`, its output `WM`
     /// (port 2, shown as `WM2GU` in EASY5's plots) is `wm`, so that GU's output
     /// connects by name to the `wm` input of LL or LD. Defaults of `tst`, `len` and
@@ -25,6 +29,12 @@ component! {
     /// at 0.1 s), with a magnitude of 1 m/s.
     pub struct Gust {
         code "GU";
+        parameters {
+            /// Length of gust: a time (mode 1) or a distance
+            len: f64 [s|m] = 0.5 where > 0.0,
+            /// Wind axis: 1 X, 2 Y, 3 Z
+            axs: i64 [-] = 1 where in [1, 2, 3],
+        }
         inputs {
             /// On/off flag: 1 on, other off
             flg: f64 [-] = 1.0,
@@ -32,14 +42,10 @@ component! {
             tst: f64 [s] = 0.1,
             /// Mode: 1 time, other distance
             r#mod: f64 [-] = 1.0,
-            /// Length of gust: a time (mode 1) or a distance
-            len: f64 [s|m] = 0.5,
             /// Body velocity vector
             u: [f64; 3] [m/s] = 0.0,
             /// Peak magnitude of gust
             mag: f64 [m/s] = 1.0,
-            /// Wind axis: 1 X, 2 Y, 3 Z
-            axs: f64 [-] = 1.0,
             /// Turbulence input (data sheet port 1 `WM`)
             wm_in: [f64; 3] [m/s] = 0.0,
         }
@@ -63,9 +69,9 @@ component! {
             let phase = if time_mode { (t - tst) / len } else { dp / len };
             let g = if during && on { 0.5 * mag * (1.0 - cos(2.0 * PI * phase)) } else { 0.0 };
             let axis = [
-                if axs == 1.0 { 1.0 } else { 0.0 },
-                if axs == 2.0 { 1.0 } else { 0.0 },
-                if axs == 3.0 { 1.0 } else { 0.0 },
+                if axs == 1 { 1.0 } else { 0.0 },
+                if axs == 2 { 1.0 } else { 0.0 },
+                if axs == 3 { 1.0 } else { 0.0 },
             ];
             wm = wm_in + axis * g;
             der(dp) = if during && !time_mode { u[0] } else { 0.0 };

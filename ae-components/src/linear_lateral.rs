@@ -26,28 +26,33 @@ component! {
     /// B = [ Y_d/m ; L_d/I'x + I'zx N_d ; I'zx L_d + N_d/I'z ; 0 ]  per control
     /// ```
     ///
+    /// Mass, speed, gravity, the moments of inertia, area and span are positive (the
+    /// equations divide by them): other values are refused when set. The product of
+    /// inertia `izx` and the pitch angle take any sign (appendix C's 747 has
+    /// `Izx = -2.1146e6 kg m^2`).
+    ///
     /// `bet` is the aerodynamic sideslip `(V + WM2)/U0`; `phd` the roll-angle rate.
     pub struct LinearLateral {
         code "LD";
         parameters {
             /// Mass of body
-            mas: f64 [kg] = 288460.0,
+            mas: f64 [kg] = 288460.0 where > 0.0,
             /// Forward velocity at this flight condition
-            u0: f64 [m/s] = 235.92,
+            u0: f64 [m/s] = 235.92 where > 0.0,
             /// Pitch angle at this flight condition
             th0: f64 [rad] = 0.0,
             /// Gravity
-            g: f64 [m/s^2] = 9.8,
+            g: f64 [m/s^2] = 9.8 where > 0.0,
             /// Moment of inertia about x-body
-            ixx: f64 [kg*m^2] = 2.4805e7,
+            ixx: f64 [kg*m^2] = 2.4805e7 where > 0.0,
             /// Moment of inertia about z-body
-            izz: f64 [kg*m^2] = 6.7368e7,
+            izz: f64 [kg*m^2] = 6.7368e7 where > 0.0,
             /// Z-X product of inertia
             izx: f64 [kg*m^2] = -2.1146e6,
             /// Aerodynamic reference area
-            s: f64 [m^2] = 510.98,
+            s: f64 [m^2] = 510.98 where > 0.0,
             /// Aerodynamic reference length (span)
-            brf: f64 [m] = 59.644,
+            brf: f64 [m] = 59.644 where > 0.0,
         }
         inputs {
             /// Aileron angle

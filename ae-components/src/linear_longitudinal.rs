@@ -27,25 +27,28 @@ component! {
     /// B = [ Xe/m  Xp/m ; Ze/(m-Zwd)  Zp/(m-Zwd) ; Me/Iy + Mwd Ze/(Iy(m-Zwd))  Mp/Iy + Mwd Zp/(Iy(m-Zwd)) ; 0 0 ]
     /// ```
     ///
+    /// Mass, speed, gravity, area, length and inertia are positive (the equations divide
+    /// by them): other values are refused when set. The pitch angle takes any value.
+    ///
     /// `alp` is the aerodynamic angle of attack `(W + WM3)/U0`; `nz` the load factor
     /// increment about trim, `(U0 Q - WD)/g` (positive up).
     pub struct LinearLongitudinal {
         code "LL";
         parameters {
             /// Mass of body
-            mas: f64 [kg] = 288460.0,
+            mas: f64 [kg] = 288460.0 where > 0.0,
             /// Forward velocity at this flight condition
-            u0: f64 [m/s] = 235.92,
+            u0: f64 [m/s] = 235.92 where > 0.0,
             /// Pitch angle at this flight condition
             th0: f64 [rad] = 0.0,
             /// Gravity
-            g: f64 [m/s^2] = 9.8,
+            g: f64 [m/s^2] = 9.8 where > 0.0,
             /// Aerodynamic reference area
-            s: f64 [m^2] = 510.98,
+            s: f64 [m^2] = 510.98 where > 0.0,
             /// Aerodynamic reference length (cbar)
-            cbr: f64 [m] = 8.3242,
+            cbr: f64 [m] = 8.3242 where > 0.0,
             /// Pitch moment of inertia
-            iyy: f64 [kg*m^2] = 4.4867e7,
+            iyy: f64 [kg*m^2] = 4.4867e7 where > 0.0,
         }
         inputs {
             /// Elevator angle

@@ -861,7 +861,12 @@ struct GustRun {
 fn run_gust(set: &[(&str, &[f64])], options: &SimOptions) -> GustRun {
     let mut model = OneGust::default().build().unwrap();
     for (name, values) in set {
-        model.set_input(&format!("gu.{name}"), values).unwrap();
+        // LEN and AXS are parameters (with ranges), the others inputs.
+        if ["len", "axs"].contains(name) {
+            model.set_parameter("gu", name, values).unwrap();
+        } else {
+            model.set_input(&format!("gu.{name}"), values).unwrap();
+        }
     }
     let sim = model.simulate(options, &["gu.wm", "gu.dp"]).unwrap();
     let h = &sim.history;
@@ -1080,22 +1085,26 @@ fn gust_starting_at_time_zero_is_on_from_the_start() {
 
 #[test]
 fn gust_jacobian_matches_central_differences() {
-    // u: flg tst mod len u(3) mag axs wm_in(3); x: dp; s: sw.
-    let u_of = |mode: f64, axs: f64| {
+    // u: flg tst mod u(3) mag wm_in(3); x: dp; s: sw; LEN and AXS are parameters.
+    let u_of = |mode: f64| {
         inputs::<Gust>(&[
             ("tst", &[1.2]),
             ("mod", &[mode]),
-            ("len", &[if mode == 1.0 { 2.5 } else { 120.0 }]),
             ("u", &[55.0, -3.0, 2.0]),
             ("mag", &[7.5]),
-            ("axs", &[axs]),
             ("wm_in", &[0.3, -0.2, 0.9]),
         ])
     };
-    let g = Gust::default();
+    let gust = |mode: f64, axs: f64| {
+        let mut g = Gust::default();
+        let len = if mode == 1.0 { 2.5 } else { 120.0 };
+        g.set_parameter("len", &[len]).unwrap();
+        g.set_parameter("axs", &[axs]).unwrap();
+        g
+    };
     for (mode, name) in [(1.0, "time"), (0.0, "distance")] {
         for axs in [1.0, 2.0, 3.0] {
-            let u = u_of(mode, axs);
+            let (g, u) = (gust(mode, axs), u_of(mode));
             // (t, dp, sw): before, during (t and dp inside the gust) and after.
             for (t, dp, sw) in [
                 (0.7, 0.0, 0.0),
@@ -1115,17 +1124,18 @@ fn gust_jacobian_matches_central_differences() {
         }
     }
     // During the gust the Jacobian is not trivially zero: wm(axs) depends on the
-    // phase (time: tst and len; distance: dp and len), and der(dp) = u(1).
-    let during = |mode| component_jacobian(&g, 2.1, &[47.0], &[1.0], &u_of(mode, 3.0)).entries;
+    // phase (time: tst; distance: dp), and der(dp) = u(1).
+    let during =
+        |mode| component_jacobian(&gust(mode, 3.0), 2.1, &[47.0], &[1.0], &u_of(mode)).entries;
     assert_eq!(
         during(1.0),
-        6,
-        "time mode: wm(k) by wm_in(k); wm(3) by mag, tst and len"
+        5,
+        "time mode: wm(k) by wm_in(k); wm(3) by mag and tst"
     );
     assert_eq!(
         during(0.0),
-        7,
-        "distance mode: wm(k) by wm_in(k); wm(3) by mag, len and dp; der(dp) by u(1)"
+        6,
+        "distance mode: wm(k) by wm_in(k); wm(3) by mag and dp; der(dp) by u(1)"
     );
 }
 

@@ -160,7 +160,7 @@ fn a_feedback_loop_through_a_stateful_plant_simulates_exactly() {
 #[test]
 fn chain_rule_jacobian_matches_finite_differences() {
     let mut model = Mixed::default().build().unwrap();
-    model.set_input("gu.axs", &[3.0]).unwrap();
+    model.set_parameter("gu", "axs", &[3.0]).unwrap();
     model.set_input("gu.mag", &[4.0]).unwrap();
     for t in [0.0, 0.3, 0.35, 2.0] {
         let x = [0.7, -1.3, 0.4];
