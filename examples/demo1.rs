@@ -7,14 +7,19 @@
 //!
 //! ```text
 //! cargo run --release --example demo1 -- [--out DIR] [--json FILE] [--method gear|dopri|rk4]
-//!     [--rtol R] [--atol A] [--step H]
+//!     [--rtol R] [--atol A] [--step H] [--force]
 //! ```
+//!
+//! Everything is checked before the run: the output folders are created and must be
+//! writable, `--step` is only for RK4 and the tolerances only for Gear and Dopri, and
+//! an RK4 step beyond the stability limit of the linear model is refused unless
+//! `--force`. The files are written only once all of them can be.
 
 use std::path::PathBuf;
 use std::time::Instant;
 
 use ae::demos::data_dir;
-use ae::demos::demo1::{self, DISPLAYS, INPUTS, OUTPUTS};
+use ae::demos::demo1::{self, StagedFiles, DISPLAYS, INPUTS, OUTPUTS};
 use ae::runtime::output::{plot_displays, write_json, Display};
 use ae::runtime::{Method, SimOptions};
 use clap::Parser;
@@ -28,18 +33,21 @@ struct Args {
     /// Also write A, B, C, D, eigenvalues, final state and statistics as JSON.
     #[arg(long)]
     json: Option<PathBuf>,
-    /// Relative tolerance of the integrator.
-    #[arg(long, default_value_t = 1e-8)]
-    rtol: f64,
-    /// Absolute tolerance of the integrator.
-    #[arg(long, default_value_t = 1e-10)]
-    atol: f64,
+    /// Relative tolerance of Gear and Dopri [default: 1e-8].
+    #[arg(long)]
+    rtol: Option<f64>,
+    /// Absolute tolerance of Gear and Dopri [default: 1e-10].
+    #[arg(long)]
+    atol: Option<f64>,
     /// Integrator.
     #[arg(long, value_enum, default_value_t = Integrator::Gear)]
     method: Integrator,
-    /// Step of the fixed-step RK4 method.
-    #[arg(long, default_value_t = 0.01)]
-    step: f64,
+    /// Step of the fixed-step RK4 method, in seconds [default: 0.01].
+    #[arg(long)]
+    step: Option<f64>,
+    /// Run an RK4 step beyond the stability limit anyway (with a warning).
+    #[arg(long)]
+    force: bool,
 }
 
 #[derive(Clone, Copy, clap::ValueEnum)]
@@ -52,12 +60,15 @@ enum Integrator {
     Rk4,
 }
 
-fn method(args: &Args) -> Method {
-    match args.method {
+fn method(args: &Args) -> Result<Method, demo1::RunError> {
+    let method = match args.method {
         Integrator::Gear => Method::Gear,
         Integrator::Dopri => Method::DormandPrince,
-        Integrator::Rk4 => Method::Rk4 { step: args.step },
-    }
+        Integrator::Rk4 => Method::Rk4 {
+            step: demo1::RK4_STEP,
+        },
+    };
+    demo1::method(method, args.step, args.rtol, args.atol)
 }
 
 #[derive(serde::Serialize)]
@@ -88,6 +99,8 @@ fn main() {
 }
 
 fn run(args: Args) -> Result<(), Box<dyn std::error::Error>> {
+    let method = method(&args)?;
+    let paths = demo1::prepare_outputs(&args.out, args.json.as_deref())?;
     let mut model = demo1::build(&data_dir())?;
 
     // Linear model at the flight condition (all perturbations zero), from the exact
@@ -95,20 +108,25 @@ fn run(args: Args) -> Result<(), Box<dyn std::error::Error>> {
     let x0 = model.initial_state().to_vec();
     let linear = model.linearize(0.0, &x0, &INPUTS, &OUTPUTS)?;
     println!("{}", linear.report());
+    match demo1::check_rk4_step(&linear, method) {
+        Err(e) if args.force => eprintln!("demo1: warning: {e}"),
+        checked => checked?,
+    }
 
+    let (rtol, atol) = (args.rtol.unwrap_or(1e-8), args.atol.unwrap_or(1e-10));
     let options = SimOptions {
         t_start: 0.0,
         t_stop: 150.0,
         dt_out: 0.1,
-        method: method(&args),
-        rtol: args.rtol,
-        atol: args.atol,
+        method,
+        rtol,
+        atol,
         ..SimOptions::default()
     };
     let signals: Vec<&str> = DISPLAYS.iter().flat_map(|d| d.2.iter().copied()).collect();
     eprintln!(
         "simulating 0-150 s with {:?} (rtol {:e}, atol {:e}) ...",
-        options.method, args.rtol, args.atol
+        options.method, rtol, atol
     );
     let started = Instant::now();
     let run = model.simulate(&options, &signals)?;
@@ -127,16 +145,12 @@ fn run(args: Args) -> Result<(), Box<dyn std::error::Error>> {
         run.events.iter().map(|e| e.t).collect::<Vec<_>>()
     );
 
-    std::fs::create_dir_all(&args.out)?;
-    let csv = args.out.join("demo1.csv");
-    run.history.write_csv(&csv)?;
+    let mut files = StagedFiles::default();
+    files.write(&paths.csv, |to| run.history.write_csv(to))?;
     let displays: Vec<Display> = DISPLAYS
         .iter()
         .map(|(title, unit, series)| {
-            let names = series.iter().map(|s| {
-                run.history.names[run.history.names.iter().position(|n| n == s).unwrap_or(0)]
-                    .clone()
-            });
+            let names = series.iter().map(|s| s.to_string());
             let display = Display::new(*title, *unit, names);
             // The tutorial zooms the gust profile (Figure 2) to the first seconds.
             if series[0].starts_with("gu") {
@@ -146,16 +160,9 @@ fn run(args: Args) -> Result<(), Box<dyn std::error::Error>> {
             }
         })
         .collect();
-    let plot = args.out.join("demo1_displays.svg");
-    plot_displays(&run.history, &displays, &plot)?;
-    println!(
-        "wrote {} and {} (folder {})",
-        csv.display(),
-        plot.display(),
-        args.out.display()
-    );
+    files.write(&paths.plot, |to| plot_displays(&run.history, &displays, to))?;
 
-    if let Some(path) = args.json {
+    if let Some(path) = &paths.json {
         let final_state = run.final_state.clone();
         let report = Report {
             states: linear.state_names.clone(),
@@ -175,7 +182,16 @@ fn run(args: Args) -> Result<(), Box<dyn std::error::Error>> {
             stats: s,
             wall_time_s: wall,
         };
-        write_json(&report, &path)?;
+        files.write(path, |to| write_json(&report, to))?;
+    }
+    files.commit()?;
+    println!(
+        "wrote {} and {} (folder {})",
+        paths.csv.display(),
+        paths.plot.display(),
+        args.out.display()
+    );
+    if let Some(path) = &paths.json {
         println!("wrote {}", path.display());
     }
     Ok(())
