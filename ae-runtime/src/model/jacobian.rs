@@ -88,6 +88,9 @@ struct Slot {
     u: std::ops::Range<usize>,
     jac: usize,
     starts: [usize; 10],
+    /// Where in the pattern's values the instance's df/dx lies, when it is one run
+    /// of copies there: the instance then writes it in place.
+    in_place: Option<usize>,
 }
 
 #[derive(Debug, Clone, Copy)]
@@ -294,24 +297,46 @@ impl<C: Part> Model<C> {
         let mut written: Vec<u32> = tape.iter().map(|op| op.dst).collect();
         written.sort_unstable();
         written.dedup();
+        let mut slots: Vec<Slot> = (0..self.instances.len())
+            .map(|k| {
+                let (meta, o) = (self.instances[k].meta, &self.offsets[k]);
+                Slot {
+                    x: o.x..o.x + meta.nx(),
+                    s: o.s..o.s + meta.ns() + meta.nd(),
+                    u: o.u..o.u + meta.nu(),
+                    jac: o.jac,
+                    starts: block_starts(meta),
+                    in_place: None,
+                }
+            })
+            .collect();
+        // A copied entry's local value is read by nothing else: an instance whose
+        // df/dx is one whole run writes it straight into the pattern's values.
+        let whole_run = |slot: &Slot, run: &Run| {
+            run.local == slot.jac && run.len == slot.starts[1] && run.len > 0
+        };
+        copies.retain(|run| {
+            // Slots are in the order of their local blocks.
+            let first = slots.partition_point(|slot| slot.jac < run.local);
+            let found = slots[first..]
+                .iter_mut()
+                .take_while(|slot| slot.jac == run.local)
+                .find(|slot| whole_run(slot, run));
+            match found {
+                Some(slot) => {
+                    slot.in_place = Some(run.out);
+                    false
+                }
+                None => true,
+            }
+        });
         Assembly {
             copies,
             chained,
             tape,
             written,
             needs_outputs: self.source.iter().any(Option::is_some),
-            slots: (0..self.instances.len())
-                .map(|k| {
-                    let (meta, o) = (self.instances[k].meta, &self.offsets[k]);
-                    Slot {
-                        x: o.x..o.x + meta.nx(),
-                        s: o.s..o.s + meta.ns() + meta.nd(),
-                        u: o.u..o.u + meta.nu(),
-                        jac: self.offsets[k].jac,
-                        starts: block_starts(self.instances[k].meta),
-                    }
-                })
-                .collect(),
+            slots,
         }
     }
 
@@ -323,10 +348,16 @@ impl<C: Part> Model<C> {
         let assembly = &self.assembly;
         for (slot, instance) in assembly.slots.iter().zip(&self.instances) {
             let b = &slot.starts;
-            let local = &mut self.local_jac[slot.jac..slot.jac + b[9]];
-            let [fx, fu, yx, yu, ..] = split_blocks(local, b);
+            let local = &mut self.local_jac[slot.jac..slot.jac + b[4]];
+            let (fx, rest) = local.split_at_mut(b[1]);
+            let (fu, rest) = rest.split_at_mut(b[2] - b[1]);
+            let (yx, yu) = rest.split_at_mut(b[3] - b[2]);
+            let dfdx = match slot.in_place {
+                Some(start) => &mut out[start..start + b[1]],
+                None => fx,
+            };
             let blocks = JacobianBlocks {
-                dfdx: fx,
+                dfdx,
                 dfdu: fu,
                 dydx: yx,
                 dydu: yu,
