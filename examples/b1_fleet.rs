@@ -142,9 +142,17 @@ fn figures(n: usize) -> Result<(), Box<dyn std::error::Error>> {
     }
     let pattern = model.jacobian_pattern().ok_or("no pattern")?;
     let mut values = vec![0.0; pattern.row_idx.len()];
-    let jacobian = time_call(batch, repeats, || {
-        model.jacobian_values(t, black_box(&x), &mut values)
-    });
+    let mut hand_values = vec![0.0; values.len()];
+    let (mut jacobian_times, mut hand_jacobian_times) = (Vec::new(), Vec::new());
+    for _ in 0..repeats {
+        jacobian_times.push(time_call(batch, 1, || {
+            model.jacobian_values(t, black_box(&x), &mut values)
+        }));
+        hand_jacobian_times.push(time_call(batch, 1, || {
+            hand.jacobian_values(t, black_box(&x), &pattern, &mut hand_values)
+        }));
+    }
+    let (jacobian, hand_jacobian) = (median(jacobian_times), median(hand_jacobian_times));
     let (rhs, hand_rhs) = (median(rhs_times), median(hand_times));
     println!(
         "speed at N = {n} ({} states), medians of {repeats} batches:",
@@ -161,6 +169,12 @@ fn figures(n: usize) -> Result<(), Box<dyn std::error::Error>> {
         jacobian * 1e6,
         jacobian / rhs,
         values.len()
+    );
+    println!(
+        "  hand-written         {:>10.1} us   fleet / hand = {:.2}, hand Jacobian / hand derivative = {:.2}",
+        hand_jacobian * 1e6,
+        jacobian / hand_jacobian,
+        hand_jacobian / hand_rhs
     );
     println!("  model build          {:>10.2} ms", median(builds) * 1e3);
     Ok(())

@@ -235,6 +235,234 @@ impl HandFleet {
         dx[18] = beta_dot;
     }
 
+    /// `jac[row][col] = d f_row / d x_col` of copy `i`, by the chain rule written out:
+    /// the quaternion and the velocity reach the forces only through the air-relative
+    /// velocity `ut`, so their columns are carried as gradients over those seven
+    /// states (`q0..q3`, `VEL`) through `ut`, `V`, alpha and beta; every other column
+    /// is a partial read off the equations.
+    pub fn copy_jacobian(i: usize, t: f64, x: &[f64], jac: &mut [[f64; STATES]; STATES]) {
+        let (m, s, b, c) = (288460.0, 510.98, 59.644, 8.3242);
+        let (ix, iy, iz, izx) = (2.4805e7, 4.4867e7, 6.7368e7, -2.1146e6);
+        let u0 = 235.92;
+        let rho = 2.0 * 8474.0 / (235.92 * 235.92);
+        let tc = 0.05;
+        let (q0, q1, q2, q3) = (x[0], x[1], x[2], x[3]);
+        let (p, qr, rr) = (x[4], x[5], x[6]);
+        let vel = [x[7], x[8], x[9]];
+        let af = x[17];
+        let r = [
+            [
+                1.0 - 2.0 * (q2 * q2 + q3 * q3),
+                2.0 * (q1 * q2 - q0 * q3),
+                2.0 * (q1 * q3 + q0 * q2),
+            ],
+            [
+                2.0 * (q1 * q2 + q0 * q3),
+                1.0 - 2.0 * (q1 * q1 + q3 * q3),
+                2.0 * (q2 * q3 - q0 * q1),
+            ],
+            [
+                2.0 * (q1 * q3 - q0 * q2),
+                2.0 * (q2 * q3 + q0 * q1),
+                1.0 - 2.0 * (q1 * q1 + q2 * q2),
+            ],
+        ];
+        // d r / d q_a, a = 0..3
+        let dr = [
+            [
+                [0.0, -2.0 * q3, 2.0 * q2],
+                [2.0 * q3, 0.0, -2.0 * q1],
+                [-2.0 * q2, 2.0 * q1, 0.0],
+            ],
+            [
+                [0.0, 2.0 * q2, 2.0 * q3],
+                [2.0 * q2, -4.0 * q1, -2.0 * q0],
+                [2.0 * q3, 2.0 * q0, -4.0 * q1],
+            ],
+            [
+                [-4.0 * q2, 2.0 * q1, 2.0 * q0],
+                [2.0 * q1, 0.0, 2.0 * q3],
+                [-2.0 * q0, 2.0 * q3, -4.0 * q2],
+            ],
+            [
+                [-4.0 * q3, -2.0 * q0, 2.0 * q1],
+                [2.0 * q0, -4.0 * q3, 2.0 * q2],
+                [2.0 * q1, 2.0 * q2, 0.0],
+            ],
+        ];
+        let tst = gust_start(i);
+        let gust = if t >= tst && t <= tst + 5.0 {
+            0.5 * 10.0 * (1.0 - (2.0 * std::f64::consts::PI * (t - tst) / 5.0).cos())
+        } else {
+            0.0
+        };
+        let wind = [vel[0], vel[1] + gust, vel[2] + gust];
+        let ut: [f64; 3] =
+            std::array::from_fn(|k| r[0][k] * wind[0] + r[1][k] * wind[1] + r[2][k] * wind[2]);
+        // Gradients over the funnel states FUNNEL[n]: ut first, then what ut makes.
+        const FUNNEL: [usize; 7] = [0, 1, 2, 3, 7, 8, 9];
+        let dut: [[f64; 7]; 3] = std::array::from_fn(|k| {
+            std::array::from_fn(|n| match n {
+                0..=3 => dr[n][0][k] * wind[0] + dr[n][1][k] * wind[1] + dr[n][2][k] * wind[2],
+                _ => r[n - 4][k],
+            })
+        });
+        let through_ut = |weights: [f64; 3]| -> [f64; 7] {
+            std::array::from_fn(|n| {
+                weights[0] * dut[0][n] + weights[1] * dut[1][n] + weights[2] * dut[2][n]
+            })
+        };
+        let v = (ut[0] * ut[0] + ut[1] * ut[1] + ut[2] * ut[2]).sqrt();
+        let alpha = ut[2].atan2(ut[0]);
+        let sine_beta = ut[1] / v;
+        let beta = sine_beta.asin();
+        let dv = through_ut([ut[0] / v, ut[1] / v, ut[2] / v]);
+        let h = ut[0] * ut[0] + ut[2] * ut[2];
+        let dalpha = through_ut([-ut[2] / h, 0.0, ut[0] / h]);
+        // beta = asin(ut1 / V): (e1 - sin(beta) dV/dut) / (V cos(beta))
+        let k_beta = 1.0 / (v * (1.0 - sine_beta * sine_beta).sqrt());
+        let dbeta = through_ut([
+            -sine_beta * ut[0] / v * k_beta,
+            (1.0 - sine_beta * ut[1] / v) * k_beta,
+            -sine_beta * ut[2] / v * k_beta,
+        ]);
+        let qbar = 0.5 * rho * v * v;
+        let qs = qbar * s;
+        let dqs_dv = rho * v * s;
+        let alpha_dot = (alpha - af) / tc;
+        let du = v - u0;
+        let (kc, kb) = (c / (2.0 * u0), b / (2.0 * u0));
+        let cx = -0.043 - 0.10797 * du / u0 + 0.21928 * alpha;
+        let cz =
+            -0.65 - 1.4136 * du / u0 - 4.9199 * alpha + kc * (-5.9215 * qr + 5.8947 * alpha_dot);
+        let cm = 0.10425 * du / u0 - 1.0233 * alpha + kc * (-23.921 * qr - 6.3136 * alpha_dot);
+        let cy = -0.87696 * beta;
+        let cl = -0.27975 * beta + kb * (-0.32948 * p + 0.30403 * rr);
+        let cn = 0.19462 * beta + kb * (-0.040735 * p - 0.27367 * rr);
+        let f = [qs * cx + x[13] + x[14] + x[15] + x[16], qs * cy, qs * cz];
+        // Partials of the force and moment by V, alpha and beta, and the direct ones.
+        let f_v = [
+            dqs_dv * cx - qs * 0.10797 / u0,
+            dqs_dv * cy,
+            dqs_dv * cz - qs * 1.4136 / u0,
+        ];
+        let f_alpha = [qs * 0.21928, 0.0, qs * (-4.9199 + kc * 5.8947 / tc)];
+        let f_beta = [0.0, -qs * 0.87696, 0.0];
+        let m_v = [
+            dqs_dv * b * cl,
+            dqs_dv * c * cm + qs * c * 0.10425 / u0,
+            dqs_dv * b * cn,
+        ];
+        let m_alpha = [0.0, qs * c * (-1.0233 - kc * 6.3136 / tc), 0.0];
+        let m_beta = [qs * b * -0.27975, 0.0, qs * b * 0.19462];
+        let mut df = [[0.0; STATES]; 3];
+        let mut dm = [[0.0; STATES]; 3];
+        for k in 0..3 {
+            for (n, &col) in FUNNEL.iter().enumerate() {
+                df[k][col] = f_v[k] * dv[n] + f_alpha[k] * dalpha[n] + f_beta[k] * dbeta[n];
+                dm[k][col] = m_v[k] * dv[n] + m_alpha[k] * dalpha[n] + m_beta[k] * dbeta[n];
+            }
+        }
+        df[0][13..17].fill(1.0);
+        df[2][5] = qs * kc * -5.9215;
+        df[2][17] = qs * kc * -5.8947 / tc;
+        dm[0][4] = qs * b * kb * -0.32948;
+        dm[0][6] = qs * b * kb * 0.30403;
+        dm[1][5] = qs * c * kc * -23.921;
+        dm[1][17] = qs * c * kc * 6.3136 / tc;
+        dm[2][4] = qs * b * kb * -0.040735;
+        dm[2][6] = qs * b * kb * -0.27367;
+        for (j, arm) in [(13, 21.0), (14, 12.0), (15, -12.0), (16, -21.0)] {
+            dm[2][j] = arm;
+        }
+        // rhs = M - w x (J w): its partials by the rates, on top of dM.
+        let mut drhs = dm;
+        drhs[0][4] += qr * izx;
+        drhs[0][5] += -(iz * rr - izx * p) + iy * rr;
+        drhs[0][6] += -qr * iz + iy * qr;
+        drhs[1][4] += -rr * ix + iz * rr - 2.0 * izx * p;
+        drhs[1][6] += -ix * p + 2.0 * izx * rr + iz * p;
+        drhs[2][4] += -iy * qr + ix * qr;
+        drhs[2][5] += -iy * p + ix * p - izx * rr;
+        drhs[2][6] += -qr * izx;
+        *jac = [[0.0; STATES]; STATES];
+        // der(q) = 0.5 Omega(w) q + (1 - |q|^2) q
+        let q = [q0, q1, q2, q3];
+        let omega = [
+            [0.0, -p, -qr, -rr],
+            [p, 0.0, rr, -qr],
+            [qr, -rr, 0.0, p],
+            [rr, qr, -p, 0.0],
+        ];
+        let norm_error = 1.0 - (q0 * q0 + q1 * q1 + q2 * q2 + q3 * q3);
+        let by_rates = [[-q1, -q2, -q3], [q0, -q3, q2], [q3, q0, -q1], [-q2, q1, q0]];
+        for a in 0..4 {
+            for n in 0..4 {
+                let own = if a == n { norm_error } else { 0.0 };
+                jac[a][n] = 0.5 * omega[a][n] + own - 2.0 * q[n] * q[a];
+            }
+            for k in 0..3 {
+                jac[a][4 + k] = 0.5 * by_rates[a][k];
+            }
+        }
+        // der(w) = J^-1 rhs (J's x-z block inverted by its determinant)
+        let det_xz = ix * iz - izx * izx;
+        for col in 0..STATES {
+            jac[4][col] = (iz * drhs[0][col] + izx * drhs[2][col]) / det_xz;
+            jac[5][col] = drhs[1][col] / iy;
+            jac[6][col] = (izx * drhs[0][col] + ix * drhs[2][col]) / det_xz;
+        }
+        // der(VEL) = r f / m: r's own dependence on q, then the force's
+        for k in 0..3 {
+            for col in 0..STATES {
+                jac[7 + k][col] =
+                    (r[k][0] * df[0][col] + r[k][1] * df[1][col] + r[k][2] * df[2][col]) / m;
+            }
+            for (a, dr_a) in dr.iter().enumerate() {
+                jac[7 + k][a] += (dr_a[k][0] * f[0] + dr_a[k][1] * f[1] + dr_a[k][2] * f[2]) / m;
+            }
+            jac[10 + k][7 + k] = 1.0;
+        }
+        for (j, row) in jac.iter_mut().enumerate().take(17).skip(13) {
+            row[j] = -1.0;
+        }
+        // der(a_f) = (alpha - a_f) / tc, der(b_f) = (beta - b_f) / tc
+        for (n, &col) in FUNNEL.iter().enumerate() {
+            jac[17][col] = dalpha[n] / tc;
+            jac[18][col] = dbeta[n] / tc;
+        }
+        jac[17][17] = -1.0 / tc;
+        jac[18][18] = -1.0 / tc;
+    }
+
+    /// The fleet's df/dx in the order of `pattern` (the model's compressed columns):
+    /// each copy's dense block by [`HandFleet::copy_jacobian`], read at its entries.
+    pub fn jacobian_values(
+        &self,
+        t: f64,
+        x: &[f64],
+        pattern: &crate::runtime::SparsityPattern,
+        values: &mut [f64],
+    ) {
+        let mut block = [[0.0; STATES]; STATES];
+        for (i, xi) in x.chunks_exact(STATES).enumerate().take(self.n) {
+            Self::copy_jacobian(i, t, xi, &mut block);
+            let first = i * STATES;
+            for (col, bounds) in pattern.col_ptr[first..=first + STATES]
+                .windows(2)
+                .enumerate()
+            {
+                let entries = bounds[0]..bounds[1];
+                for (value, &row) in values[entries.clone()]
+                    .iter_mut()
+                    .zip(&pattern.row_idx[entries])
+                {
+                    *value = block[row - first][col];
+                }
+            }
+        }
+    }
+
     /// `dx = f(t, x)` of the whole fleet.
     pub fn rhs(&self, t: f64, x: &[f64], dx: &mut [f64]) {
         for (i, (xi, dxi)) in x

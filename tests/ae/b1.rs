@@ -51,6 +51,50 @@ fn the_fleet_jacobian_matches_central_differences() {
 }
 
 #[test]
+fn the_fleet_jacobian_is_the_hand_written_one() {
+    // Expected: the chain rule written out by hand (`HandFleet::copy_jacobian`), on
+    // every entry of the model's pattern, to 1e-10 relative to max(1, |J|) (two exact
+    // Jacobians, differently associated), inside and outside the gusts of copies 0..3;
+    // and the hand one against central differences of the hand derivative (1e-6).
+    let mut model = b1::fleet(4).unwrap();
+    let hand = HandFleet { n: 4 };
+    let x = perturbed(model.initial_state(), 1e-2);
+    let pattern = model.jacobian_pattern().unwrap();
+    for t in [0.5, 1.7, 2.9, 4.0] {
+        let mut generated = vec![0.0; pattern.row_idx.len()];
+        let mut by_hand = vec![f64::NAN; pattern.row_idx.len()];
+        model.jacobian_values(t, &x, &mut generated);
+        hand.jacobian_values(t, &x, &pattern, &mut by_hand);
+        for (e, (a, b)) in generated.iter().zip(&by_hand).enumerate() {
+            assert!(
+                (a - b).abs() <= 1e-10 * a.abs().max(1.0),
+                "t = {t}, entry {e}: {a} vs {b}"
+            );
+        }
+    }
+    let (t, x0) = (2.9, &x[..STATES]);
+    let mut block = [[0.0; STATES]; STATES];
+    HandFleet::copy_jacobian(0, t, x0, &mut block);
+    for col in 0..STATES {
+        let step = 1e-6 * x0[col].abs().max(1.0);
+        let (mut up, mut down) = (x0.to_vec(), x0.to_vec());
+        up[col] += step;
+        down[col] -= step;
+        let (mut f_up, mut f_down) = (vec![0.0; STATES], vec![0.0; STATES]);
+        HandFleet::copy_rhs(0, t, &up, &mut f_up);
+        HandFleet::copy_rhs(0, t, &down, &mut f_down);
+        for (row, (u, d)) in f_up.iter().zip(&f_down).enumerate() {
+            let fd = (u - d) / (2.0 * step);
+            let exact = block[row][col];
+            assert!(
+                (fd - exact).abs() <= 1e-6 * exact.abs().max(1.0),
+                "({row}, {col}): {exact} vs {fd}"
+            );
+        }
+    }
+}
+
+#[test]
 fn one_copy_at_rtol_1e11_matches_a_tight_run_to_1e6() {
     // Expected: the same model at rtol = atol = 1e-12 (DOPRI5, itself within 2e-10 of a
     // 1e-13 run); the error rule of the spec: largest relative difference over the
