@@ -7,6 +7,10 @@
 //! state, input and sample state, and emits straight-line code for the outputs, the
 //! state derivatives, the zero-crossing functions, the switch updates and resets, the
 //! sample clock and update, and the Jacobian blocks with their sparsity patterns.
+//! The four continuous blocks are accumulated together by vertex elimination on the
+//! graph (`eliminate.rs`): cheaper than one forward sweep per state wherever many
+//! states reach the outputs through a few intermediates; the sample blocks are
+//! forward derivatives. Patterns list entries by column, then row.
 //! See the `ae` crate for the syntax and examples.
 
 mod ast;
@@ -62,7 +66,8 @@ use proc_macro::TokenStream;
 /// in a [`library!`](macro@library), the library's functions too.
 /// The generated type implements `ae_runtime::Component`: outputs, derivatives, zero
 /// crossings, switch updates and resets, the sample clock and update, and the exact
-/// Jacobian blocks with their sparsity patterns.
+/// Jacobian blocks with their sparsity patterns (`META.dfdx` and the others list
+/// `(row, column)` by column, then row; `jacobian` writes the values in that order).
 ///
 /// - **Small matrices**: `det(m)`, `inv(m)` and `solve(a, b)` (`inv(a) * b`, for a
 ///   vector or matrix `b`) of 1x1, 2x2 and 3x3 matrices, written out symbolically
