@@ -70,22 +70,122 @@ pub trait OdeSystem {
     fn state_name(&self, i: usize) -> String {
         format!("x[{i}]")
     }
+    /// Called when the last [`Self::rhs`] gave a non-finite derivative: the signal of
+    /// that evaluation that went non-finite first, if the system can tell (a model
+    /// names the first output, in evaluation order, that did). The default: `None`,
+    /// and the error names the state.
+    fn diagnose_non_finite(&self) -> Option<NonFiniteOrigin> {
+        None
+    }
+    /// Called by the integrators after the start instant and after every accepted
+    /// step with the run so far: the time and state reached, the statistics, and the
+    /// events located. A system that keeps what a failed run got done (as
+    /// [`crate::model::Model`] does, for [`crate::SimulationError::Failed`]) stores
+    /// it; the default ignores it.
+    fn progress(&mut self, _t: f64, _x: &[f64], _stats: &Stats, _events: &[Event]) {}
 }
 
-/// Why a run stopped early.
+/// The first signal that went non-finite in an evaluation (see
+/// [`OdeSystem::diagnose_non_finite`]).
+#[derive(Debug, Clone, PartialEq)]
+pub struct NonFiniteOrigin {
+    /// The signal, `instance.port(k)`.
+    pub signal: String,
+    pub value: f64,
+    /// What it feeds, `instance.port(k)`, comma separated (empty: nothing).
+    pub feeds: String,
+}
+
+impl std::fmt::Display for NonFiniteOrigin {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "{} became {}", self.signal, self.value)
+    }
+}
+
+/// A number in an error message (a time, a step, a count): shortest round-trip digits,
+/// in exponent form when very small or very large (`0.1`, `150`, `1e-300`), never 300
+/// digits.
+pub struct Compact(pub f64);
+
+impl std::fmt::Display for Compact {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        let t = self.0;
+        if t == 0.0 || !t.is_finite() || (1e-4..1e15).contains(&t.abs()) {
+            write!(f, "{t}")
+        } else {
+            write!(f, "{t:e}")
+        }
+    }
+}
+
+fn feeds(origin: &NonFiniteOrigin) -> String {
+    if origin.feeds.is_empty() {
+        String::new()
+    } else {
+        format!(" (feeds {})", origin.feeds)
+    }
+}
+
+/// Work done by a run.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, serde::Serialize)]
+pub struct Stats {
+    pub steps: usize,
+    pub rejected_steps: usize,
+    pub rhs_evaluations: usize,
+    pub jacobian_evaluations: usize,
+    pub factorizations: usize,
+    pub newton_iterations: usize,
+    pub newton_failures: usize,
+    /// Instants at which switches fired (each instant counted once).
+    pub events: usize,
+    /// Instants at which sample states were updated.
+    pub samples: usize,
+}
+
+/// A switch event: the zero-crossing function `index` changed sign at `t`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Event {
+    pub t: f64,
+    pub index: usize,
+}
+
+/// Why a run stopped early. Numbers print with [`Compact`].
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum SolveError {
-    #[error("step size {h:e} too small at t = {t} s")]
+    #[error("step size {} too small at t = {} s", Compact(*.h), Compact(*.t))]
     StepSizeTooSmall { t: f64, h: f64 },
-    #[error("state {state} became non-finite ({value}) at t = {t} s")]
+    #[error("state {state} became non-finite ({value}) at t = {} s", Compact(*.t))]
     NonFinite { t: f64, state: String, value: f64 },
-    #[error("more than {max_steps} steps before t = {t} s")]
+    /// A derivative went non-finite and the system named the signal behind it.
+    #[error(
+        "{} at t = {} s{}; the derivative of state {state} became non-finite with it",
+        .origin, Compact(*.t), feeds(.origin)
+    )]
+    NonFiniteSignal {
+        t: f64,
+        origin: NonFiniteOrigin,
+        state: String,
+    },
+    #[error("more than {max_steps} steps before t = {} s", Compact(*.t))]
     TooManySteps { t: f64, max_steps: usize },
     #[error("invalid options: {0}")]
     BadOptions(String),
     #[error(
-        "switch {switch} chatters at t = {t} s: it still fires after {rounds} rounds of \
-         updates at that instant"
+        "dt_out = {} s over {} s gives {} output rows, more than max_output_rows = \
+         {max_output_rows} (a field of SimOptions: raise it, or dt_out)",
+        Compact(*.dt_out), Compact(*.span), Compact(*.rows)
+    )]
+    TooManyOutputs {
+        dt_out: f64,
+        span: f64,
+        /// Rows the run would record (a float: it may not fit any integer).
+        rows: f64,
+        max_output_rows: usize,
+    },
+    #[error(
+        "switch {switch} chatters at t = {} s: it still fires after {rounds} rounds of \
+         updates at that instant",
+        Compact(*.t)
     )]
     Chattering {
         t: f64,
@@ -93,7 +193,8 @@ pub enum SolveError {
         rounds: usize,
     },
     #[error(
-        "{instance}: sample interval tau = {tau} at t = {t} s; it must be positive and finite"
+        "{instance}: sample interval tau = {} at t = {} s; it must be positive and finite",
+        Compact(*.tau), Compact(*.t)
     )]
     SampleInterval { t: f64, instance: String, tau: f64 },
 }

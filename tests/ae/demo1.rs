@@ -318,6 +318,7 @@ fn signals_can_be_named_as_in_easy5() {
     assert_eq!(by_easy5.output_names, ["ll.q", "ld.phi"]);
     assert_eq!(
         model.signal("QXX").unwrap_err().to_string(),
-        "`QXX` is not an output, a state or a sample state of any instance"
+        "`QXX` is not an output, a state or a sample state of any instance (write \
+         `instance.port`, `instance.port(k)` or EASY5's `PORTINSTANCE`)"
     );
 }

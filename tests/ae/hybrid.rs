@@ -759,6 +759,6 @@ fn sample_states_are_signals_with_settable_initial_values() {
     let error = model.signal("hold.nothing").unwrap_err();
     assert_eq!(
         error.to_string(),
-        "`hold.nothing` is not an output, a state or a sample state of any instance"
+        "component `hold` (Hold) has no output, state or sample state named `nothing`"
     );
 }

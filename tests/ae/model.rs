@@ -119,10 +119,10 @@ fn evaluation_order_follows_the_data_not_the_declaration() {
     // y3 = k3 k2 k1 x with every k = 2 and x(0) = 1: 8 at t = 0.
     let mut model = Chain::default().build().unwrap();
     let x0 = model.initial_state().to_vec();
-    model.evaluate_outputs(0.0, &x0);
+    model.outputs_at(0.0, &x0).unwrap();
     let sig = model.signal("g3.y").unwrap();
     let mut out = Vec::new();
-    model.read(&[sig], &x0, &mut out);
+    model.read(&[sig], &x0, &mut out).unwrap();
     assert_eq!(out, [8.0]);
 }
 

@@ -322,8 +322,8 @@ fn a_typo_in_a_name_gets_a_suggestion() {
     let error = model.signal("xf[2].mm").unwrap_err();
     assert_eq!(
         error.to_string(),
-        "`xf[2].mm` is not an output, a state or a sample state of any instance; did you \
-         mean `xf[2].m`?"
+        "component `xf[2]` (Mount) has no output, state or sample state named `mm`; did \
+         you mean `m`?"
     );
 }
 

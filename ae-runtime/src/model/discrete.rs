@@ -92,7 +92,12 @@ impl<C: Part> Model<C> {
     /// Everything discrete back to the start of a run at `(t, x)`: the discrete
     /// states to their initial values, the random streams to their first draw, and
     /// each sample clock to its first sample at `t + offset`.
-    pub fn reset_discrete(&mut self, t: f64, x: &[f64]) -> Result<(), SolveError> {
+    pub fn reset_discrete(
+        &mut self,
+        t: f64,
+        x: &[f64],
+    ) -> Result<(), crate::simulation::SimulationError> {
+        self.check_state("reset_discrete", t, x)?;
         self.reset_switches();
         for (stream, inst) in self.streams.iter_mut().zip(&self.instances) {
             *stream = Stream::new(self.seed, &inst.name);
@@ -138,9 +143,16 @@ impl<C: Part> Model<C> {
             .min_by(f64::total_cmp)
     }
 
-    /// Current value of sample-state scalar `j`.
-    pub fn sample_value(&self, j: usize) -> f64 {
-        self.s[self.sample_slot(j)]
+    /// Current value of sample-state scalar `j` (names by [`Model::sample_label`]).
+    pub fn sample_value(&self, j: usize) -> Result<f64, ModelError> {
+        if j >= self.nd {
+            return Err(ModelError::IndexOutOfRange {
+                kind: "sample state",
+                index: j,
+                len: self.nd,
+            });
+        }
+        Ok(self.s[self.sample_slot(j)])
     }
 
     /// Where sample-state scalar `j` lives in the discrete vector.

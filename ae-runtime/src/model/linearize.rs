@@ -20,26 +20,6 @@ pub(super) struct LinearBlocks {
     output_names: Vec<String>,
 }
 
-/// A linearisation point must fit the model and be finite.
-pub(super) fn check_operating_point(nx: usize, t: f64, x: &[f64]) -> Result<(), ModelError> {
-    if x.len() != nx {
-        return Err(ModelError::OperatingPoint(format!(
-            "x has {} values but the model has {nx} states",
-            x.len()
-        )));
-    }
-    if !t.is_finite() {
-        return Err(ModelError::OperatingPoint(format!("t = {t} is not finite")));
-    }
-    match x.iter().position(|v| !v.is_finite()) {
-        Some(i) => Err(ModelError::OperatingPoint(format!(
-            "x[{i}] = {} is not finite",
-            x[i]
-        ))),
-        None => Ok(()),
-    }
-}
-
 impl<C: Part> Model<C> {
     /// States that linear analysis keeps (all but the frozen ones).
     pub fn analysed_states(&self) -> Vec<usize> {
@@ -82,12 +62,13 @@ impl<C: Part> Model<C> {
     /// each analysed sample state's interval.
     pub(super) fn linear_blocks(
         &mut self,
+        call: &'static str,
         t: f64,
         x: &[f64],
         inputs: &[&str],
         outputs: &[&str],
     ) -> Result<LinearBlocks, ModelError> {
-        check_operating_point(self.nx, t, x)?;
+        self.check_state(call, t, x)?;
         let states = self.analysed_states();
         let samples = self.analysed_samples();
         let mut input_cols = Vec::new();
@@ -110,12 +91,22 @@ impl<C: Part> Model<C> {
                 }
                 Signal::States(indices) => {
                     for i in indices {
+                        if !states.contains(&i) {
+                            return Err(ModelError::FrozenOutput {
+                                name: self.state_label(i),
+                            });
+                        }
                         out_rows.push(OutputRow::Column(i));
                         output_names.push(self.state_label(i));
                     }
                 }
                 Signal::Samples(indices) => {
                     for j in indices {
+                        if !samples.contains(&j) {
+                            return Err(ModelError::FrozenOutput {
+                                name: self.sample_label(j),
+                            });
+                        }
                         out_rows.push(OutputRow::Column(self.first_sample_column + j));
                         output_names.push(self.sample_label(j));
                     }
@@ -212,7 +203,7 @@ impl<C: Part> Model<C> {
             state_names,
             input_names,
             output_names,
-        } = self.linear_blocks(t, x, inputs, outputs)?;
+        } = self.linear_blocks("linearize", t, x, inputs, outputs)?;
         let (n, nd) = (b.a.nrows(), b.g_d.nrows());
         let inverse_tau = nalgebra::DMatrix::from_diagonal(&nalgebra::DVector::from_iterator(
             nd,
@@ -269,12 +260,13 @@ impl<C: Part> Model<C> {
                     let name =
                         |names: &[String], k: usize| names.get(k - 1).cloned().unwrap_or_default();
                     format!(
-                        "{matrix}({row}, {col}) = {value}: d {} / d {} is not finite at t = {t}",
+                        "{matrix}({row}, {col}) = {value}: d {} / d {} is not finite at t = {}",
                         name(rows, row),
-                        name(cols, col)
+                        name(cols, col),
+                        crate::ode::Compact(t)
                     )
                 }
-                other => format!("at t = {t}: {other}"),
+                other => format!("at t = {}: {other}", crate::ode::Compact(t)),
             };
             return Err(ModelError::OperatingPoint(named));
         }
@@ -299,7 +291,7 @@ impl<C: Part> Model<C> {
             state_names,
             input_names,
             output_names,
-        } = self.linear_blocks(t, x, inputs, outputs)?;
+        } = self.linear_blocks("linearize_sampled", t, x, inputs, outputs)?;
         let Some(&(first, tau)) = taus.first() else {
             return Err(ModelError::Sampling(
                 "the model has no (unfrozen) sample states: use `linearize`".to_string(),

@@ -98,6 +98,18 @@ pub enum ModelError {
     UnknownName { name: String, hint: String },
     #[error("`{name}` is not an output, a state or a sample state of any instance{hint}")]
     UnknownSignal { name: String, hint: String },
+    /// An element `(k)` past the end of a port (elements count from 1).
+    #[error(
+        "`{name}`: {port} holds {len} value{}, so element {element} is out of range \
+         (elements count from 1)",
+        if *.len == 1 { "" } else { "s" }
+    )]
+    ElementOutOfRange {
+        name: String,
+        port: String,
+        element: usize,
+        len: usize,
+    },
     #[error("{instance}.{name} holds {expected} values, {given} were given")]
     WrongLength {
         instance: String,
@@ -112,10 +124,39 @@ pub enum ModelError {
     },
     #[error("value {value} for {name} is not finite")]
     NotFinite { name: String, value: f64 },
+    /// A state vector given to `call` does not fit the model.
+    #[error("{call}: x has {given} values but the model has {expected} states")]
+    StateLength {
+        call: &'static str,
+        expected: usize,
+        given: usize,
+    },
+    /// A time or a state given to `call` is NaN or infinite: `name` is `t` or
+    /// `state instance.port(k) (x[i])`.
+    #[error("{call}: {name} = {value} is not finite")]
+    NotFiniteState {
+        call: &'static str,
+        name: String,
+        value: f64,
+    },
+    /// A signal index (of a [`Signal`] or a sample state) past the model's end.
+    #[error("{kind} index {index} is out of range: the model has {len}")]
+    IndexOutOfRange {
+        kind: &'static str,
+        index: usize,
+        len: usize,
+    },
     #[error("{0}")]
     Layout(crate::io::AuxErrorKind),
     #[error("sample states: {0}")]
     Sampling(String),
+    /// A frozen state or sample state (a signal generator's) asked for as an output of
+    /// a linear model, which leaves it out.
+    #[error(
+        "{name} is frozen (signal generator, held at its value): linear analysis leaves \
+         it out, so it cannot be an output of the linear model"
+    )]
+    FrozenOutput { name: String },
     #[error("linearisation point: {0}")]
     OperatingPoint(String),
     #[error("{file}:{line}:{column}: {name}: {source}")]
@@ -206,6 +247,9 @@ pub struct Model<C: Part> {
     /// Rows of the sample updates start here (after outputs and states), and their
     /// columns after the free inputs.
     first_sample_column: usize,
+    /// How far the current (or last) run got, as its integrator reported it: what a
+    /// failed run returns.
+    progress: Option<system::Progress>,
 }
 
 fn port_name(instance: &str, port: &Port, element: Option<usize>) -> String {
@@ -349,6 +393,7 @@ impl<C: Part> Model<C> {
             nz: total.z,
             nd: total.d,
             first_sample_column,
+            progress: None,
         };
         for k in 0..model.instances.len() {
             model.refresh_initial_values(k);
@@ -413,8 +458,47 @@ impl<C: Part> Model<C> {
         }
     }
 
-    /// Every output at `(t, x)`, in evaluation order, then every input gathered.
-    pub fn evaluate_outputs(&mut self, t: f64, x: &[f64]) {
+    /// `t` and `x` fit the model and are finite; `call` names the caller in the error.
+    pub(crate) fn check_state(
+        &self,
+        call: &'static str,
+        t: f64,
+        x: &[f64],
+    ) -> Result<(), ModelError> {
+        if x.len() != self.nx {
+            return Err(ModelError::StateLength {
+                call,
+                expected: self.nx,
+                given: x.len(),
+            });
+        }
+        if !t.is_finite() {
+            return Err(ModelError::NotFiniteState {
+                call,
+                name: "t".to_string(),
+                value: t,
+            });
+        }
+        match x.iter().position(|v| !v.is_finite()) {
+            Some(i) => Err(ModelError::NotFiniteState {
+                call,
+                name: format!("state {} (x[{i}])", self.state_label(i)),
+                value: x[i],
+            }),
+            None => Ok(()),
+        }
+    }
+
+    /// Every output at `(t, x)`, checked, in evaluation order (then every input
+    /// gathered): the values, in the order of [`Model::output_label`].
+    pub fn outputs_at(&mut self, t: f64, x: &[f64]) -> Result<&[f64], ModelError> {
+        self.check_state("outputs_at", t, x)?;
+        self.evaluate_outputs(t, x);
+        Ok(&self.y)
+    }
+
+    /// [`Model::outputs_at`] for a state the caller has checked (the integrators').
+    pub(crate) fn evaluate_outputs(&mut self, t: f64, x: &[f64]) {
         for idx in 0..self.order.len() {
             let k = self.order[idx];
             self.gather(k);

@@ -348,9 +348,11 @@ impl<C: Part> Model<C> {
         match element {
             None => Ok(indices),
             Some(e) if e >= 1 && e <= indices.len() => Ok(vec![indices[e - 1]]),
-            Some(e) => Err(ModelError::UnknownName {
+            Some(e) => Err(ModelError::ElementOutOfRange {
                 name: name.to_string(),
-                hint: format!(" (element {e} of a port of {} values)", indices.len()),
+                port: format!("{}.{}", inst.name, port.name),
+                element: e,
+                len: indices.len(),
             }),
         }
     }
@@ -445,40 +447,68 @@ impl<C: Part> Model<C> {
     /// Indices of outputs, states or sample states (tried in that order) by name, for
     /// recording and C/D.
     pub fn signal(&self, name: &str) -> Result<Signal, ModelError> {
-        // An ambiguous instance name is reported as such, whatever the kind.
-        let not_this_kind = |e: &ModelError| match e {
-            ModelError::UnknownName { hint, .. } => !hint.starts_with(" unambiguously"),
-            ModelError::UnknownPort { .. } => true,
-            _ => false,
-        };
-        match self.resolve(name, Kind::Output) {
-            Ok(indices) => return Ok(Signal::Outputs(indices)),
-            Err(e) if !not_this_kind(&e) => return Err(e),
-            Err(_) => {}
-        }
-        if let Ok(indices) = self.resolve(name, Kind::State) {
-            return Ok(Signal::States(indices));
-        }
-        self.resolve(name, Kind::Sample)
-            .map(Signal::Samples)
-            .map_err(|_| {
-                let (path, _) = split_element(name);
-                let signals: Vec<String> = self
-                    .instances
-                    .iter()
-                    .flat_map(|inst| {
-                        let m = inst.meta;
-                        [m.outputs, m.states, m.samples]
-                            .into_iter()
-                            .flatten()
-                            .map(move |p| format!("{}.{}", inst.name, p.name))
+        for kind in [Kind::Output, Kind::State, Kind::Sample] {
+            match self.resolve(name, kind) {
+                Ok(indices) => {
+                    return Ok(match kind {
+                        Kind::Output => Signal::Outputs(indices),
+                        Kind::State => Signal::States(indices),
+                        _ => Signal::Samples(indices),
                     })
-                    .collect();
-                ModelError::UnknownSignal {
-                    name: name.to_string(),
-                    hint: did_you_mean(path, signals.iter().map(String::as_str)),
                 }
+                // Not a port of this kind: try the next.
+                Err(ModelError::UnknownPort { .. }) => {}
+                Err(ModelError::UnknownName { hint, .. })
+                    if !hint.starts_with(" unambiguously") => {}
+                // An unknown or ambiguous instance, an element past the port's end.
+                Err(e) => return Err(e),
+            }
+        }
+        let unaliased = super::unalias(&self.aliases, name);
+        let (path, _) = split_element(&unaliased);
+        if let Some((instance, port)) = path.rsplit_once('.') {
+            let inst = &self.instances[self.instance_index(instance)?];
+            let m = inst.meta;
+            let signals = [m.outputs, m.states, m.samples].into_iter().flatten();
+            let mut hint = did_you_mean(port, signals.map(|p| p.name));
+            if hint.is_empty() {
+                let other = [("a parameter", m.parameters), ("an input", m.inputs)]
+                    .into_iter()
+                    .chain([("a switch state", m.switches)])
+                    .find(|(_, ports)| find_port(ports, port).is_some());
+                if let Some((what, _)) = other {
+                    hint = format!("; `{port}` is {what} of {}, not a signal", inst.name);
+                }
+            }
+            return Err(ModelError::UnknownPort {
+                instance: inst.name.clone(),
+                type_name: m.type_name,
+                kind: "output, state or sample state",
+                port: port.to_string(),
+                hint,
+            });
+        }
+        let signals: Vec<String> = self
+            .instances
+            .iter()
+            .flat_map(|inst| {
+                let m = inst.meta;
+                [m.outputs, m.states, m.samples]
+                    .into_iter()
+                    .flatten()
+                    .map(move |p| format!("{}.{}", inst.name, p.name))
             })
+            .collect();
+        let hint = match did_you_mean(path, signals.iter().map(String::as_str)) {
+            hint if hint.is_empty() => {
+                " (write `instance.port`, `instance.port(k)` or EASY5's `PORTINSTANCE`)".to_string()
+            }
+            hint => hint,
+        };
+        Err(ModelError::UnknownSignal {
+            name: name.to_string(),
+            hint,
+        })
     }
 
     /// Free inputs by name, for B and D.
@@ -501,7 +531,33 @@ impl<C: Part> Model<C> {
     }
 
     /// Values of recorded signals at the current evaluation (outputs) and state `x`.
-    pub fn read(&self, signals: &[Signal], x: &[f64], out: &mut Vec<f64>) {
+    pub fn read(
+        &self,
+        signals: &[Signal],
+        x: &[f64],
+        out: &mut Vec<f64>,
+    ) -> Result<(), ModelError> {
+        if x.len() != self.nx {
+            return Err(ModelError::StateLength {
+                call: "read",
+                expected: self.nx,
+                given: x.len(),
+            });
+        }
+        let check = |kind: &'static str, indices: &[usize], len: usize| match indices
+            .iter()
+            .find(|&&i| i >= len)
+        {
+            Some(&index) => Err(ModelError::IndexOutOfRange { kind, index, len }),
+            None => Ok(()),
+        };
+        for signal in signals {
+            match signal {
+                Signal::Outputs(i) => check("output", i, self.ny)?,
+                Signal::States(i) => check("state", i, self.nx)?,
+                Signal::Samples(j) => check("sample state", j, self.nd)?,
+            }
+        }
         out.clear();
         for signal in signals {
             match signal {
@@ -510,5 +566,6 @@ impl<C: Part> Model<C> {
                 Signal::Samples(j) => out.extend(j.iter().map(|&j| self.s[self.sample_slot(j)])),
             }
         }
+        Ok(())
     }
 }

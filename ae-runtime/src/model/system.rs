@@ -3,6 +3,30 @@
 
 use super::*;
 
+use crate::ode::NonFiniteOrigin;
+use crate::solve::{Event, Stats};
+
+/// A run's progress as its integrator last reported it.
+#[derive(Debug, Clone, PartialEq)]
+pub(crate) struct Progress {
+    pub(crate) t: f64,
+    pub(crate) x: Vec<f64>,
+    pub(crate) stats: Stats,
+    pub(crate) events: Vec<Event>,
+}
+
+impl<C: Part> Model<C> {
+    /// Forget the last run's progress (before a new one).
+    pub(crate) fn clear_progress(&mut self) {
+        self.progress = None;
+    }
+
+    /// The progress the integrator last reported, if the run got past its start.
+    pub(crate) fn take_progress(&mut self) -> Option<Progress> {
+        self.progress.take()
+    }
+}
+
 impl<C: Part> crate::ode::OdeSystem for Model<C> {
     fn len(&self) -> usize {
         self.nx
@@ -185,5 +209,46 @@ impl<C: Part> crate::ode::OdeSystem for Model<C> {
 
     fn state_name(&self, i: usize) -> String {
         self.state_label(i)
+    }
+
+    /// The first output, in evaluation order, that the last evaluation left
+    /// non-finite: where a NaN entered (an upstream output feeds every later one).
+    fn diagnose_non_finite(&self) -> Option<NonFiniteOrigin> {
+        let i = self.order.iter().find_map(|&k| {
+            let start = self.offsets[k].y;
+            let outputs = start..start + self.instances[k].meta.ny();
+            outputs.into_iter().find(|&i| !self.y[i].is_finite())
+        })?;
+        let fed: Vec<String> = (0..self.source.len())
+            .filter(|&j| self.source[j] == Some(i))
+            .map(|j| self.input_label(j))
+            .collect();
+        Some(NonFiniteOrigin {
+            signal: self.output_label(i),
+            value: self.y[i],
+            feeds: fed.join(", "),
+        })
+    }
+
+    fn progress(&mut self, t: f64, x: &[f64], stats: &Stats, events: &[Event]) {
+        match &mut self.progress {
+            Some(p) => {
+                p.t = t;
+                p.x.clear();
+                p.x.extend_from_slice(x);
+                p.stats = *stats;
+                // Events are only ever appended.
+                let known = p.events.len().min(events.len());
+                p.events.extend_from_slice(&events[known..]);
+            }
+            None => {
+                self.progress = Some(Progress {
+                    t,
+                    x: x.to_vec(),
+                    stats: *stats,
+                    events: events.to_vec(),
+                })
+            }
+        }
     }
 }

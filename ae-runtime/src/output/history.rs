@@ -62,6 +62,13 @@ impl TimeHistory {
         Ok(())
     }
 
+    /// Memory one row of `signals` values takes in a history: its time, the row's
+    /// vector and its values (what [`crate::SimOptions::max_output_rows`] guards).
+    pub fn bytes_per_row(signals: usize) -> usize {
+        let f64_size = std::mem::size_of::<f64>();
+        f64_size + std::mem::size_of::<Vec<f64>>() + signals * f64_size
+    }
+
     /// Number of output times.
     pub fn len(&self) -> usize {
         self.time.len()

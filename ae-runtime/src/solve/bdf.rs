@@ -406,12 +406,12 @@ impl Bdf {
             self.predict();
             match self.solve_corrector(sys, t_new, stats) {
                 Corrector::Failed(cause) => {
-                    non_finite = cause.or(non_finite);
                     stats.rejected_steps += 1;
                     let ratio = match cause {
                         Some(_) => NON_FINITE_RATIO,
                         None => NON_CONVERGENCE_RATIO,
                     };
+                    non_finite = cause.or(non_finite);
                     self.rescale_step(ratio);
                 }
                 Corrector::Converged { iterations } => {
@@ -512,13 +512,8 @@ impl Bdf {
             sys.rhs(t_new, &self.y_new, &mut self.f);
             stats.rhs_evaluations += 1;
             stats.newton_iterations += 1;
-            if let Some(index) = events::first_non_finite(&self.f) {
-                let value = self.f[index];
-                return Corrector::Failed(Some(NonFiniteTrial {
-                    t: t_new,
-                    index,
-                    value,
-                }));
+            if let Some(trial) = events::non_finite_trial(sys, t_new, &self.f) {
+                return Corrector::Failed(Some(trial));
             }
             for i in 0..self.n {
                 self.delta[i] = c * self.f[i] - self.psi[i] - self.correction[i];

@@ -243,8 +243,7 @@ fn advance_one_step<S: OdeSystem>(
             return Err(events::step_too_small_error(sys, t, h, non_finite));
         }
         let (h_try, t_try) = events::step_towards(t, h, limit);
-        w.evaluate_stages(sys, t, h_try, stats);
-        if let Some(trial) = w.first_non_finite(t, h_try) {
+        if let Some(trial) = w.evaluate_stages(sys, t, h_try, stats) {
             non_finite = Some(trial);
             stats.rejected_steps += 1;
             controller.reject_non_finite(h_try);
@@ -285,8 +284,15 @@ impl Workspace {
     }
 
     /// Stages k2..k7 of a step of size `h` from `(t, x)`, given k1 = f(t, x), and
-    /// `x_new`, the fifth-order solution.
-    fn evaluate_stages<S: OdeSystem>(&mut self, sys: &mut S, t: f64, h: f64, stats: &mut Stats) {
+    /// `x_new`, the fifth-order solution. Returns the first non-finite stage derivative
+    /// or new state, diagnosed as it is found.
+    fn evaluate_stages<S: OdeSystem>(
+        &mut self,
+        sys: &mut S,
+        t: f64,
+        h: f64,
+        stats: &mut Stats,
+    ) -> Option<NonFiniteTrial> {
         let rows: [(f64, &[f64]); 5] = [
             (C2, &[A21]),
             (C3, &[A31, A32]),
@@ -294,6 +300,7 @@ impl Workspace {
             (C5, &[A51, A52, A53, A54]),
             (1.0, &[A61, A62, A63, A64, A65]),
         ];
+        let mut non_finite = None;
         for (stage, (c, a)) in rows.iter().enumerate() {
             let (done, rest) = self.k.split_at_mut(stage + 1);
             for (i, (stage_x, &x)) in self.x_stage.iter_mut().zip(&self.x).enumerate() {
@@ -301,31 +308,28 @@ impl Workspace {
                 *stage_x = x + h * increment;
             }
             sys.rhs(t + c * h, &self.x_stage, &mut rest[0]);
+            if non_finite.is_none() {
+                non_finite = events::non_finite_trial(sys, t + c * h, &rest[0]);
+            }
         }
         let k = &self.k;
         for (i, (x_new, &x)) in self.x_new.iter_mut().zip(&self.x).enumerate() {
             *x_new =
                 x + h * (B1 * k[0][i] + B3 * k[2][i] + B4 * k[3][i] + B5 * k[4][i] + B6 * k[5][i]);
         }
+        if non_finite.is_none() {
+            // Finite stages and a non-finite state: the state itself overflowed.
+            non_finite = events::first_non_finite(&self.x_new).map(|index| NonFiniteTrial {
+                t: t + h,
+                index,
+                value: self.x_new[index],
+                origin: None,
+            });
+        }
         let (_, last) = self.k.split_at_mut(6);
         sys.rhs(t + h, &self.x_new, &mut last[0]);
         stats.rhs_evaluations += 6;
-    }
-
-    /// The first non-finite stage derivative or new state of the trial step.
-    fn first_non_finite(&self, t: f64, h: f64) -> Option<NonFiniteTrial> {
-        let found = |values: &[f64]| {
-            events::first_non_finite(values).map(|index| NonFiniteTrial {
-                t: t + h,
-                index,
-                value: values[index],
-            })
-        };
-        self.k[1..]
-            .iter()
-            .map(|k| found(k))
-            .find_map(|trial| trial)
-            .or_else(|| found(&self.x_new))
+        non_finite.or_else(|| events::non_finite_trial(sys, t + h, &last[0]))
     }
 
     /// RMS of the embedded error estimate relative to `atol + rtol * max(|x|, |x_new|)`.

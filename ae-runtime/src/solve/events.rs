@@ -12,7 +12,7 @@
 
 use super::{Event, SimOptions, SolveError, Stats};
 use crate::component::Direction;
-use crate::ode::OdeSystem;
+use crate::ode::{NonFiniteOrigin, OdeSystem};
 
 /// An event time counts as located once its bracket is at most this many ulps of `t`
 /// wide: the time returned is the bracket's upper end, within a few ulps of the root
@@ -65,6 +65,15 @@ pub(super) fn check_span_and_output(options: &SimOptions) -> Result<(), SolveErr
             "dt_out must be positive and finite, got {}",
             options.dt_out
         ));
+    }
+    let rows = options.output_rows();
+    if rows > options.max_output_rows as f64 {
+        return Err(SolveError::TooManyOutputs {
+            dt_out: options.dt_out,
+            span: options.t_stop - options.t_start,
+            rows,
+            max_output_rows: options.max_output_rows,
+        });
     }
     Ok(())
 }
@@ -121,18 +130,26 @@ pub(super) fn check_initial_state<S: OdeSystem>(
             sys.len()
         )));
     }
-    ensure_finite(sys, t, x0)
+    match first_non_finite(x0) {
+        Some(i) => Err(SolveError::NonFinite {
+            t,
+            state: sys.state_name(i),
+            value: x0[i],
+        }),
+        None => Ok(()),
+    }
 }
 
-/// `Err(NonFinite)` naming the first state whose entry in `values` (a state vector or
-/// its derivative) is NaN or infinite.
+/// `Err` naming the first state whose entry in `values` (a state vector or its
+/// derivative, just evaluated) is NaN or infinite, and the signal behind it if the
+/// system can tell ([`OdeSystem::diagnose_non_finite`]).
 pub(super) fn ensure_finite<S: OdeSystem>(
     sys: &S,
     t: f64,
     values: &[f64],
 ) -> Result<(), SolveError> {
-    match first_non_finite(values) {
-        Some(i) => Err(non_finite_error(sys, t, i, values[i])),
+    match non_finite_trial(sys, t, values) {
+        Some(trial) => Err(non_finite_error(sys, trial)),
         None => Ok(()),
     }
 }
@@ -142,22 +159,46 @@ pub(crate) fn first_non_finite(values: &[f64]) -> Option<usize> {
     values.iter().position(|v| !v.is_finite())
 }
 
-/// The `NonFinite` error for state `i`.
-pub(super) fn non_finite_error<S: OdeSystem>(sys: &S, t: f64, i: usize, value: f64) -> SolveError {
-    SolveError::NonFinite {
+/// The first non-finite entry of `values` (just evaluated at `t`) with its diagnosis,
+/// taken now, while the system still holds that evaluation.
+pub(super) fn non_finite_trial<S: OdeSystem>(
+    sys: &S,
+    t: f64,
+    values: &[f64],
+) -> Option<NonFiniteTrial> {
+    first_non_finite(values).map(|index| NonFiniteTrial {
         t,
-        state: sys.state_name(i),
-        value,
+        index,
+        value: values[index],
+        origin: sys.diagnose_non_finite(),
+    })
+}
+
+/// The error for a non-finite trial: the signal behind it when known, else the state.
+pub(super) fn non_finite_error<S: OdeSystem>(sys: &S, trial: NonFiniteTrial) -> SolveError {
+    let state = sys.state_name(trial.index);
+    match trial.origin {
+        Some(origin) => SolveError::NonFiniteSignal {
+            t: trial.t,
+            origin,
+            state,
+        },
+        None => SolveError::NonFinite {
+            t: trial.t,
+            state,
+            value: trial.value,
+        },
     }
 }
 
 /// Where and what the last non-finite value of a rejected trial step was, so that a run
 /// that cannot get past it reports the state instead of a bare step-size failure.
-#[derive(Debug, Clone, Copy)]
+#[derive(Debug, Clone)]
 pub(super) struct NonFiniteTrial {
     pub t: f64,
     pub index: usize,
     pub value: f64,
+    pub origin: Option<NonFiniteOrigin>,
 }
 
 /// The error for a step size that fell below [`min_step`]: `NonFinite` when non-finite
@@ -169,7 +210,7 @@ pub(super) fn step_too_small_error<S: OdeSystem>(
     cause: Option<NonFiniteTrial>,
 ) -> SolveError {
     match cause {
-        Some(trial) => non_finite_error(sys, trial.t, trial.index, trial.value),
+        Some(trial) => non_finite_error(sys, trial),
         None => SolveError::StepSizeTooSmall { t, h },
     }
 }
@@ -568,6 +609,7 @@ impl Monitor {
             &mut monitor.x_buf,
             record,
         );
+        sys.progress(options.t_start, x, stats, &monitor.events);
         Ok(monitor)
     }
 
@@ -664,6 +706,7 @@ impl Monitor {
                 let sample = sample_due && t_event == t_new;
                 let kind = self.resolve_instant(sys, t_event, x_event, sample, stats)?;
                 let kind = kind.unwrap_or(Restart::Full);
+                sys.progress(t_event, x_event, stats, &self.events);
                 return Ok(AfterStep::Restart { t: t_event, kind });
             }
             std::mem::swap(&mut zc.g_start, &mut zc.g_end);
@@ -678,10 +721,12 @@ impl Monitor {
             }
             let kind = self.resolve_instant(sys, t_new, x_event, true, stats)?;
             let kind = kind.unwrap_or(Restart::AfterSample);
+            sys.progress(t_new, x_event, stats, &self.events);
             return Ok(AfterStep::Restart { t: t_new, kind });
         }
         self.schedule
             .record_through(sys, t_new, x_new, dense, &mut self.x_buf, record);
+        sys.progress(t_new, x_new, stats, &self.events);
         Ok(AfterStep::Continue)
     }
 

@@ -20,7 +20,7 @@ pub use newton::SPARSE_THRESHOLD;
 pub use rk4::rk4;
 
 use crate::ode::OdeSystem;
-pub use crate::ode::SolveError;
+pub use crate::ode::{Event, SolveError, Stats};
 
 /// Which integrator to use.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
@@ -71,6 +71,10 @@ pub struct SimOptions {
     pub max_steps: usize,
     /// Dense or sparse LU for the implicit integrator.
     pub linear_solver: LinearSolver,
+    /// Refuse, before the first step, a run that would record more output rows than
+    /// this ([`SolveError::TooManyOutputs`]): 10 million by default, about 0.5 GiB for
+    /// demo 1's 7 signals. A run that means to record more raises it.
+    pub max_output_rows: usize,
 }
 
 impl Default for SimOptions {
@@ -86,31 +90,18 @@ impl Default for SimOptions {
             h_initial: None,
             max_steps: 10_000_000,
             linear_solver: LinearSolver::Auto,
+            max_output_rows: 10_000_000,
         }
     }
 }
 
-/// Work done by a run.
-#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, serde::Serialize)]
-pub struct Stats {
-    pub steps: usize,
-    pub rejected_steps: usize,
-    pub rhs_evaluations: usize,
-    pub jacobian_evaluations: usize,
-    pub factorizations: usize,
-    pub newton_iterations: usize,
-    pub newton_failures: usize,
-    /// Instants at which switches fired (each instant counted once).
-    pub events: usize,
-    /// Instants at which sample states were updated.
-    pub samples: usize,
-}
-
-/// A switch event: the zero-crossing function `index` changed sign at `t`.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Event {
-    pub t: f64,
-    pub index: usize,
+impl SimOptions {
+    /// How many times a run with these options records at most: `t_start`, every
+    /// multiple of `dt_out` before `t_stop`, and `t_stop` (a float: a tiny `dt_out`
+    /// gives more than an integer holds).
+    pub fn output_rows(&self) -> f64 {
+        ((self.t_stop - self.t_start) / self.dt_out).floor() + 2.0
+    }
 }
 
 /// What a run produced besides the recorded outputs.
