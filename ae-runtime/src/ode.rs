@@ -70,11 +70,12 @@ pub trait OdeSystem {
     fn state_name(&self, i: usize) -> String {
         format!("x[{i}]")
     }
-    /// Called when the last [`Self::rhs`] gave a non-finite derivative: the signal of
-    /// that evaluation that went non-finite first, if the system can tell (a model
-    /// names the first output, in evaluation order, that did). The default: `None`,
-    /// and the error names the state.
-    fn diagnose_non_finite(&self) -> Option<NonFiniteOrigin> {
+    /// Called when `values`, the derivative the last [`Self::rhs`] gave (or the state
+    /// it led to), is not finite: the signal of that evaluation that went non-finite
+    /// first, if the system can tell and it is not the state itself (a model walks its
+    /// evaluation order and names the first output that did, unless a component's own
+    /// derivative did first). The default: `None`, and the error names the state.
+    fn diagnose_non_finite(&self, _values: &[f64]) -> Option<NonFiniteOrigin> {
         None
     }
     /// Called by the integrators after the start instant and after every accepted

@@ -39,6 +39,35 @@ component! {
     }
 }
 
+component! {
+    /// x' = sqrt(1 - t): NaN after t = 1 s, from finite inputs.
+    pub struct Root {
+        states { /// state
+            x: f64 [-] = 0.0, }
+        outputs { /// output
+            y: f64 [-], }
+        equations {
+            der(x) = sqrt(1.0 - t);
+            y = x;
+        }
+    }
+}
+
+component! {
+    /// y = sqrt(1 - t): NaN after t = 1 s.
+    pub struct RootOut {
+        outputs { /// output
+            y: f64 [-], }
+        equations { y = sqrt(1.0 - t); }
+    }
+}
+
+ae::model! {
+    /// `root` goes NaN in its own derivative, evaluated before `out` goes NaN too.
+    struct TwoRoots { root: Root, out: RootOut }
+    connect {}
+}
+
 ae::model! {
     struct Loop { a: Gain, b: Gain }
     connect { a.y => b.u; b.y => a.u; }
@@ -265,6 +294,25 @@ fn a_failed_run_keeps_its_history_and_names_the_signal_that_went_nan() {
     assert!(partial.stats.steps > 0);
     assert_eq!(partial.final_state.len(), 10);
     assert!(partial.final_state.iter().all(|v| v.is_finite()));
+}
+
+#[test]
+fn a_derivative_gone_nan_by_itself_names_its_state() {
+    // RK4 steps of 0.25 s: the first stage past t = 1 s is the midpoint at 1.125 s.
+    let mut model = TwoRoots::default().build().unwrap();
+    let options = SimOptions {
+        t_stop: 2.0,
+        method: ae::runtime::Method::Rk4 { step: 0.25 },
+        ..SimOptions::default()
+    };
+    let e = model.simulate(&options, &["out.y"]).unwrap_err();
+    assert_eq!(
+        e.to_string(),
+        "state root.x became non-finite (NaN) at t = 1.125 s"
+    );
+    // Recorded every 0.1 s through the last accepted step, which ends at 1 s.
+    assert_eq!(e.partial().map(|p| p.history.len()), Some(11));
+    assert_eq!(e.partial().map(|p| p.t_reached), Some(1.0));
 }
 
 #[test]

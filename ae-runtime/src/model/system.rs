@@ -212,13 +212,20 @@ impl<C: Part> crate::ode::OdeSystem for Model<C> {
     }
 
     /// The first output, in evaluation order, that the last evaluation left
-    /// non-finite: where a NaN entered (an upstream output feeds every later one).
-    fn diagnose_non_finite(&self) -> Option<NonFiniteOrigin> {
-        let i = self.order.iter().find_map(|&k| {
-            let start = self.offsets[k].y;
-            let outputs = start..start + self.instances[k].meta.ny();
-            outputs.into_iter().find(|&i| !self.y[i].is_finite())
-        })?;
+    /// non-finite, where a NaN entered (an output feeds the components evaluated after
+    /// it); `None` when a component's own entry of `values` went non-finite first (its
+    /// state then names it).
+    fn diagnose_non_finite(&self, values: &[f64]) -> Option<NonFiniteOrigin> {
+        let mut first = None;
+        for &k in &self.order {
+            let (o, meta) = (&self.offsets[k], self.instances[k].meta);
+            first = (o.y..o.y + meta.ny()).find(|&i| !self.y[i].is_finite());
+            let own = values.get(o.x..o.x + meta.nx()).unwrap_or(&[]);
+            if first.is_some() || own.iter().any(|v| !v.is_finite()) {
+                break;
+            }
+        }
+        let i = first?;
         let fed: Vec<String> = (0..self.source.len())
             .filter(|&j| self.source[j] == Some(i))
             .map(|j| self.input_label(j))

@@ -12,7 +12,7 @@
 
 use super::{Event, SimOptions, SolveError, Stats};
 use crate::component::Direction;
-use crate::ode::{NonFiniteOrigin, OdeSystem};
+use crate::ode::{Compact, NonFiniteOrigin, OdeSystem};
 
 /// An event time counts as located once its bracket is at most this many ulps of `t`
 /// wide: the time returned is the bracket's upper end, within a few ulps of the root
@@ -57,13 +57,14 @@ pub(super) fn check_span_and_output(options: &SimOptions) -> Result<(), SolveErr
     if options.t_stop < options.t_start {
         return bad(format!(
             "t_stop ({}) is before t_start ({})",
-            options.t_stop, options.t_start
+            Compact(options.t_stop),
+            Compact(options.t_start)
         ));
     }
     if !(options.dt_out > 0.0 && options.dt_out.is_finite()) {
         return bad(format!(
             "dt_out must be positive and finite, got {}",
-            options.dt_out
+            Compact(options.dt_out)
         ));
     }
     let rows = options.output_rows();
@@ -84,7 +85,7 @@ pub(super) fn check_tolerances_and_steps(options: &SimOptions) -> Result<(), Sol
     if !(options.rtol > 0.0 && options.rtol.is_finite()) {
         return bad(format!(
             "rtol must be positive and finite, got {}",
-            options.rtol
+            Compact(options.rtol)
         ));
     }
     if options.rtol < MIN_RTOL {
@@ -98,19 +99,20 @@ pub(super) fn check_tolerances_and_steps(options: &SimOptions) -> Result<(), Sol
     if !(options.atol > 0.0 && options.atol.is_finite()) {
         return bad(format!(
             "atol must be positive and finite, got {}",
-            options.atol
+            Compact(options.atol)
         ));
     }
     if let Some(h_max) = options.h_max {
         // Infinity is allowed: it means "no limit", like `None`.
         if h_max.is_nan() || h_max <= 0.0 {
-            return bad(format!("h_max must be positive, got {h_max}"));
+            return bad(format!("h_max must be positive, got {}", Compact(h_max)));
         }
     }
     if let Some(h_initial) = options.h_initial {
         if !(h_initial > 0.0 && h_initial.is_finite()) {
             return bad(format!(
-                "h_initial must be positive and finite, got {h_initial}"
+                "h_initial must be positive and finite, got {}",
+                Compact(h_initial)
             ));
         }
     }
@@ -170,7 +172,7 @@ pub(super) fn non_finite_trial<S: OdeSystem>(
         t,
         index,
         value: values[index],
-        origin: sys.diagnose_non_finite(),
+        origin: sys.diagnose_non_finite(values),
     })
 }
 
