@@ -11,8 +11,8 @@ use crate::solve::{simulate, RunSummary, SimOptions, SolveError};
 pub enum SimulationError {
     #[error(transparent)]
     Model(#[from] ModelError),
-    /// The run was refused before it started (its options, its initial state): nothing
-    /// was recorded.
+    /// The run stopped before it got past its start (its options, its initial state,
+    /// the instant at `t_start`): nothing was recorded.
     #[error(transparent)]
     Solve(#[from] SolveError),
     /// The run started and stopped early with `error`. `partial` holds what it did up
