@@ -12,6 +12,8 @@
 //! The README follows (its examples are tested).
 #![doc = ""]
 #![doc = include_str!("../README.md")]
+// The demos are library code too: bad input is an error, never a panic.
+#![cfg_attr(not(test), deny(clippy::unwrap_used, clippy::expect_used, clippy::panic))]
 
 pub use ae_components as components;
 pub use ae_macros::{component, library, model};

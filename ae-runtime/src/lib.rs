@@ -1,5 +1,12 @@
 //! The runtime of ae: components' contract, model flattening, integrators, linear
 //! analysis and EASY5 file formats.
+//!
+//! Bad input never panics here: `unwrap`, `expect` and `panic!` are lint errors
+//! outside tests, and the readers (`io`) index only through checked access. Elsewhere
+//! an index is into a buffer whose length the model or the integrator fixed when it
+//! was built (states, outputs, Jacobian entries), never into what a user gave.
+
+#![cfg_attr(not(test), deny(clippy::unwrap_used, clippy::expect_used, clippy::panic))]
 
 pub mod check;
 pub mod component;
