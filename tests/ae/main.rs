@@ -3,6 +3,7 @@
 
 mod appendix_c;
 mod b1;
+mod bad_files;
 mod compile_errors;
 mod components;
 mod demo1;

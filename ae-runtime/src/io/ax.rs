@@ -6,6 +6,8 @@
 //!
 //! # Format
 //!
+//! - Lines end with CR LF, LF or a lone CR (files from Windows, Unix and old Mac
+//!   editors read alike); a UTF-8 byte-order mark at the start is ignored.
 //! - A line with `*` in column 1 is a comment, wherever it appears (also between the
 //!   rows of an array). A `*` anywhere else is an error.
 //! - A group of assignments begins with the key phrase `PARAMETER VALUES`
@@ -175,6 +177,45 @@ pub enum AuxErrorKind {
         rows: usize,
         cols: usize,
     },
+    /// An assignment starts outside the array given to [`AuxFile::fill`].
+    #[error("`{name}` starts at element ({row},{col}), outside a {rows}x{cols} array")]
+    OutsideArray {
+        name: String,
+        row: usize,
+        col: usize,
+        rows: usize,
+        cols: usize,
+    },
+    /// A row-order piece of a table (whose number of rows is its data's) starts past
+    /// the table's end, which would leave the elements between unset.
+    #[error(
+        "`{name}`, R({row},{col}) starts past the end of a table of {rows} rows: a piece may start at R({next},1) at most",
+        next = .rows + 1
+    )]
+    PastTableEnd {
+        name: String,
+        row: usize,
+        col: usize,
+        rows: usize,
+    },
+    /// A row-order piece that adds rows to a table ends inside a row.
+    #[error(
+        "`{name}` ends inside a row it adds to the table: ({row},{col}) to ({row},{cols}) would be unset"
+    )]
+    RowUnfinished {
+        name: String,
+        row: usize,
+        col: usize,
+        cols: usize,
+    },
+    /// A matrix file's shape is not the one of the parameter it is given to.
+    #[error("the file holds a {rows}x{cols} matrix, the parameter takes {expected}")]
+    WrongShape {
+        rows: usize,
+        cols: usize,
+        /// `a 3x3 matrix` or `rows of 18 columns`.
+        expected: String,
+    },
     /// The bytes are not UTF-8.
     #[error("file is not valid UTF-8 text")]
     InvalidUtf8,
@@ -333,13 +374,34 @@ fn is_fortran_number(b: &[u8]) -> bool {
     i == b.len()
 }
 
+/// The lines of `text` as characters, for both readers: a line ends at `\r\n`, `\r`
+/// or `\n` alike, and a leading byte-order mark is not part of the text.
+pub(crate) fn split_lines(text: &str) -> Vec<Vec<char>> {
+    let text = text.strip_prefix('\u{feff}').unwrap_or(text);
+    let mut lines = Vec::new();
+    let mut line = Vec::new();
+    let mut chars = text.chars().peekable();
+    while let Some(c) = chars.next() {
+        if c == '\r' || c == '\n' {
+            if c == '\r' {
+                chars.next_if_eq(&'\n');
+            }
+            lines.push(std::mem::take(&mut line));
+        } else {
+            line.push(c);
+        }
+    }
+    lines.push(line);
+    lines
+}
+
 /// Checks `bytes` are UTF-8, else an error at the first bad byte.
 pub(crate) fn decode<'a>(bytes: &'a [u8], file: &str) -> Result<&'a str, AuxError> {
     std::str::from_utf8(bytes).map_err(|e| {
-        let good = String::from_utf8_lossy(&bytes[..e.valid_up_to()]);
-        let line = good.matches('\n').count() + 1;
-        let column = good.rsplit('\n').next().map_or(0, |l| l.chars().count()) + 1;
-        AuxError::at(file, (line, column), AuxErrorKind::InvalidUtf8)
+        let good = bytes.get(..e.valid_up_to()).unwrap_or_default();
+        let lines = split_lines(&String::from_utf8_lossy(good));
+        let column = lines.last().map_or(0, Vec::len) + 1;
+        AuxError::at(file, (lines.len(), column), AuxErrorKind::InvalidUtf8)
     })
 }
 
@@ -425,45 +487,75 @@ pub fn fill_one(
     cols: usize,
     target: &mut [f64],
 ) -> Result<(), AuxErrorKind> {
+    if rows.checked_mul(cols) != Some(target.len()) {
+        return Err(does_not_fit(a, rows, cols));
+    }
+    for (i, &value) in positions(a, rows, cols)?.zip(&a.values) {
+        if let Some(slot) = target.get_mut(i) {
+            *slot = value;
+        }
+    }
+    Ok(())
+}
+
+/// Where each of `a`'s values goes in a `rows` x `cols` array stored row by row (its
+/// index there), in the layout its order gives; an error if they do not all fit.
+pub(crate) fn positions(
+    a: &Assignment,
+    rows: usize,
+    cols: usize,
+) -> Result<impl Iterator<Item = usize>, AuxErrorKind> {
     let (start, row_order) = match a.order {
         Order::Scalar | Order::Vector => ((1, 1), false),
         Order::RowMajor { start } => (start, true),
         Order::ColumnMajor { start } => (start, false),
     };
-    let too_big = || AuxErrorKind::DoesNotFit {
-        name: a.name.clone(),
-        count: a.values.len(),
-        row: start.0,
-        col: start.1,
-        rows,
-        cols,
-    };
-    if rows.checked_mul(cols) != Some(target.len()) {
-        return Err(too_big());
-    }
+    let len = rows
+        .checked_mul(cols)
+        .ok_or_else(|| does_not_fit(a, rows, cols))?;
     let (r0, c0) = match (start.0.checked_sub(1), start.1.checked_sub(1)) {
         (Some(r0), Some(c0)) if r0 < rows && c0 < cols => (r0, c0),
-        _ => return Err(too_big()),
+        _ => {
+            return Err(AuxErrorKind::OutsideArray {
+                name: a.name.clone(),
+                row: start.0,
+                col: start.1,
+                rows,
+                cols,
+            })
+        }
     };
+    // Both below `len`: r0 * cols + c0 < rows * cols, and likewise by columns.
     let first = if row_order {
         r0 * cols + c0
     } else {
         c0 * rows + r0
     };
     match first.checked_add(a.values.len()) {
-        Some(end) if end <= rows * cols => {}
-        _ => return Err(too_big()),
+        Some(end) if end <= len => Ok((first..end).map(move |k| {
+            if row_order {
+                k
+            } else {
+                (k % rows) * cols + k / rows
+            }
+        })),
+        _ => Err(does_not_fit(a, rows, cols)),
     }
-    for (k, &value) in a.values.iter().enumerate() {
-        let lin = first + k;
-        let (r, c) = if row_order {
-            (lin / cols, lin % cols)
-        } else {
-            (lin % rows, lin / rows)
-        };
-        target[r * cols + c] = value;
+}
+
+fn does_not_fit(a: &Assignment, rows: usize, cols: usize) -> AuxErrorKind {
+    let (row, col) = match a.order {
+        Order::Scalar | Order::Vector => (1, 1),
+        Order::RowMajor { start } | Order::ColumnMajor { start } => start,
+    };
+    AuxErrorKind::DoesNotFit {
+        name: a.name.clone(),
+        count: a.values.len(),
+        row,
+        col,
+        rows,
+        cols,
     }
-    Ok(())
 }
 
 /// Whitespace met between two tokens.
@@ -503,12 +595,8 @@ struct Cursor {
 
 impl Cursor {
     fn new(text: &str) -> Cursor {
-        let lines = text
-            .split('\n')
-            .map(|l| l.strip_suffix('\r').unwrap_or(l).chars().collect())
-            .collect();
         let mut cur = Cursor {
-            lines,
+            lines: split_lines(text),
             line: 0,
             col: 0,
         };
@@ -997,7 +1085,12 @@ COFLA, R(3,1) = .8
         assert_eq!(err.position(), Some((15, 1)));
         assert_eq!(
             err.to_string(),
-            "t.ax:15:1: `COFLA` has 16 values from element (3,1), more than fit in a 2x16 array"
+            "t.ax:15:1: `COFLA` starts at element (3,1), outside a 2x16 array"
+        );
+        let err = aux.fill("COFLA", 3, 15, &mut vec![0.0; 45]).unwrap_err();
+        assert_eq!(
+            err.to_string(),
+            "t.ax:15:1: `COFLA` has 16 values from element (3,1), more than fit in a 3x15 array"
         );
     }
 
@@ -1325,6 +1418,20 @@ COFLA, R(3,1) = .8
     fn crlf_and_utf8() {
         let aux = parse("PARAMETER VALUES,\r\nA = 1,\r\n 2\r\n");
         assert_eq!(aux.assignments[0].values, [1.0, 2.0]);
+        // CR alone ends a line too, and a byte-order mark is not text.
+        let aux = parse("\u{feff}* c\rPARAMETER VALUES\r\n\nA = 1,\r 2\rB = 3");
+        let got: Vec<(&str, usize, usize)> = aux
+            .assignments
+            .iter()
+            .map(|a| (a.name.as_str(), a.line, a.column))
+            .collect();
+        assert_eq!(got, [("A", 4, 1), ("B", 6, 1)]);
+        assert_eq!(
+            split_lines("a\r\nb\n\rc\r"),
+            [vec!['a'], vec!['b'], vec![], vec!['c'], vec![]]
+        );
+        let err = decode(b"\xef\xbb\xbfA\rB = 1\xff", "b.ax").unwrap_err();
+        assert_eq!(err.to_string(), "b.ax:2:6: file is not valid UTF-8 text");
         let err = decode(b"PARAMETER VALUES\nA = 1\xff", "b.ax").unwrap_err();
         assert_eq!(err.to_string(), "b.ax:2:6: file is not valid UTF-8 text");
         assert!(matches!(

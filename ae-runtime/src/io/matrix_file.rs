@@ -7,6 +7,8 @@
 //!
 //! # Format
 //!
+//! - Lines end with CR LF, LF or a lone CR; a UTF-8 byte-order mark at the start is
+//!   ignored (as in `.ax` files).
 //! - A line whose first non-blank character is `*` or `#` is a comment; comment
 //!   lines may appear anywhere. Blank lines are ignored.
 //! - The dimensions come from the file-name suffix `.V<rows>x<cols>` (`V` and `x`
@@ -25,7 +27,9 @@
 
 use std::path::Path;
 
-use super::ax::{clip, parse_number, read_text, AuxError, AuxErrorKind, Found, NumberError};
+use super::ax::{
+    clip, parse_number, read_text, split_lines, AuxError, AuxErrorKind, Found, NumberError,
+};
 
 /// A matrix read from a matrix-editor file.
 #[derive(Debug, Clone, PartialEq)]
@@ -57,11 +61,16 @@ impl MatrixFile {
 
     /// The matrix in the format [`parse_matrix_file`] reads: a comment line, a
     /// `ROWS=<rows> COLS=<cols>` line and one line per row, every value written so
-    /// that it reads back exactly.
+    /// that it reads back exactly. The file name in the comment is escaped (`\n`,
+    /// `\r`, ...) so that it stays on its line.
     pub fn to_text(&self) -> String {
         let mut out = format!(
             "* {}: {} x {} matrix, values row by row\nROWS={} COLS={}\n",
-            self.file, self.rows, self.cols, self.rows, self.cols
+            self.file.escape_debug(),
+            self.rows,
+            self.cols,
+            self.rows,
+            self.cols
         );
         for row in self.values.chunks(self.cols.max(1)) {
             let cells: Vec<String> = row.iter().map(|v| format!("{v:?}")).collect();
@@ -104,10 +113,7 @@ pub fn parse_matrix_file(text: &str, file: &str) -> Result<MatrixFile, AuxError>
     if let Some(dims) = dimensions_from_name(file) {
         reader.from_name = Some(check_dims(file, dims, (1, 1))?);
     }
-    let lines: Vec<Vec<char>> = text
-        .split('\n')
-        .map(|l| l.strip_suffix('\r').unwrap_or(l).chars().collect())
-        .collect();
+    let lines = split_lines(text);
     let mut header_allowed = true;
     for (index, line) in lines.iter().enumerate() {
         let Some(first) = line.iter().position(|c| !c.is_whitespace()) else {
@@ -401,6 +407,20 @@ mod tests {
         assert_eq!(parse_matrix_file(&text, "x.V2x3").unwrap(), m);
         let renamed = parse_matrix_file(&text, "x.txt").unwrap();
         assert_eq!(renamed.values, m.values);
+        // A name with line ends stays on the comment line.
+        let odd = MatrixFile {
+            file: "a\nb\rc\u{feff}.V2x3".to_string(),
+            ..m
+        };
+        assert_eq!(parse_matrix_file(&odd.to_text(), &odd.file).unwrap(), odd);
+    }
+
+    #[test]
+    fn line_ends_and_byte_order_mark() {
+        let m = parse_matrix_file("\u{feff}# c\rROWS=1 COLS=2\r\n1\r\r2", "m").unwrap();
+        assert_eq!(m.values, [1.0, 2.0]);
+        let (pos, ..) = fail("\u{feff}1\r2\r\n3\rx", "m.V2x2");
+        assert_eq!(pos, (4, 1));
     }
 
     #[test]
