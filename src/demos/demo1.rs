@@ -75,9 +75,9 @@ pub fn build(data: &Path) -> Result<Model<Demo1>, DemoError> {
 /// (a controller, a sensor) starts from the tutorial's airframe this way.
 pub fn configure<C: Part>(model: &mut Model<C>, data: &Path) -> Result<(), DemoError> {
     let lo = read_matrix_file(&data.join("ae_derivatives_lo.V4x18"))?;
-    model.set_parameter("lo", "cof", &lo.values)?;
+    model.set_parameter_from_matrix("lo", "cof", &lo)?;
     let la = read_matrix_file(&data.join("ae_derivatives_la.V4x16"))?;
-    model.set_parameter("la", "cof", &la.values)?;
+    model.set_parameter_from_matrix("la", "cof", &la)?;
     model.apply_aux(&read_ax(&data.join("si3.ax"))?)?;
     model.apply_aux(&read_ax(&data.join("demo1_gusts.ax"))?)?;
     Ok(())
