@@ -138,8 +138,7 @@ fn start_column_past_the_table_is_refused_with_the_real_shape() {
 
 #[test]
 fn a_piece_adding_a_row_must_fill_it() {
-    // Before: the rest of row 5 was made up as zeros (then refused as non-monotone
-    // only by luck of the Mach column).
+    // Before: accepted, with the rest of row 5 made up as zeros.
     let err = refused("PARAMETER VALUES\nCOFLO, R(5,1) = .95, 1, 2\n", "part.ax");
     assert_eq!(
         err.to_string(),
@@ -195,7 +194,7 @@ fn ax_file_with_byte_order_mark_and_crlf_is_read() {
 
 #[test]
 fn invalid_utf8_after_cr_only_lines_is_placed_on_its_line() {
-    // Before: "1:..." since only LF counted as a line end.
+    // Before: at 1:64, since only LF counted as a line end.
     let file = bad("cr_latin1.ax");
     let err = read_ax(&file).unwrap_err();
     let (line, column, kind, msg) = parse_error(err);
@@ -208,7 +207,8 @@ fn invalid_utf8_after_cr_only_lines_is_placed_on_its_line() {
 
 #[test]
 fn matrix_file_with_cr_only_lines_and_byte_order_mark_is_read() {
-    // Before: the comment swallowed the whole file: "too few values ... found 0".
+    // Before: refused, the byte-order mark and the CR-joined lines hiding the comment
+    // and the header.
     let m = parse_matrix_file("\u{feff}* LO\rROWS=2 COLS=2\r1 2\r3 4\r", "m.txt")
         .unwrap_or_else(|e| panic!("{e}"));
     assert_eq!((m.rows, m.cols, m.values), (2, 2, vec![1.0, 2.0, 3.0, 4.0]));
@@ -298,7 +298,7 @@ fn matrix_file_of_the_wrong_shape_is_refused() {
 
 #[test]
 fn matrix_file_name_with_a_line_end_round_trips() {
-    // Before: the name's second line was read as data: "expected a number, found `lines.V1x2:`".
+    // Before: the name was written raw, its second line read back as data.
     let m = MatrixFile {
         file: "two\nlines\r.V1x2".into(),
         rows: 1,

@@ -71,7 +71,7 @@ fn grow_table(
     // `first` is at most the length of a vector, `given` that of another: no overflow.
     let end = first + assignment.values.len();
     if end > values.len() {
-        if end % cols != 0 {
+        if !end.is_multiple_of(cols) {
             let kind = AuxErrorKind::RowUnfinished {
                 name: assignment.name.clone(),
                 row: end / cols + 1,
