@@ -6,7 +6,10 @@
 //! an index is into a buffer whose length the model or the integrator fixed when it
 //! was built (states, outputs, Jacobian entries), never into what a user gave.
 
-#![cfg_attr(not(test), deny(clippy::unwrap_used, clippy::expect_used, clippy::panic))]
+#![cfg_attr(
+    not(test),
+    deny(clippy::unwrap_used, clippy::expect_used, clippy::panic)
+)]
 
 pub mod check;
 pub mod component;

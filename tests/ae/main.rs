@@ -4,6 +4,7 @@
 mod appendix_c;
 mod b1;
 mod bad_api;
+mod bad_files;
 mod bad_inputs;
 mod compile_errors;
 mod components;
