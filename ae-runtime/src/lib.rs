@@ -2,9 +2,10 @@
 //! analysis and EASY5 file formats.
 //!
 //! Bad input never panics here: `unwrap`, `expect` and `panic!` are lint errors
-//! outside tests, and the readers (`io`) index only through checked access. Elsewhere
-//! an index is into a buffer whose length the model or the integrator fixed when it
-//! was built (states, outputs, Jacobian entries), never into what a user gave.
+//! outside tests, and the readers (`io`) index only through checked access (a lint
+//! error too). Elsewhere an index is into a buffer whose length the model or the
+//! integrator fixed when it was built (states, outputs, Jacobian entries) or one a
+//! name resolved to, never a number taken from what the user gave unchecked.
 
 #![cfg_attr(
     not(test),

@@ -342,19 +342,24 @@ pub(crate) fn parse_number(token: &str) -> Result<f64, NumberError> {
     }
 }
 
-fn count_digits(bytes: &[u8]) -> usize {
-    bytes.iter().take_while(|b| b.is_ascii_digit()).count()
+/// Digits in `bytes` from `from` on.
+fn count_digits(bytes: &[u8], from: usize) -> usize {
+    bytes
+        .iter()
+        .skip(from)
+        .take_while(|b| b.is_ascii_digit())
+        .count()
 }
 
 /// `[+-] digits [. digits] [(e|d) [+-] digits]`, lower-cased, at least one mantissa digit.
 fn is_fortran_number(b: &[u8]) -> bool {
     let mut i = usize::from(matches!(b.first(), Some(b'+' | b'-')));
-    let int = count_digits(&b[i..]);
+    let int = count_digits(b, i);
     i += int;
     let mut frac = 0;
     if b.get(i) == Some(&b'.') {
         i += 1;
-        frac = count_digits(&b[i..]);
+        frac = count_digits(b, i);
         i += frac;
     }
     if int + frac == 0 {
@@ -365,7 +370,7 @@ fn is_fortran_number(b: &[u8]) -> bool {
         if matches!(b.get(i), Some(b'+' | b'-')) {
             i += 1;
         }
-        let exp = count_digits(&b[i..]);
+        let exp = count_digits(b, i);
         if exp == 0 {
             return false;
         }
@@ -676,16 +681,18 @@ impl Cursor {
 
     /// Length of the token at the cursor (up to whitespace or `,=()`).
     fn token_len(&self) -> usize {
-        self.current()[self.col.min(self.current().len())..]
+        self.current()
             .iter()
+            .skip(self.col)
             .take_while(|&&c| !c.is_whitespace() && !is_punct(c))
             .count()
     }
 
     fn token_text(&self) -> String {
-        let start = self.col.min(self.current().len());
-        self.current()[start..start + self.token_len()]
+        self.current()
             .iter()
+            .skip(self.col)
+            .take(self.token_len())
             .collect()
     }
 

@@ -56,7 +56,7 @@ impl MatrixFile {
         if col >= self.cols {
             return None;
         }
-        self.row(row).map(|r| r[col])
+        self.row(row).and_then(|r| r.get(col).copied())
     }
 
     /// The matrix in the format [`parse_matrix_file`] reads: a comment line, a
@@ -119,10 +119,12 @@ pub fn parse_matrix_file(text: &str, file: &str) -> Result<MatrixFile, AuxError>
         let Some(first) = line.iter().position(|c| !c.is_whitespace()) else {
             continue;
         };
-        if matches!(line[first], '*' | '#') {
+        if matches!(line.get(first), Some('*' | '#')) {
             continue;
         }
-        if std::mem::take(&mut header_allowed) && starts_with_rows(&line[first..]) {
+        if std::mem::take(&mut header_allowed)
+            && starts_with_rows(line.get(first..).unwrap_or_default())
+        {
             reader.header(line, first, index + 1)?;
             continue;
         }
@@ -166,8 +168,9 @@ fn found_at(line: &[char], col: usize) -> Found {
         None => Found::EndOfLine,
         Some(&c) if c == ',' || c == '=' => Found::text(&c.to_string()),
         Some(_) => {
-            let text: String = line[col..]
+            let text: String = line
                 .iter()
+                .skip(col)
                 .take_while(|&&c| !c.is_whitespace() && c != ',' && c != '=')
                 .collect();
             Found::text(&text)
@@ -196,7 +199,7 @@ impl Reader<'_> {
     fn header(&mut self, line: &[char], first: usize, number: usize) -> Result<(), AuxError> {
         let mut col = first;
         let mut fields = [0usize; 2];
-        for (k, word) in ["ROWS", "COLS"].into_iter().enumerate() {
+        for (k, (word, field)) in ["ROWS", "COLS"].into_iter().zip(&mut fields).enumerate() {
             skip(line, &mut col, |c| {
                 c.is_whitespace() || (k == 1 && c == ',')
             });
@@ -215,7 +218,7 @@ impl Reader<'_> {
             let digits = take(line, &mut col, |c| c.is_ascii_digit());
             let at_end = !matches!(line.get(col), Some(&c) if !c.is_whitespace() && c != ',');
             match digits.parse::<usize>() {
-                Ok(n) if at_end => fields[k] = n,
+                Ok(n) if at_end => *field = n,
                 _ => return Err(self.bad_header(line, here, number)),
             }
         }
@@ -254,8 +257,7 @@ impl Reader<'_> {
     /// Values of one data line (line `number`).
     fn data_line(&mut self, line: &[char], number: usize) -> Result<(), AuxError> {
         let mut col = 0;
-        while col < line.len() {
-            let c = line[col];
+        while let Some(&c) = line.get(col) {
             let pos = (number, col + 1);
             if c.is_whitespace() {
                 col += 1;
@@ -344,7 +346,7 @@ fn skip(line: &[char], col: &mut usize, skip_it: impl Fn(char) -> bool) {
 fn take(line: &[char], col: &mut usize, keep: impl Fn(char) -> bool) -> String {
     let start = *col;
     skip(line, col, keep);
-    line[start..*col].iter().collect()
+    line.iter().take(*col).skip(start).collect()
 }
 
 #[cfg(test)]

@@ -11,6 +11,9 @@
 //! Both report every malformed input as an [`AuxError`] carrying the file, the
 //! 1-based line and column and what was expected.
 
+// The readers take whatever a file holds: no index here may panic.
+#![cfg_attr(not(test), deny(clippy::indexing_slicing))]
+
 pub mod ax;
 pub mod matrix_file;
 
