@@ -497,3 +497,40 @@ fn wiring_mistakes_made_at_run_time_are_refused() {
         "input needy.v has no default and is not connected"
     );
 }
+
+ae::model! {
+    /// A submodel that brings its own UN.
+    struct WithUnits { un: ae::components::Units, gain: Gain }
+    connect {}
+}
+
+ae::model! {
+    /// Demo 1's UN beside a submodel's: two unit systems.
+    struct TwoUnits { un: ae::components::Units, inner: WithUnits }
+    connect {}
+}
+
+#[test]
+fn a_second_unit_specification_is_refused_and_none_means_si() {
+    // The guide (Units): every model with AE components holds exactly one UN. Two are
+    // refused, naming both; with none the model is SI, UN's default (nothing in ae
+    // reads UN's factors unless wired to them).
+    let e = TwoUnits::default().build().unwrap_err();
+    assert_eq!(
+        e.to_string(),
+        "the model has 2 unit specifications (un, inner.un): a model holds one UN at most \
+         (none means SI, UN's default)"
+    );
+    assert!(matches!(e, ModelError::TwoUnitSystems { ref paths } if paths.len() == 2));
+    // One UN: its factors in SI (meters to feet first, 1/0.3048 exactly).
+    let mut one = WithUnits::default().build().unwrap();
+    assert_eq!(one.outputs_at(0.0, &[]).unwrap()[0], 1.0 / 0.3048);
+    // None: the model builds.
+    assert!(NoUnits::default().build().is_ok());
+}
+
+ae::model! {
+    /// No UN at all.
+    struct NoUnits { gain: Gain }
+    connect {}
+}

@@ -60,6 +60,13 @@ fn unalias(aliases: &std::collections::HashMap<String, String>, path: &str) -> S
 /// Why a model could not be built or addressed.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum ModelError {
+    #[error(
+        "the model has {} unit specifications ({}): a model holds one UN at most (none \
+         means SI, UN's default)",
+        paths.len(),
+        paths.join(", ")
+    )]
+    TwoUnitSystems { paths: Vec<String> },
     #[error("no component instance named `{name}`{hint}")]
     UnknownInstance { name: String, hint: String },
     #[error("component `{instance}` ({type_name}) has no {kind} named `{port}`{hint}")]
@@ -279,6 +286,14 @@ impl<C: Part> Model<C> {
         for link in &mut links {
             link.from = unalias(&aliases, &link.from);
             link.to = unalias(&aliases, &link.to);
+        }
+        let units: Vec<String> = instances
+            .iter()
+            .filter(|inst| inst.meta.code == "UN")
+            .map(|inst| inst.name.to_string())
+            .collect();
+        if units.len() > 1 {
+            return Err(ModelError::TwoUnitSystems { paths: units });
         }
         let mut offsets = Vec::with_capacity(instances.len());
         let mut total = Offsets::default();
