@@ -239,7 +239,8 @@ impl HandFleet {
     /// the quaternion and the velocity reach the forces only through the air-relative
     /// velocity `ut`, so their columns are carried as gradients over those seven
     /// states (`q0..q3`, `VEL`) through `ut`, `V`, alpha and beta; every other column
-    /// is a partial read off the equations.
+    /// is a partial read off the equations. Writes every entry that can be non-zero and
+    /// leaves the others as they are: zero the block once.
     pub fn copy_jacobian(i: usize, t: f64, x: &[f64], jac: &mut [[f64; STATES]; STATES]) {
         let (m, s, b, c) = (288460.0, 510.98, 59.644, 8.3242);
         let (ix, iy, iz, izx) = (2.4805e7, 4.4867e7, 6.7368e7, -2.1146e6);
@@ -301,6 +302,8 @@ impl HandFleet {
             std::array::from_fn(|k| r[0][k] * wind[0] + r[1][k] * wind[1] + r[2][k] * wind[2]);
         // Gradients over the funnel states FUNNEL[n]: ut first, then what ut makes.
         const FUNNEL: [usize; 7] = [0, 1, 2, 3, 7, 8, 9];
+        // The columns the force and moment depend on: all but the position and b_f.
+        const ACTIVE: [usize; 15] = [0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 13, 14, 15, 16, 17];
         let dut: [[f64; 7]; 3] = std::array::from_fn(|k| {
             std::array::from_fn(|n| match n {
                 0..=3 => dr[n][0][k] * wind[0] + dr[n][1][k] * wind[1] + dr[n][2][k] * wind[2],
@@ -385,7 +388,6 @@ impl HandFleet {
         drhs[2][4] += -iy * qr + ix * qr;
         drhs[2][5] += -iy * p + ix * p - izx * rr;
         drhs[2][6] += -qr * izx;
-        *jac = [[0.0; STATES]; STATES];
         // der(q) = 0.5 Omega(w) q + (1 - |q|^2) q
         let q = [q0, q1, q2, q3];
         let omega = [
@@ -407,14 +409,14 @@ impl HandFleet {
         }
         // der(w) = J^-1 rhs (J's x-z block inverted by its determinant)
         let det_xz = ix * iz - izx * izx;
-        for col in 0..STATES {
+        for col in ACTIVE {
             jac[4][col] = (iz * drhs[0][col] + izx * drhs[2][col]) / det_xz;
             jac[5][col] = drhs[1][col] / iy;
             jac[6][col] = (izx * drhs[0][col] + ix * drhs[2][col]) / det_xz;
         }
         // der(VEL) = r f / m: r's own dependence on q, then the force's
         for k in 0..3 {
-            for col in 0..STATES {
+            for col in ACTIVE {
                 jac[7 + k][col] =
                     (r[k][0] * df[0][col] + r[k][1] * df[1][col] + r[k][2] * df[2][col]) / m;
             }
@@ -436,7 +438,8 @@ impl HandFleet {
     }
 
     /// The fleet's df/dx in the order of `pattern` (the model's compressed columns):
-    /// each copy's dense block by [`HandFleet::copy_jacobian`], read at its entries.
+    /// each copy's dense block by [`HandFleet::copy_jacobian`], read at its entries
+    /// (every copy's block has copy 0's layout, one run of the values).
     pub fn jacobian_values(
         &self,
         t: f64,
@@ -444,21 +447,20 @@ impl HandFleet {
         pattern: &crate::runtime::SparsityPattern,
         values: &mut [f64],
     ) {
+        // Where each of a copy's pattern entries lies in its row-major block.
+        let mut layout: Vec<usize> = Vec::new();
+        for (col, bounds) in pattern.col_ptr[..=STATES].windows(2).enumerate() {
+            for &row in &pattern.row_idx[bounds[0]..bounds[1]] {
+                layout.push(row * STATES + col);
+            }
+        }
         let mut block = [[0.0; STATES]; STATES];
         for (i, xi) in x.chunks_exact(STATES).enumerate().take(self.n) {
             Self::copy_jacobian(i, t, xi, &mut block);
-            let first = i * STATES;
-            for (col, bounds) in pattern.col_ptr[first..=first + STATES]
-                .windows(2)
-                .enumerate()
-            {
-                let entries = bounds[0]..bounds[1];
-                for (value, &row) in values[entries.clone()]
-                    .iter_mut()
-                    .zip(&pattern.row_idx[entries])
-                {
-                    *value = block[row - first][col];
-                }
+            let flat = block.as_flattened();
+            let start = pattern.col_ptr[i * STATES];
+            for (value, &k) in values[start..start + layout.len()].iter_mut().zip(&layout) {
+                *value = flat[k];
             }
         }
     }
