@@ -32,11 +32,13 @@
 //! ```
 
 mod format;
+mod frequency;
 mod modes;
 mod sampled;
 mod structure;
 
 pub use format::{easy5_number, format_matrix, format_state_space, fortran_g, mode_table_of};
+pub use frequency::{log_frequencies, FrequencyResponse, Margins};
 pub use modes::{EigenDecomposition, Mode};
 pub use sampled::{zero_order_hold, SampledBlocks, SampledLinearModel};
 pub use structure::{rank, rank_with_tolerance};
@@ -69,6 +71,20 @@ pub enum LinearError {
     /// The eigenvalue iteration failed.
     #[error("eigendecomposition of A failed: {0}")]
     Eigen(String),
+    /// A frequency response asked for a signal the model does not have.
+    #[error("the linear model has no {kind} named `{name}` (it has: {known})")]
+    UnknownSignal {
+        kind: &'static str,
+        name: String,
+        known: String,
+    },
+    /// A pole lies on the frequency axis at a frequency asked for: the response is
+    /// infinite there.
+    #[error("the response is infinite at omega = {omega} rad/s: a pole lies there")]
+    PoleOnAxis { omega: f64 },
+    /// A frequency that is negative or not finite.
+    #[error("frequency omega = {omega} rad/s: it must be finite and not negative")]
+    BadFrequency { omega: f64 },
 }
 
 /// The state-space model `dx/dt = A x + B u`, `y = C x + D u` at an operating point,
