@@ -195,6 +195,107 @@ fn draw_panel<DB: DrawingBackend>(
         .map_err(|e| e.to_string())
 }
 
+/// A Bode plot: magnitude (dB) and phase (degrees, unwrapped) of each response against
+/// frequency on a log axis, in two panels of one SVG, one line per response (named
+/// `input -> output`). Frequencies that are not positive are left out.
+pub fn plot_bode(
+    title: &str,
+    responses: &[crate::linear::FrequencyResponse],
+    path: &Path,
+) -> Result<(), OutputError> {
+    let omega = || {
+        responses
+            .iter()
+            .flat_map(|r| r.omega.iter().copied())
+            .filter(|w| *w > 0.0 && w.is_finite())
+    };
+    let (low, high) = omega().fold((f64::INFINITY, 0.0f64), |(lo, hi), w| {
+        (lo.min(w), hi.max(w))
+    });
+    if responses.is_empty() || low >= high {
+        return Err(OutputError::NoDisplays {
+            path: path.to_path_buf(),
+        });
+    }
+    let curves: Vec<[Vec<(f64, f64)>; 2]> = responses
+        .iter()
+        .map(|r| {
+            let keep = |(&w, &v): (&f64, &f64)| (w > 0.0 && v.is_finite()).then_some((w, v));
+            [
+                r.omega
+                    .iter()
+                    .zip(&r.magnitude_db())
+                    .filter_map(keep)
+                    .collect(),
+                r.omega
+                    .iter()
+                    .zip(&r.phase_deg())
+                    .filter_map(keep)
+                    .collect(),
+            ]
+        })
+        .collect();
+    let mut svg = String::new();
+    {
+        let root = SVGBackend::with_string(&mut svg, (WIDTH, 2 * PANEL_HEIGHT)).into_drawing_area();
+        let plot_error = |e: String| OutputError::Plot {
+            path: path.to_path_buf(),
+            message: e,
+        };
+        root.fill(&WHITE).map_err(|e| plot_error(e.to_string()))?;
+        let panels = root.split_evenly((2, 1));
+        for (k, (panel, label)) in panels
+            .iter()
+            .zip(["magnitude (dB)", "phase (deg)"])
+            .enumerate()
+        {
+            let y_range = axis_range(curves.iter().flat_map(|c| c[k].iter().map(|p| p.1)));
+            let caption = if k == 0 { title } else { "" };
+            let mut chart = ChartBuilder::on(panel)
+                .caption(caption, ("sans-serif", 24))
+                .margin(12)
+                .x_label_area_size(45)
+                .y_label_area_size(85)
+                .build_cartesian_2d((low..high).log_scale(), y_range)
+                .map_err(|e| plot_error(e.to_string()))?;
+            chart
+                .configure_mesh()
+                .x_desc("frequency (rad/s)")
+                .y_desc(label)
+                .label_style(("sans-serif", 16))
+                .axis_desc_style(("sans-serif", 18))
+                .draw()
+                .map_err(|e| plot_error(e.to_string()))?;
+            for (j, (response, curve)) in responses.iter().zip(&curves).enumerate() {
+                let colour = colour(j);
+                chart
+                    .draw_series(LineSeries::new(
+                        curve[k].iter().copied(),
+                        colour.stroke_width(2),
+                    ))
+                    .map_err(|e| plot_error(e.to_string()))?
+                    .label(format!("{} -> {}", response.input, response.output))
+                    .legend(move |(x, y)| {
+                        PathElement::new(vec![(x, y), (x + 20, y)], colour.stroke_width(2))
+                    });
+            }
+            chart
+                .configure_series_labels()
+                .position(SeriesLabelPosition::LowerLeft)
+                .label_font(("sans-serif", 16))
+                .background_style(WHITE.mix(0.85))
+                .border_style(BLACK)
+                .draw()
+                .map_err(|e| plot_error(e.to_string()))?;
+        }
+        root.present().map_err(|e| plot_error(e.to_string()))?;
+    }
+    std::fs::write(path, svg).map_err(|source| OutputError::Io {
+        path: path.to_path_buf(),
+        source,
+    })
+}
+
 /// Colour of the k-th series of a display.
 fn colour(k: usize) -> RGBAColor {
     match COLOURS.get(k) {
@@ -265,6 +366,43 @@ mod tests {
         assert!(svg.contains("#1F77B4") || svg.contains("rgb(31,119,180)"));
         assert!(svg.contains("#D62728") || svg.contains("rgb(214,39,40)"));
         assert!(svg.contains(&format!("height=\"{}\"", 2 * PANEL_HEIGHT)));
+    }
+
+    #[test]
+    fn a_bode_plot_has_both_panels_and_every_response() {
+        // Expected: an SVG of two panels naming each response `input -> output`; the
+        // lag's corner at 3 rad/s lies inside the plotted decade range.
+        use crate::linear::{log_frequencies, LinearModel};
+        use nalgebra::DMatrix;
+        let lag = LinearModel {
+            a: DMatrix::from_element(1, 1, -3.0),
+            b: DMatrix::from_element(1, 1, 3.0),
+            c: DMatrix::from_element(1, 1, 1.0),
+            d: DMatrix::zeros(1, 1),
+            state_names: vec!["x".into()],
+            input_names: vec!["u".into()],
+            output_names: vec!["y".into()],
+            frozen_states: Vec::new(),
+        };
+        let response = lag
+            .frequency_response("u", "y", &log_frequencies(0.1, 100.0, 60))
+            .unwrap();
+        let dir = scratch_dir("bode");
+        let path = dir.join("bode.svg");
+        plot_bode("Lag 3/(s+3)", &[response], &path).unwrap();
+        let svg = std::fs::read_to_string(&path).unwrap();
+        for needle in [
+            "Lag 3/(s+3)",
+            "magnitude (dB)",
+            "phase (deg)",
+            "u -&gt; y",
+            "frequency (rad/s)",
+        ] {
+            assert!(svg.contains(needle), "missing {needle}");
+        }
+        assert!(svg.contains(&format!("height=\"{}\"", 2 * PANEL_HEIGHT)));
+        let err = plot_bode("none", &[], &path).unwrap_err();
+        assert!(matches!(err, OutputError::NoDisplays { .. }));
     }
 
     #[test]
