@@ -312,3 +312,33 @@ impl<C: Part> Model<C> {
         Ok(model)
     }
 }
+
+impl<C: Part> Model<C> {
+    /// A root locus: the eigenvalues of the linear model at `(t, x)` (as
+    /// [`Model::linearize`] makes it) for each of `values` of the scalar parameter
+    /// `instance.parameter`. The parameter is set back to its value afterwards, also
+    /// when a value is refused (the error names it).
+    pub fn root_locus(
+        &mut self,
+        instance: &str,
+        parameter: &str,
+        values: &[f64],
+        t: f64,
+        x: &[f64],
+    ) -> Result<crate::linear::RootLocus, ModelError> {
+        let original = self.parameter(instance, parameter)?;
+        let sweep = values
+            .iter()
+            .map(|&value| {
+                self.set_parameter(instance, parameter, &[value])?;
+                Ok(self.linearize(t, x, &[], &[])?.eigenvalues())
+            })
+            .collect::<Result<Vec<_>, ModelError>>();
+        self.set_parameter(instance, parameter, &original)?;
+        Ok(crate::linear::RootLocus {
+            parameter: format!("{instance}.{parameter}"),
+            values: values.to_vec(),
+            eigenvalues: sweep?,
+        })
+    }
+}

@@ -20,7 +20,7 @@ mod history;
 mod plot;
 
 pub use history::TimeHistory;
-pub use plot::{plot_bode, plot_displays, Display};
+pub use plot::{plot_bode, plot_displays, plot_root_locus, Display};
 
 use std::fs::File;
 use std::io::{BufWriter, Write};

@@ -296,6 +296,110 @@ pub fn plot_bode(
     })
 }
 
+/// A root locus: every eigenvalue at every parameter value as a point in the complex
+/// plane, coloured from blue (the first value) to red (the last), with the imaginary
+/// axis drawn. The legend gives the parameter and its first and last values.
+pub fn plot_root_locus(
+    title: &str,
+    locus: &crate::linear::RootLocus,
+    path: &Path,
+) -> Result<(), OutputError> {
+    let points: Vec<(usize, f64, f64)> = locus
+        .eigenvalues
+        .iter()
+        .enumerate()
+        .flat_map(|(k, set)| set.iter().map(move |l| (k, l.re, l.im)))
+        .filter(|(_, re, im)| re.is_finite() && im.is_finite())
+        .collect();
+    if points.is_empty() {
+        return Err(OutputError::NoDisplays {
+            path: path.to_path_buf(),
+        });
+    }
+    let plot_error = |e: String| OutputError::Plot {
+        path: path.to_path_buf(),
+        message: e,
+    };
+    let x_range = axis_range(points.iter().map(|p| p.1).chain([0.0]));
+    let y_range = axis_range(points.iter().map(|p| p.2));
+    let last = locus.values.len().saturating_sub(1).max(1) as f64;
+    let shade = |k: usize| {
+        let f = k as f64 / last;
+        RGBColor(
+            (31.0 + f * 183.0) as u8,
+            (119.0 - f * 80.0) as u8,
+            (180.0 - f * 140.0) as u8,
+        )
+    };
+    let mut svg = String::new();
+    {
+        let root = SVGBackend::with_string(&mut svg, (WIDTH, 2 * PANEL_HEIGHT)).into_drawing_area();
+        root.fill(&WHITE).map_err(|e| plot_error(e.to_string()))?;
+        let mut chart = ChartBuilder::on(&root)
+            .caption(title, ("sans-serif", 24))
+            .margin(12)
+            .x_label_area_size(45)
+            .y_label_area_size(85)
+            .build_cartesian_2d(x_range, y_range.clone())
+            .map_err(|e| plot_error(e.to_string()))?;
+        chart
+            .configure_mesh()
+            .x_desc("real part (1/s)")
+            .y_desc("imaginary part (rad/s)")
+            .label_style(("sans-serif", 16))
+            .axis_desc_style(("sans-serif", 18))
+            .draw()
+            .map_err(|e| plot_error(e.to_string()))?;
+        chart
+            .draw_series(LineSeries::new(
+                [(0.0, y_range.start), (0.0, y_range.end)],
+                BLACK.stroke_width(1),
+            ))
+            .map_err(|e| plot_error(e.to_string()))?;
+        for (k, label) in [
+            (0, locus.values.first()),
+            (last as usize, locus.values.last()),
+        ] {
+            let colour = shade(k);
+            let series = points
+                .iter()
+                .filter(|p| p.0 == k)
+                .map(|&(_, re, im)| Circle::new((re, im), 4, colour.filled()));
+            let text = format!(
+                "{} = {}",
+                locus.parameter,
+                label.copied().unwrap_or(f64::NAN)
+            );
+            chart
+                .draw_series(series)
+                .map_err(|e| plot_error(e.to_string()))?
+                .label(text)
+                .legend(move |(x, y)| Circle::new((x + 10, y), 4, colour.filled()));
+        }
+        chart
+            .draw_series(
+                points
+                    .iter()
+                    .filter(|p| p.0 != 0 && p.0 != last as usize)
+                    .map(|&(k, re, im)| Circle::new((re, im), 2, shade(k).filled())),
+            )
+            .map_err(|e| plot_error(e.to_string()))?;
+        chart
+            .configure_series_labels()
+            .position(SeriesLabelPosition::UpperLeft)
+            .label_font(("sans-serif", 16))
+            .background_style(WHITE.mix(0.85))
+            .border_style(BLACK)
+            .draw()
+            .map_err(|e| plot_error(e.to_string()))?;
+        root.present().map_err(|e| plot_error(e.to_string()))?;
+    }
+    std::fs::write(path, svg).map_err(|source| OutputError::Io {
+        path: path.to_path_buf(),
+        source,
+    })
+}
+
 /// Colour of the k-th series of a display.
 fn colour(k: usize) -> RGBAColor {
     match COLOURS.get(k) {
