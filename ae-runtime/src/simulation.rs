@@ -81,6 +81,14 @@ pub struct Simulation {
 }
 
 impl<C: Part> Model<C> {
+    /// Everything discrete back to the start of a run at `(t, x)`: the discrete
+    /// states to their initial values, the random streams to their first draw, and
+    /// each sample clock to its first sample at `t + offset`.
+    pub fn reset_discrete(&mut self, t: f64, x: &[f64]) -> Result<(), SimulationError> {
+        self.check_state("reset_discrete", t, x)?;
+        Ok(self.reset_discrete_at(t, x)?)
+    }
+
     /// Bring the discrete states in line with the state `x` at `t`, as a run starting
     /// there does: everything discrete restarts ([`Model::reset_discrete`]), then the
     /// start instant is resolved (samples due at `t`, and every switch whose function

@@ -89,15 +89,8 @@ impl<C: Part> Model<C> {
         self.seed = seed;
     }
 
-    /// Everything discrete back to the start of a run at `(t, x)`: the discrete
-    /// states to their initial values, the random streams to their first draw, and
-    /// each sample clock to its first sample at `t + offset`.
-    pub fn reset_discrete(
-        &mut self,
-        t: f64,
-        x: &[f64],
-    ) -> Result<(), crate::simulation::SimulationError> {
-        self.check_state("reset_discrete", t, x)?;
+    /// [`Model::reset_discrete`] at a state already checked.
+    pub(crate) fn reset_discrete_at(&mut self, t: f64, x: &[f64]) -> Result<(), SolveError> {
         self.reset_switches();
         for (stream, inst) in self.streams.iter_mut().zip(&self.instances) {
             *stream = Stream::new(self.seed, &inst.name);
