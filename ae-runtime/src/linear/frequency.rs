@@ -436,6 +436,40 @@ mod tests {
     }
 
     #[test]
+    fn margins_of_a_sampled_loop_with_a_delay() {
+        // Expected (by hand): an integrator held over tau = 0.1 s behind one sample of
+        // delay, L(z) = tau / (z (z - 1)). At z = e^{jw tau}, |L| = tau / (2 sin(w tau/2))
+        // and the phase is -90 - 1.5 w tau (degrees of w tau in radians): -180 at
+        // w = pi / (3 tau), where |L| = tau, a gain margin of 20 dB; |L| = 1 at
+        // w = 2 asin(tau / 2) / tau, with a phase margin of 90 - 1.5 w tau there.
+        let tau = 0.1;
+        let sampled = SampledLinearModel {
+            tau,
+            f: DMatrix::from_row_slice(2, 2, &[0.0, 1.0, 0.0, 1.0]),
+            g: DMatrix::from_row_slice(2, 1, &[0.0, 1.0]),
+            c: DMatrix::from_row_slice(1, 2, &[tau, 0.0]),
+            d: DMatrix::zeros(1, 1),
+            continuous_states: 0,
+            state_names: vec!["d1".into(), "d2".into()],
+            input_names: vec!["u".into()],
+            output_names: vec!["y".into()],
+            frozen_states: Vec::new(),
+        };
+        let nyquist = std::f64::consts::PI / tau;
+        let margins = sampled.margins("u", "y", 0.01, 0.99 * nyquist).unwrap();
+        let wpc = std::f64::consts::PI / (3.0 * tau);
+        assert!((margins.phase_crossover.unwrap() - wpc).abs() < 1e-9);
+        assert!((margins.gain_margin_db.unwrap() - 20.0).abs() < 1e-9);
+        let wgc = 2.0 * (tau / 2.0).asin() / tau;
+        assert!((margins.gain_crossover.unwrap() - wgc).abs() < 1e-9);
+        let pm = 90.0 - (1.5 * wgc * tau).to_degrees();
+        assert!(
+            (margins.phase_margin_deg.unwrap() - pm).abs() < 1e-7,
+            "{margins:?} vs {pm}"
+        );
+    }
+
+    #[test]
     fn bad_requests_are_errors() {
         let m = third_order(2.0);
         let e = m.frequency_response("v", "y", &[1.0]).unwrap_err();
