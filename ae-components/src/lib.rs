@@ -1,6 +1,9 @@
 //! The EASY5 Aerospace (AE) library components, written in ae's `component!` DSL.
 //! One file per component, named after what it is; the EASY5 code is in each doc.
+//! The general-purpose control blocks (gains, lags, limiters, sampled filters,
+//! sources, switches) share one file, [`blocks`].
 
+pub mod blocks;
 mod gust;
 mod lateral_derivatives;
 mod linear_lateral;
@@ -8,6 +11,10 @@ mod linear_longitudinal;
 mod longitudinal_derivatives;
 mod units;
 
+pub use blocks::{
+    Differentiator, DigitalPid, Gain, Integrator, Lag, Limiter, Pulse, SampleHold, ScalarToVector,
+    Step, Summer, Switch, TustinIntegrator, Washout,
+};
 pub use gust::Gust;
 pub use lateral_derivatives::LateralDerivatives;
 pub use linear_lateral::LinearLateral;

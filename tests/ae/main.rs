@@ -6,6 +6,7 @@ mod b1;
 mod bad_api;
 mod bad_files;
 mod bad_inputs;
+mod blocks;
 mod compile_errors;
 mod components;
 mod demo1;
