@@ -138,6 +138,37 @@ pub fn fleet(n: usize) -> Result<Model<Fleet>, ModelError> {
 /// States per copy.
 pub const STATES: usize = 19;
 
+/// Body to nonrotating frame from the attitude quaternion (scalar first).
+fn rotation(q0: f64, q1: f64, q2: f64, q3: f64) -> [[f64; 3]; 3] {
+    [
+        [
+            1.0 - 2.0 * (q2 * q2 + q3 * q3),
+            2.0 * (q1 * q2 - q0 * q3),
+            2.0 * (q1 * q3 + q0 * q2),
+        ],
+        [
+            2.0 * (q1 * q2 + q0 * q3),
+            1.0 - 2.0 * (q1 * q1 + q3 * q3),
+            2.0 * (q2 * q3 - q0 * q1),
+        ],
+        [
+            2.0 * (q1 * q3 - q0 * q2),
+            2.0 * (q2 * q3 + q0 * q1),
+            1.0 - 2.0 * (q1 * q1 + q2 * q2),
+        ],
+    ]
+}
+
+/// Copy `i`'s 1 - cosine gust (10 m/s over 5 s from its start) at `t`.
+fn gust_at(i: usize, t: f64) -> f64 {
+    let tst = gust_start(i);
+    if t >= tst && t <= tst + 5.0 {
+        0.5 * 10.0 * (1.0 - (2.0 * std::f64::consts::PI * (t - tst) / 5.0).cos())
+    } else {
+        0.0
+    }
+}
+
 /// The same fleet written by hand in plain Rust: the floor for the derivative. The
 /// states of copy `i` are `x[19 i .. 19 i + 19]` in the specification's order
 /// (q, w, VEL, POS, T1..T4, a_f, b_f), as in [`Fleet`].
@@ -159,29 +190,8 @@ impl HandFleet {
         let vel = [x[7], x[8], x[9]];
         let th = [x[13], x[14], x[15], x[16]];
         let (af, bf) = (x[17], x[18]);
-        let r = [
-            [
-                1.0 - 2.0 * (q2 * q2 + q3 * q3),
-                2.0 * (q1 * q2 - q0 * q3),
-                2.0 * (q1 * q3 + q0 * q2),
-            ],
-            [
-                2.0 * (q1 * q2 + q0 * q3),
-                1.0 - 2.0 * (q1 * q1 + q3 * q3),
-                2.0 * (q2 * q3 - q0 * q1),
-            ],
-            [
-                2.0 * (q1 * q3 - q0 * q2),
-                2.0 * (q2 * q3 + q0 * q1),
-                1.0 - 2.0 * (q1 * q1 + q2 * q2),
-            ],
-        ];
-        let tst = gust_start(i);
-        let gust = if t >= tst && t <= tst + 5.0 {
-            0.5 * 10.0 * (1.0 - (2.0 * std::f64::consts::PI * (t - tst) / 5.0).cos())
-        } else {
-            0.0
-        };
+        let r = rotation(q0, q1, q2, q3);
+        let gust = gust_at(i, t);
         let wind = [vel[0], vel[1] + gust, vel[2] + gust];
         let ut: [f64; 3] =
             std::array::from_fn(|k| r[0][k] * wind[0] + r[1][k] * wind[1] + r[2][k] * wind[2]);
@@ -251,23 +261,7 @@ impl HandFleet {
         let (p, qr, rr) = (x[4], x[5], x[6]);
         let vel = [x[7], x[8], x[9]];
         let af = x[17];
-        let r = [
-            [
-                1.0 - 2.0 * (q2 * q2 + q3 * q3),
-                2.0 * (q1 * q2 - q0 * q3),
-                2.0 * (q1 * q3 + q0 * q2),
-            ],
-            [
-                2.0 * (q1 * q2 + q0 * q3),
-                1.0 - 2.0 * (q1 * q1 + q3 * q3),
-                2.0 * (q2 * q3 - q0 * q1),
-            ],
-            [
-                2.0 * (q1 * q3 - q0 * q2),
-                2.0 * (q2 * q3 + q0 * q1),
-                1.0 - 2.0 * (q1 * q1 + q2 * q2),
-            ],
-        ];
+        let r = rotation(q0, q1, q2, q3);
         // d r / d q_a, a = 0..3
         let dr = [
             [
@@ -291,12 +285,7 @@ impl HandFleet {
                 [2.0 * q1, 2.0 * q2, 0.0],
             ],
         ];
-        let tst = gust_start(i);
-        let gust = if t >= tst && t <= tst + 5.0 {
-            0.5 * 10.0 * (1.0 - (2.0 * std::f64::consts::PI * (t - tst) / 5.0).cos())
-        } else {
-            0.0
-        };
+        let gust = gust_at(i, t);
         let wind = [vel[0], vel[1] + gust, vel[2] + gust];
         let ut: [f64; 3] =
             std::array::from_fn(|k| r[0][k] * wind[0] + r[1][k] * wind[1] + r[2][k] * wind[2]);

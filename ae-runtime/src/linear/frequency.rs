@@ -26,7 +26,7 @@ pub struct FrequencyResponse {
 /// Gain margin (dB, at the phase crossover where the phase is -180 degrees modulo 360)
 /// and phase margin (degrees, at the gain crossover where |G| = 1) of an open loop,
 /// each at the lowest crossing in the range searched; `None` where there is none.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct Margins {
     pub gain_margin_db: Option<f64>,
     pub phase_crossover: Option<f64>,
@@ -187,12 +187,7 @@ fn margins_of(pair: &Pair, point: &dyn Fn(f64) -> Complex<f64>, from: f64, to: f
         response: grid.iter().filter_map(|&w| at(w)).collect(),
     };
     if response.response.len() != grid.len() {
-        return Margins {
-            gain_margin_db: None,
-            phase_crossover: None,
-            phase_margin_deg: None,
-            gain_crossover: None,
-        };
+        return Margins::default();
     }
     let phases = response.phase_deg();
     // The phase at `w` on the branch of the nearest grid point.
@@ -218,7 +213,7 @@ fn margins_of(pair: &Pair, point: &dyn Fn(f64) -> Complex<f64>, from: f64, to: f
     let gain_margin_db = phase_crossover.and_then(|w| at(w).map(|g| -20.0 * g.norm().log10()));
     let phase_margin_deg = gain_crossover.and_then(|w| {
         let phase = phase_near(w)?;
-        let wrapped = phase - 360.0 * ((phase - 0.0) / 360.0).round();
+        let wrapped = phase - 360.0 * (phase / 360.0).round();
         Some(180.0 + wrapped)
     });
     Margins {
@@ -230,6 +225,17 @@ fn margins_of(pair: &Pair, point: &dyn Fn(f64) -> Complex<f64>, from: f64, to: f
 }
 
 impl LinearModel {
+    /// The pair (`input`, `output`), named as in the model.
+    fn siso(&self, input: &str, output: &str) -> Result<Pair<'_>, LinearError> {
+        self.check()?;
+        pair(
+            &self.a,
+            (&self.b, &self.c, &self.d),
+            (&self.input_names, &self.output_names),
+            (input, output),
+        )
+    }
+
     /// `G(jw)` from `input` to `output` (names as in the model) at each `omega`.
     pub fn frequency_response(
         &self,
@@ -237,14 +243,8 @@ impl LinearModel {
         output: &str,
         omega: &[f64],
     ) -> Result<FrequencyResponse, LinearError> {
-        self.check()?;
-        let pair = pair(
-            &self.a,
-            (&self.b, &self.c, &self.d),
-            (&self.input_names, &self.output_names),
-            (input, output),
-        )?;
-        sweep(&pair, (input, output), omega, |w| Complex::new(0.0, w))
+        let pair = self.siso(input, output)?;
+        sweep(&pair, (input, output), omega, continuous)
     }
 
     /// Gain and phase margins of the loop from `input` to `output` (the open loop's
@@ -256,18 +256,37 @@ impl LinearModel {
         from: f64,
         to: f64,
     ) -> Result<Margins, LinearError> {
-        self.check()?;
-        let pair = pair(
-            &self.a,
-            (&self.b, &self.c, &self.d),
-            (&self.input_names, &self.output_names),
-            (input, output),
-        )?;
-        Ok(margins_of(&pair, &|w| Complex::new(0.0, w), from, to))
+        Ok(margins_of(
+            &self.siso(input, output)?,
+            &continuous,
+            from,
+            to,
+        ))
     }
 }
 
+/// `s = jw`.
+fn continuous(w: f64) -> Complex<f64> {
+    Complex::new(0.0, w)
+}
+
 impl SampledLinearModel {
+    /// The pair (`input`, `output`), named as in the model.
+    fn siso(&self, input: &str, output: &str) -> Result<Pair<'_>, LinearError> {
+        pair(
+            &self.f,
+            (&self.g, &self.c, &self.d),
+            (&self.input_names, &self.output_names),
+            (input, output),
+        )
+    }
+
+    /// `z = e^{jw tau}`.
+    fn point(&self) -> impl Fn(f64) -> Complex<f64> {
+        let tau = self.tau;
+        move |w| Complex::from_polar(1.0, w * tau)
+    }
+
     /// `G(e^{jw tau})` from `input` to `output` at each `omega`: the response of the
     /// sampled-data system to a sinusoid held between samples.
     pub fn frequency_response(
@@ -276,16 +295,8 @@ impl SampledLinearModel {
         output: &str,
         omega: &[f64],
     ) -> Result<FrequencyResponse, LinearError> {
-        let pair = pair(
-            &self.f,
-            (&self.g, &self.c, &self.d),
-            (&self.input_names, &self.output_names),
-            (input, output),
-        )?;
-        let tau = self.tau;
-        sweep(&pair, (input, output), omega, |w| {
-            Complex::from_polar(1.0, w * tau)
-        })
+        let pair = self.siso(input, output)?;
+        sweep(&pair, (input, output), omega, self.point())
     }
 
     /// Gain and phase margins of the sampled loop over `[from, to]` rad/s (at most the
@@ -297,16 +308,9 @@ impl SampledLinearModel {
         from: f64,
         to: f64,
     ) -> Result<Margins, LinearError> {
-        let pair = pair(
-            &self.f,
-            (&self.g, &self.c, &self.d),
-            (&self.input_names, &self.output_names),
-            (input, output),
-        )?;
-        let tau = self.tau;
         Ok(margins_of(
-            &pair,
-            &|w| Complex::from_polar(1.0, w * tau),
+            &self.siso(input, output)?,
+            &self.point(),
             from,
             to,
         ))

@@ -36,6 +36,18 @@ pub(super) fn split_blocks<'a>(
     })
 }
 
+/// The chain rule along `tape`: `values[dst] += local[op.local] * (values[src] or 1)`.
+fn chain(tape: &[ChainOp], local: &[f64], values: &mut [f64]) {
+    for op in tape {
+        let factor = if op.src == DIRECT {
+            1.0
+        } else {
+            values[op.src as usize]
+        };
+        values[op.dst as usize] += local[op.local as usize] * factor;
+    }
+}
+
 /// One step of the chain rule: `values[dst] += jac[local] * (src ? values[src] : 1)`.
 #[derive(Debug, Clone, Copy)]
 pub(super) struct ChainOp {
@@ -340,48 +352,62 @@ impl<C: Part> Model<C> {
         }
     }
 
-    /// The integrator's df/dx values at `(t, x)`, in the order of the state pattern.
-    pub(super) fn assemble_state_jacobian(&mut self, t: f64, x: &[f64], out: &mut [f64]) {
-        if self.assembly.needs_outputs {
-            self.evaluate_outputs(t, x);
-        }
-        let assembly = &self.assembly;
-        for (slot, instance) in assembly.slots.iter().zip(&self.instances) {
+    /// Every instance's local Jacobian blocks at `(t, x)` (the inputs as they stand),
+    /// the sample blocks too with `samples`. Given `in_place`, an instance whose df/dx
+    /// is one run of the state pattern writes it there instead of in `local_jac`.
+    fn local_jacobians(
+        &mut self,
+        t: f64,
+        x: &[f64],
+        mut in_place: Option<&mut [f64]>,
+        samples: bool,
+    ) {
+        for (slot, instance) in self.assembly.slots.iter().zip(&self.instances) {
             let b = &slot.starts;
-            let local = &mut self.local_jac[slot.jac..slot.jac + b[4]];
-            let (fx, rest) = local.split_at_mut(b[1]);
-            let (fu, rest) = rest.split_at_mut(b[2] - b[1]);
-            let (yx, yu) = rest.split_at_mut(b[3] - b[2]);
-            let dfdx = match slot.in_place {
-                Some(start) => &mut out[start..start + b[1]],
-                None => fx,
+            let local = &mut self.local_jac[slot.jac..slot.jac + b[9]];
+            let [fx, fu, yx, yu, fd, yd, gx, gd, gu] = split_blocks(local, b);
+            let dfdx = match (slot.in_place, in_place.as_deref_mut()) {
+                (Some(start), Some(out)) => &mut out[start..start + b[1]],
+                _ => fx,
             };
+            let (xk, s, u) = (
+                &x[slot.x.clone()],
+                &self.s[slot.s.clone()],
+                &self.u[slot.u.clone()],
+            );
             let blocks = JacobianBlocks {
                 dfdx,
                 dfdu: fu,
                 dydx: yx,
                 dydu: yu,
             };
-            self.components.jacobian(
-                &instance.route,
-                t,
-                &x[slot.x.clone()],
-                &self.s[slot.s.clone()],
-                &self.u[slot.u.clone()],
-                blocks,
-            );
+            self.components
+                .jacobian(&instance.route, t, xk, s, u, blocks);
+            if samples && instance.meta.nd() > 0 {
+                let blocks = SampleJacobianBlocks {
+                    dfdd: fd,
+                    dydd: yd,
+                    dgdx: gx,
+                    dgdd: gd,
+                    dgdu: gu,
+                };
+                self.components
+                    .sample_jacobian(&instance.route, t, xk, s, u, blocks);
+            }
         }
+    }
+
+    /// The integrator's df/dx values at `(t, x)`, in the order of the state pattern.
+    pub(super) fn assemble_state_jacobian(&mut self, t: f64, x: &[f64], out: &mut [f64]) {
+        if self.assembly.needs_outputs {
+            self.evaluate_outputs(t, x);
+        }
+        self.local_jacobians(t, x, Some(&mut *out), false);
+        let assembly = &self.assembly;
         for &e in &assembly.written {
             self.values[e as usize] = 0.0;
         }
-        for op in &assembly.tape {
-            let factor = if op.src == DIRECT {
-                1.0
-            } else {
-                self.values[op.src as usize]
-            };
-            self.values[op.dst as usize] += self.local_jac[op.local as usize] * factor;
-        }
+        chain(&assembly.tape, &self.local_jac, &mut self.values);
         for run in &assembly.copies {
             out[run.out..run.out + run.len]
                 .copy_from_slice(&self.local_jac[run.local..run.local + run.len]);
@@ -397,61 +423,14 @@ impl<C: Part> Model<C> {
     /// sample states).
     pub(super) fn evaluate_jacobian(&mut self, t: f64, x: &[f64], states_only: bool) {
         self.evaluate_outputs(t, x);
-        for k in 0..self.instances.len() {
-            let meta = self.instances[k].meta;
-            let (s, xk, u, _) = self.slices(k, x);
-            let base = self.offsets[k].jac;
-            let b = block_starts(meta);
-            let local = &mut self.local_jac[base..base + b[9]];
-            let [fx, fu, yx, yu, fd, yd, gx, gd, gu] = split_blocks(local, &b);
-            let blocks = JacobianBlocks {
-                dfdx: fx,
-                dfdu: fu,
-                dydx: yx,
-                dydu: yu,
-            };
-            self.components.jacobian(
-                &self.instances[k].route,
-                t,
-                xk,
-                &self.s[s.clone()],
-                &self.u[u.clone()],
-                blocks,
-            );
-            if states_only || meta.nd() == 0 {
-                continue;
-            }
-            let blocks = SampleJacobianBlocks {
-                dfdd: fd,
-                dydd: yd,
-                dgdx: gx,
-                dgdd: gd,
-                dgdu: gu,
-            };
-            self.components.sample_jacobian(
-                &self.instances[k].route,
-                t,
-                xk,
-                &self.s[s],
-                &self.u[u],
-                blocks,
-            );
-        }
+        self.local_jacobians(t, x, None, !states_only);
         self.values.fill(0.0);
         let tape = if states_only {
             &self.state_tape
         } else {
             &self.tape
         };
-        for op in tape {
-            let local = self.local_jac[op.local as usize];
-            let factor = if op.src == DIRECT {
-                1.0
-            } else {
-                self.values[op.src as usize]
-            };
-            self.values[op.dst as usize] += local * factor;
-        }
+        chain(tape, &self.local_jac, &mut self.values);
     }
 
     pub(super) fn state_row(&self, i: usize) -> usize {

@@ -86,7 +86,12 @@ pub fn plot_displays(
         .iter()
         .map(|display| display_columns(history, display))
         .collect::<Result<Vec<_>, _>>()?;
-    let svg = render(history, displays, &columns).map_err(|message| OutputError::Plot {
+    write_svg(path, render(history, displays, &columns))
+}
+
+/// Writes the SVG a renderer drew, or says what went wrong, naming the path.
+fn write_svg(path: &Path, svg: Result<String, String>) -> Result<(), OutputError> {
+    let svg = svg.map_err(|message| OutputError::Plot {
         path: path.to_path_buf(),
         message,
     })?;
@@ -235,65 +240,62 @@ pub fn plot_bode(
             ]
         })
         .collect();
-    let mut svg = String::new();
-    {
-        let root = SVGBackend::with_string(&mut svg, (WIDTH, 2 * PANEL_HEIGHT)).into_drawing_area();
-        let plot_error = |e: String| OutputError::Plot {
-            path: path.to_path_buf(),
-            message: e,
-        };
-        root.fill(&WHITE).map_err(|e| plot_error(e.to_string()))?;
-        let panels = root.split_evenly((2, 1));
-        for (k, (panel, label)) in panels
-            .iter()
-            .zip(["magnitude (dB)", "phase (deg)"])
-            .enumerate()
+    let draw = || -> Result<String, String> {
+        let mut svg = String::new();
         {
-            let y_range = axis_range(curves.iter().flat_map(|c| c[k].iter().map(|p| p.1)));
-            let caption = if k == 0 { title } else { "" };
-            let mut chart = ChartBuilder::on(panel)
-                .caption(caption, ("sans-serif", 24))
-                .margin(12)
-                .x_label_area_size(45)
-                .y_label_area_size(85)
-                .build_cartesian_2d((low..high).log_scale(), y_range)
-                .map_err(|e| plot_error(e.to_string()))?;
-            chart
-                .configure_mesh()
-                .x_desc("frequency (rad/s)")
-                .y_desc(label)
-                .label_style(("sans-serif", 16))
-                .axis_desc_style(("sans-serif", 18))
-                .draw()
-                .map_err(|e| plot_error(e.to_string()))?;
-            for (j, (response, curve)) in responses.iter().zip(&curves).enumerate() {
-                let colour = colour(j);
+            let root =
+                SVGBackend::with_string(&mut svg, (WIDTH, 2 * PANEL_HEIGHT)).into_drawing_area();
+            root.fill(&WHITE).map_err(|e| e.to_string())?;
+            let panels = root.split_evenly((2, 1));
+            for (k, (panel, label)) in panels
+                .iter()
+                .zip(["magnitude (dB)", "phase (deg)"])
+                .enumerate()
+            {
+                let y_range = axis_range(curves.iter().flat_map(|c| c[k].iter().map(|p| p.1)));
+                let caption = if k == 0 { title } else { "" };
+                let mut chart = ChartBuilder::on(panel)
+                    .caption(caption, ("sans-serif", 24))
+                    .margin(12)
+                    .x_label_area_size(45)
+                    .y_label_area_size(85)
+                    .build_cartesian_2d((low..high).log_scale(), y_range)
+                    .map_err(|e| e.to_string())?;
                 chart
-                    .draw_series(LineSeries::new(
-                        curve[k].iter().copied(),
-                        colour.stroke_width(2),
-                    ))
-                    .map_err(|e| plot_error(e.to_string()))?
-                    .label(format!("{} -> {}", response.input, response.output))
-                    .legend(move |(x, y)| {
-                        PathElement::new(vec![(x, y), (x + 20, y)], colour.stroke_width(2))
-                    });
+                    .configure_mesh()
+                    .x_desc("frequency (rad/s)")
+                    .y_desc(label)
+                    .label_style(("sans-serif", 16))
+                    .axis_desc_style(("sans-serif", 18))
+                    .draw()
+                    .map_err(|e| e.to_string())?;
+                for (j, (response, curve)) in responses.iter().zip(&curves).enumerate() {
+                    let colour = colour(j);
+                    chart
+                        .draw_series(LineSeries::new(
+                            curve[k].iter().copied(),
+                            colour.stroke_width(2),
+                        ))
+                        .map_err(|e| e.to_string())?
+                        .label(format!("{} -> {}", response.input, response.output))
+                        .legend(move |(x, y)| {
+                            PathElement::new(vec![(x, y), (x + 20, y)], colour.stroke_width(2))
+                        });
+                }
+                chart
+                    .configure_series_labels()
+                    .position(SeriesLabelPosition::LowerLeft)
+                    .label_font(("sans-serif", 16))
+                    .background_style(WHITE.mix(0.85))
+                    .border_style(BLACK)
+                    .draw()
+                    .map_err(|e| e.to_string())?;
             }
-            chart
-                .configure_series_labels()
-                .position(SeriesLabelPosition::LowerLeft)
-                .label_font(("sans-serif", 16))
-                .background_style(WHITE.mix(0.85))
-                .border_style(BLACK)
-                .draw()
-                .map_err(|e| plot_error(e.to_string()))?;
+            root.present().map_err(|e| e.to_string())?;
         }
-        root.present().map_err(|e| plot_error(e.to_string()))?;
-    }
-    std::fs::write(path, svg).map_err(|source| OutputError::Io {
-        path: path.to_path_buf(),
-        source,
-    })
+        Ok(svg)
+    };
+    write_svg(path, draw())
 }
 
 /// A root locus: every eigenvalue at every parameter value as a point in the complex
@@ -316,10 +318,6 @@ pub fn plot_root_locus(
             path: path.to_path_buf(),
         });
     }
-    let plot_error = |e: String| OutputError::Plot {
-        path: path.to_path_buf(),
-        message: e,
-    };
     let x_range = axis_range(points.iter().map(|p| p.1).chain([0.0]));
     let y_range = axis_range(points.iter().map(|p| p.2));
     let last = locus.values.len().saturating_sub(1).max(1) as f64;
@@ -331,73 +329,74 @@ pub fn plot_root_locus(
             (180.0 - f * 140.0) as u8,
         )
     };
-    let mut svg = String::new();
-    {
-        let root = SVGBackend::with_string(&mut svg, (WIDTH, 2 * PANEL_HEIGHT)).into_drawing_area();
-        root.fill(&WHITE).map_err(|e| plot_error(e.to_string()))?;
-        let mut chart = ChartBuilder::on(&root)
-            .caption(title, ("sans-serif", 24))
-            .margin(12)
-            .x_label_area_size(45)
-            .y_label_area_size(85)
-            .build_cartesian_2d(x_range, y_range.clone())
-            .map_err(|e| plot_error(e.to_string()))?;
-        chart
-            .configure_mesh()
-            .x_desc("real part (1/s)")
-            .y_desc("imaginary part (rad/s)")
-            .label_style(("sans-serif", 16))
-            .axis_desc_style(("sans-serif", 18))
-            .draw()
-            .map_err(|e| plot_error(e.to_string()))?;
-        chart
-            .draw_series(LineSeries::new(
-                [(0.0, y_range.start), (0.0, y_range.end)],
-                BLACK.stroke_width(1),
-            ))
-            .map_err(|e| plot_error(e.to_string()))?;
-        for (k, label) in [
-            (0, locus.values.first()),
-            (last as usize, locus.values.last()),
-        ] {
-            let colour = shade(k);
-            let series = points
-                .iter()
-                .filter(|p| p.0 == k)
-                .map(|&(_, re, im)| Circle::new((re, im), 4, colour.filled()));
-            let text = format!(
-                "{} = {}",
-                locus.parameter,
-                label.copied().unwrap_or(f64::NAN)
-            );
+    let draw = || -> Result<String, String> {
+        let mut svg = String::new();
+        {
+            let root =
+                SVGBackend::with_string(&mut svg, (WIDTH, 2 * PANEL_HEIGHT)).into_drawing_area();
+            root.fill(&WHITE).map_err(|e| e.to_string())?;
+            let mut chart = ChartBuilder::on(&root)
+                .caption(title, ("sans-serif", 24))
+                .margin(12)
+                .x_label_area_size(45)
+                .y_label_area_size(85)
+                .build_cartesian_2d(x_range, y_range.clone())
+                .map_err(|e| e.to_string())?;
             chart
-                .draw_series(series)
-                .map_err(|e| plot_error(e.to_string()))?
-                .label(text)
-                .legend(move |(x, y)| Circle::new((x + 10, y), 4, colour.filled()));
-        }
-        chart
-            .draw_series(
-                points
+                .configure_mesh()
+                .x_desc("real part (1/s)")
+                .y_desc("imaginary part (rad/s)")
+                .label_style(("sans-serif", 16))
+                .axis_desc_style(("sans-serif", 18))
+                .draw()
+                .map_err(|e| e.to_string())?;
+            chart
+                .draw_series(LineSeries::new(
+                    [(0.0, y_range.start), (0.0, y_range.end)],
+                    BLACK.stroke_width(1),
+                ))
+                .map_err(|e| e.to_string())?;
+            for (k, label) in [
+                (0, locus.values.first()),
+                (last as usize, locus.values.last()),
+            ] {
+                let colour = shade(k);
+                let series = points
                     .iter()
-                    .filter(|p| p.0 != 0 && p.0 != last as usize)
-                    .map(|&(k, re, im)| Circle::new((re, im), 2, shade(k).filled())),
-            )
-            .map_err(|e| plot_error(e.to_string()))?;
-        chart
-            .configure_series_labels()
-            .position(SeriesLabelPosition::UpperLeft)
-            .label_font(("sans-serif", 16))
-            .background_style(WHITE.mix(0.85))
-            .border_style(BLACK)
-            .draw()
-            .map_err(|e| plot_error(e.to_string()))?;
-        root.present().map_err(|e| plot_error(e.to_string()))?;
-    }
-    std::fs::write(path, svg).map_err(|source| OutputError::Io {
-        path: path.to_path_buf(),
-        source,
-    })
+                    .filter(|p| p.0 == k)
+                    .map(|&(_, re, im)| Circle::new((re, im), 4, colour.filled()));
+                let text = format!(
+                    "{} = {}",
+                    locus.parameter,
+                    label.copied().unwrap_or(f64::NAN)
+                );
+                chart
+                    .draw_series(series)
+                    .map_err(|e| e.to_string())?
+                    .label(text)
+                    .legend(move |(x, y)| Circle::new((x + 10, y), 4, colour.filled()));
+            }
+            chart
+                .draw_series(
+                    points
+                        .iter()
+                        .filter(|p| p.0 != 0 && p.0 != last as usize)
+                        .map(|&(k, re, im)| Circle::new((re, im), 2, shade(k).filled())),
+                )
+                .map_err(|e| e.to_string())?;
+            chart
+                .configure_series_labels()
+                .position(SeriesLabelPosition::UpperLeft)
+                .label_font(("sans-serif", 16))
+                .background_style(WHITE.mix(0.85))
+                .border_style(BLACK)
+                .draw()
+                .map_err(|e| e.to_string())?;
+            root.present().map_err(|e| e.to_string())?;
+        }
+        Ok(svg)
+    };
+    write_svg(path, draw())
 }
 
 /// Colour of the k-th series of a display.
