@@ -8,6 +8,24 @@
 use ae_macros::component;
 
 component! {
+    /// Constant: `y = c`. A model-wide setting (the sample interval every sampled block
+    /// reads, say) is one `Constant` wired to every input that uses it.
+    pub struct Constant {
+        parameters {
+            /// The value
+            c: f64 [-] = 1.0,
+        }
+        outputs {
+            /// The value
+            y: f64 [-],
+        }
+        equations {
+            y = c;
+        }
+    }
+}
+
+component! {
     /// Gain: `y = k u`.
     pub struct Gain {
         parameters {
@@ -143,13 +161,13 @@ component! {
     /// Sample and hold (zero-order hold): every `tau` seconds from the start,
     /// `d[k] = u(t_k)`; between samples `y = d`.
     pub struct SampleHold {
-        parameters {
-            /// Sample interval
-            tau: f64 [s] = 0.05 where > 0.0,
-        }
         inputs {
             /// Signal to sample
             u: f64 [-] = 0.0,
+            /// Sample interval (an input, so that one clock can drive every
+            /// sampled block of a model, as EASY5 drives TAU from one gain block; a
+            /// value that is not positive stops the run with an error naming the block)
+            tau: f64 [s] = 0.05,
         }
         samples(tau) {
             /// The held sample
@@ -173,14 +191,16 @@ component! {
     /// `y[k]` between samples.
     pub struct Washout {
         parameters {
-            /// Sample interval
-            tau: f64 [s] = 0.05 where > 0.0,
             /// Break frequency
             a: f64 [rad/s] = 1.0 where >= 0.0,
         }
         inputs {
             /// Input signal
             u: f64 [-] = 0.0,
+            /// Sample interval (an input, so that one clock can drive every
+            /// sampled block of a model, as EASY5 drives TAU from one gain block; a
+            /// value that is not positive stops the run with an error naming the block)
+            tau: f64 [s] = 0.05,
         }
         samples(tau) {
             /// Previous input sample `u[k-1]`
@@ -206,14 +226,16 @@ component! {
     /// `y[-1] = y0`, `u[-1] = 0`.
     pub struct TustinIntegrator {
         parameters {
-            /// Sample interval
-            tau: f64 [s] = 0.05 where > 0.0,
             /// Initial value of the integral
             y0: f64 [-] = 0.0,
         }
         inputs {
             /// Integrand
             u: f64 [-] = 0.0,
+            /// Sample interval (an input, so that one clock can drive every
+            /// sampled block of a model, as EASY5 drives TAU from one gain block; a
+            /// value that is not positive stops the run with an error naming the block)
+            tau: f64 [s] = 0.05,
         }
         samples(tau) {
             /// Previous input sample `u[k-1]`
@@ -240,8 +262,6 @@ component! {
     /// `i[-1] = u[-1] = 0`. `ki = kd = 0` gives the proportional gain `y[k] = kp u[k]`.
     pub struct DigitalPid {
         parameters {
-            /// Sample interval
-            tau: f64 [s] = 0.05 where > 0.0,
             /// Proportional gain
             kp: f64 [-] = 1.0,
             /// Integral gain
@@ -252,6 +272,10 @@ component! {
         inputs {
             /// Error signal
             u: f64 [-] = 0.0,
+            /// Sample interval (an input, so that one clock can drive every
+            /// sampled block of a model, as EASY5 drives TAU from one gain block; a
+            /// value that is not positive stops the run with an error naming the block)
+            tau: f64 [s] = 0.05,
         }
         samples(tau) {
             /// Previous error sample `u[k-1]`

@@ -12,8 +12,8 @@ mod longitudinal_derivatives;
 mod units;
 
 pub use blocks::{
-    Differentiator, DigitalPid, Gain, Integrator, Lag, Limiter, Pulse, SampleHold, ScalarToVector,
-    Step, Summer, Switch, TustinIntegrator, Washout,
+    Constant, Differentiator, DigitalPid, Gain, Integrator, Lag, Limiter, Pulse, SampleHold,
+    ScalarToVector, Step, Summer, Switch, TustinIntegrator, Washout,
 };
 pub use gust::Gust;
 pub use lateral_derivatives::LateralDerivatives;

@@ -242,6 +242,14 @@ pub fn prepare_outputs(out: &Path, json: Option<&Path>) -> Result<OutputPaths, R
         plot: out.join("demo1_displays.svg"),
         json: json.map(Path::to_path_buf),
     };
+    prepare_folders(out, json, &["demo1.csv", "demo1_displays.svg"])?;
+    Ok(paths)
+}
+
+/// Creates the output folder `out` and the folder of the `json` file, checks that
+/// both can be written and that none of the `files` (in `out`) nor `json` is a
+/// folder: what every demo checks before it simulates anything.
+pub fn prepare_folders(out: &Path, json: Option<&Path>, files: &[&str]) -> Result<(), RunError> {
     let mut folders = vec![out.to_path_buf()];
     if let Some(json) = json {
         let parent = json.parent().filter(|p| !p.as_os_str().is_empty());
@@ -252,7 +260,7 @@ pub fn prepare_outputs(out: &Path, json: Option<&Path>) -> Result<OutputPaths, R
             path: folder.clone(),
             source,
         })?;
-        let probe = staged(&folder.join("demo1-write-check"));
+        let probe = staged(&folder.join("demo-write-check"));
         std::fs::File::create(&probe).map_err(|source| RunError::NotWritable {
             path: folder.clone(),
             source,
@@ -260,18 +268,16 @@ pub fn prepare_outputs(out: &Path, json: Option<&Path>) -> Result<OutputPaths, R
         // Best effort: the probe is empty and hidden; a leftover harms nothing.
         let _ = std::fs::remove_file(&probe);
     }
-    for path in paths.all() {
+    let paths = files
+        .iter()
+        .map(|f| out.join(f))
+        .chain(json.map(Path::to_path_buf));
+    for path in paths {
         if path.is_dir() {
-            return Err(RunError::IsFolder { path: path.clone() });
+            return Err(RunError::IsFolder { path });
         }
     }
-    Ok(paths)
-}
-
-impl OutputPaths {
-    fn all(&self) -> impl Iterator<Item = &PathBuf> {
-        [&self.csv, &self.plot].into_iter().chain(&self.json)
-    }
+    Ok(())
 }
 
 /// Files written beside their destinations and moved into place together by

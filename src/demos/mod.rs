@@ -2,6 +2,7 @@
 
 pub mod b1;
 pub mod demo1;
+pub mod demo2;
 
 use std::path::PathBuf;
 

@@ -5,8 +5,8 @@
 
 use ae::component;
 use ae::components::blocks::{
-    Differentiator, DigitalPid, Gain, Integrator, Lag, Limiter, Pulse, SampleHold, ScalarToVector,
-    Step, Summer, Switch, TustinIntegrator, Washout,
+    Constant, Differentiator, DigitalPid, Gain, Integrator, Lag, Limiter, Pulse, SampleHold,
+    ScalarToVector, Step, Summer, Switch, TustinIntegrator, Washout,
 };
 use ae::runtime::check::component_jacobian;
 use ae::runtime::{Component, Method, SimOptions};
@@ -59,14 +59,17 @@ fn every_block_jacobian_matches_central_differences() {
     for u in [-3.0, 0.5, 4.0] {
         assert_jacobian(&format!("limiter u = {u}"), &limiter, 0.0, &[], &[], &[u]);
     }
-    let hold: SampleHold = with(&[("tau", 0.1)]);
-    assert_jacobian("sample hold", &hold, 0.0, &[], &[0.3], &[0.8]);
-    let washout: Washout = with(&[("tau", 0.1), ("a", 2.0)]);
-    assert_jacobian("washout", &washout, 0.0, &[], &[0.3, -0.4], &[0.8]);
-    let tustin: TustinIntegrator = with(&[("tau", 0.1)]);
-    assert_jacobian("tustin", &tustin, 0.0, &[], &[0.3, -0.4], &[0.8]);
+    // The sampled blocks' last input is their interval tau (0.1 s here).
+    let hold = SampleHold::default();
+    assert_jacobian("sample hold", &hold, 0.0, &[], &[0.3], &[0.8, 0.1]);
+    let washout: Washout = with(&[("a", 2.0)]);
+    assert_jacobian("washout", &washout, 0.0, &[], &[0.3, -0.4], &[0.8, 0.1]);
+    let tustin = TustinIntegrator::default();
+    assert_jacobian("tustin", &tustin, 0.0, &[], &[0.3, -0.4], &[0.8, 0.1]);
     let pid: DigitalPid = with(&[("kp", 2.0), ("ki", 3.0), ("kd", 0.1)]);
-    assert_jacobian("pid", &pid, 0.0, &[], &[0.3, -0.4, 0.2], &[0.8]);
+    assert_jacobian("pid", &pid, 0.0, &[], &[0.3, -0.4, 0.2], &[0.8, 0.1]);
+    let constant: Constant = with(&[("c", 0.25)]);
+    assert_jacobian("constant", &constant, 0.0, &[], &[], &[]);
     let step: Step = with(&[("t0", 0.5), ("a", 3.0)]);
     for on in [0.0, 1.0] {
         assert_jacobian(&format!("step on = {on}"), &step, 0.7, &[], &[on], &[]);
@@ -331,10 +334,10 @@ fn a_switch_whose_control_starts_above_the_threshold_passes_u1_at_once() {
     // Expected: the control is the constant 0.9 >= 0.5, so the rising crossing fires at
     // the start instant (no past) and u1 = 1 is passed from t = 0; one event, at 0.
     ae::model! {
-        struct Constant { sel: Switch }
+        struct HighControl { sel: Switch }
         connect {}
     }
-    let mut model = Constant::default().build().unwrap();
+    let mut model = HighControl::default().build().unwrap();
     model.set_parameter("sel", "threshold", &[0.5]).unwrap();
     model.set_input("sel.c", &[0.9]).unwrap();
     model.set_input("sel.u1", &[1.0]).unwrap();
@@ -415,13 +418,45 @@ fn parameter_ranges_the_physics_implies_are_checked() {
     assert!(Differentiator::default()
         .set_parameter("tau", &[-0.1])
         .is_err());
-    assert!(SampleHold::default().set_parameter("tau", &[0.0]).is_err());
     assert!(Washout::default().set_parameter("a", &[-1.0]).is_err());
     assert!(Washout::default().set_parameter("a", &[0.0]).is_ok());
-    assert!(TustinIntegrator::default()
-        .set_parameter("tau", &[0.0])
-        .is_err());
-    assert!(DigitalPid::default().set_parameter("tau", &[0.0]).is_err());
     assert!(Pulse::default().set_parameter("width", &[0.0]).is_err());
     assert!(Lag::default().set_parameter("tau", &[1e-6]).is_ok());
+}
+
+ae::model! {
+    struct Clocked {
+        src: Sine,
+        t05: Constant,
+        hold: SampleHold,
+        wash: Washout,
+        pid: DigitalPid,
+    }
+    connect {
+        src.u => hold.u;
+        src.u => wash.u;
+        src.u => pid.u;
+        t05.y => hold.tau;
+        t05.y => wash.tau;
+        t05.y => pid.tau;
+    }
+}
+
+#[test]
+fn one_constant_sets_the_interval_of_every_sampled_block() {
+    // Expected: with the clock's c = 0.1 s every block samples at t = 0, 0.1, .., 2
+    // (21 instants, the sample counter counts instants); the hold's output at each is
+    // u[k] = sin(3 k 0.1) (its difference equation). An interval of 0 is refused at
+    // the start, naming a block it drives.
+    let mut model = Clocked::default().build().unwrap();
+    model.set_parameter("t05", "c", &[0.1]).unwrap();
+    let run = model.simulate(&options(2.0, 0.1), &["hold.y"]).unwrap();
+    assert_eq!(run.stats.samples, 21);
+    for (k, row) in run.history.rows.iter().enumerate() {
+        let u = (3.0 * k as f64 * 0.1).sin();
+        assert!((row[0] - u).abs() < 1e-12, "sample {k}: {} vs {u}", row[0]);
+    }
+    model.set_parameter("t05", "c", &[0.0]).unwrap();
+    let error = model.simulate(&options(2.0, 0.1), &["hold.y"]).unwrap_err();
+    assert!(error.to_string().contains("hold"), "{error}");
 }

@@ -10,6 +10,7 @@ mod bad_inputs;
 mod blocks;
 mod compile_errors;
 mod components;
+mod control;
 mod demo1;
 mod dsl;
 mod hybrid;

@@ -24,9 +24,10 @@ pub struct FrequencyResponse {
 }
 
 /// Gain margin (dB, at the phase crossover where the phase is -180 degrees modulo 360)
-/// and phase margin (degrees, at the gain crossover where |G| = 1) of an open loop,
+/// and phase margin (degrees, at the gain crossover where |G| = 1: the angle between
+/// `G` and -1 there, so a phase of -100 or of +100 degrees leaves 80) of an open loop,
 /// each at the lowest crossing in the range searched; `None` where there is none.
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
+#[derive(Debug, Clone, Copy, PartialEq, Default, serde::Serialize)]
 pub struct Margins {
     pub gain_margin_db: Option<f64>,
     pub phase_crossover: Option<f64>,
@@ -211,10 +212,12 @@ fn margins_of(pair: &Pair, point: &dyn Fn(f64) -> Complex<f64>, from: f64, to: f
     });
     let gain_crossover = crossing(&grid, &|w| at(w).map(|g| g.norm().ln()));
     let gain_margin_db = phase_crossover.and_then(|w| at(w).map(|g| -20.0 * g.norm().log10()));
+    // The angle between L and -1 at the gain crossover: 180 + phase for a phase lag,
+    // 180 - phase for a lead (a washout loop's +100 degrees leaves 80 to go).
     let phase_margin_deg = gain_crossover.and_then(|w| {
         let phase = phase_near(w)?;
         let wrapped = phase - 360.0 * (phase / 360.0).round();
-        Some(180.0 + wrapped)
+        Some(180.0 - wrapped.abs())
     });
     Margins {
         gain_margin_db,

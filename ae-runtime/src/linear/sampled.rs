@@ -111,24 +111,40 @@ impl SampledLinearModel {
     }
 
     /// Eigenvalues of F (the z plane), in the order of [`super::LinearModel::eigenvalues`]
-    /// applied to F; empty if the decomposition fails. An eigenvalue within rounding
-    /// of zero (below `1e-12` of the largest) is exactly zero: a state the samples
-    /// overwrite, whose mode dies in one sample (deadbeat).
+    /// applied to F; empty if the decomposition fails. The deadbeat eigenvalues, the
+    /// states the samples overwrite (a sampler, a delay behind it), are exactly zero:
+    /// as many as the dimension of F's nilpotent part, `n - rank(F^k)` once the rank
+    /// stops falling, which are the eigenvalues nearest zero. (A chain of `k` such
+    /// states is a Jordan block whose computed eigenvalues scatter to about
+    /// `eps^(1/k)`, `1e-8` for two, so a threshold on `|z|` alone would miss them.)
     pub fn z_eigenvalues(&self) -> Vec<Complex<f64>> {
-        let values = modes::decompose(&self.f)
+        let mut values = modes::decompose(&self.f)
             .map(|e| e.values)
             .unwrap_or_default();
-        let largest = values.iter().map(|z| z.norm()).fold(0.0, f64::max);
+        let mut by_size: Vec<usize> = (0..values.len()).collect();
+        by_size.sort_by(|&a, &b| values[a].norm().total_cmp(&values[b].norm()));
+        for &k in by_size.iter().take(self.deadbeat_count()) {
+            values[k] = Complex::new(0.0, 0.0);
+        }
         values
-            .into_iter()
-            .map(|z| {
-                if z.norm() <= 1e-12 * largest {
-                    Complex::new(0.0, 0.0)
-                } else {
-                    z
-                }
-            })
-            .collect()
+    }
+
+    /// The dimension of the nilpotent part of F: `n - rank(F^k)` for the first `k`
+    /// at which the rank stops falling.
+    fn deadbeat_count(&self) -> usize {
+        let n = self.f.nrows();
+        let tolerance = 1e-10;
+        let mut power = self.f.clone();
+        let mut rank = super::rank_with_tolerance(&power, tolerance);
+        for _ in 1..n {
+            let next_power = &power * &self.f;
+            let next = super::rank_with_tolerance(&next_power, tolerance);
+            if next == rank {
+                break;
+            }
+            (power, rank) = (next_power, next);
+        }
+        n - rank
     }
 
     /// The z eigenvalues mapped to the s plane, `ln(z) / tau` (principal logarithm:
@@ -152,6 +168,21 @@ impl SampledLinearModel {
             .collect();
         modes.sort_by(|a, b| a.real.abs().total_cmp(&b.real.abs()));
         modes
+    }
+
+    /// The EASY5 eigenvalue table of the equivalent s-plane modes ([`Self::modes`]),
+    /// followed by the count of deadbeat states (z = 0, overwritten at every sample:
+    /// samplers, holds, delays), which have no s-plane mode.
+    pub fn mode_table(&self) -> String {
+        let deadbeat = self
+            .z_eigenvalues()
+            .iter()
+            .filter(|z| z.norm() == 0.0)
+            .count();
+        format!(
+            "{}  and {deadbeat} deadbeat (z = 0: states the samples overwrite)\n",
+            super::mode_table_of(&self.modes())
+        )
     }
 
     /// A printout of F, G, C, D, the z eigenvalues and the equivalent s-plane modes.

@@ -24,36 +24,71 @@ impl<C: Part> Model<C> {
     /// States that linear analysis keeps (all but the frozen ones).
     pub fn analysed_states(&self) -> Vec<usize> {
         (0..self.nx)
-            .filter(|&i| {
-                self.port_of(i, |o| o.x, |m| m.states)
-                    .is_some_and(|p| !p.frozen)
-            })
+            .filter(|&i| !self.x_frozen[i] && !self.declared_frozen_state(i))
             .collect()
     }
 
     /// Sample states that linear analysis keeps (all but the frozen ones).
     pub fn analysed_samples(&self) -> Vec<usize> {
         (0..self.nd)
-            .filter(|&j| {
-                self.port_of(j, |o| o.d, |m| m.samples)
-                    .is_some_and(|p| !p.frozen)
-            })
+            .filter(|&j| !self.d_frozen[j] && !self.declared_frozen_sample(j))
             .collect()
+    }
+
+    fn declared_frozen_state(&self, i: usize) -> bool {
+        self.port_of(i, |o| o.x, |m| m.states)
+            .is_none_or(|p| p.frozen)
+    }
+
+    fn declared_frozen_sample(&self, j: usize) -> bool {
+        self.port_of(j, |o| o.d, |m| m.samples)
+            .is_none_or(|p| p.frozen)
+    }
+
+    /// Leaves the state or sample state `name` (a port, or one element `name(k)`) out
+    /// of linear analysis, as EASY5 freezes a state: it keeps its value at the
+    /// operating point and does not appear in A (a pilot-input filter, an unused
+    /// sensor channel). Simulation is unchanged. [`Model::unfreeze`] undoes it.
+    pub fn freeze(&mut self, name: &str) -> Result<(), ModelError> {
+        self.set_frozen(name, true)
+    }
+
+    /// Takes a state [`Model::freeze`] left out back into linear analysis (a state
+    /// its component declares `#[frozen]` stays out).
+    pub fn unfreeze(&mut self, name: &str) -> Result<(), ModelError> {
+        self.set_frozen(name, false)
+    }
+
+    fn set_frozen(&mut self, name: &str, frozen: bool) -> Result<(), ModelError> {
+        match self.resolve(name, Kind::State) {
+            Ok(states) => states.iter().for_each(|&i| self.x_frozen[i] = frozen),
+            Err(state_error) => match self.resolve(name, Kind::Sample) {
+                Ok(samples) => samples.iter().for_each(|&j| self.d_frozen[j] = frozen),
+                Err(_) => return Err(state_error),
+            },
+        }
+        Ok(())
     }
 
     /// The frozen states and sample states, named, with the reason.
     pub(super) fn frozen_names(&self) -> Vec<String> {
-        let is_frozen = |port: Option<&Port>| port.is_some_and(|p| p.frozen);
-        let states = (0..self.nx)
-            .filter(|&i| is_frozen(self.port_of(i, |o| o.x, |m| m.states)))
-            .map(|i| self.state_label(i));
-        let samples = (0..self.nd)
-            .filter(|&j| is_frozen(self.port_of(j, |o| o.d, |m| m.samples)))
-            .map(|j| self.sample_label(j));
-        states
-            .chain(samples)
-            .map(|name| format!("{name} (signal generator, held at its value)"))
-            .collect()
+        let declared = |name: String| format!("{name} (signal generator, held at its value)");
+        let by_user = |name: String| format!("{name} (frozen, held at its value)");
+        let states = (0..self.nx).filter_map(|i| {
+            if self.declared_frozen_state(i) {
+                Some(declared(self.state_label(i)))
+            } else {
+                self.x_frozen[i].then(|| by_user(self.state_label(i)))
+            }
+        });
+        let samples = (0..self.nd).filter_map(|j| {
+            if self.declared_frozen_sample(j) {
+                Some(declared(self.sample_label(j)))
+            } else {
+                self.d_frozen[j].then(|| by_user(self.sample_label(j)))
+            }
+        });
+        states.chain(samples).collect()
     }
 
     /// The dense blocks of the exact linearisation at `(t, x)` (see
@@ -340,5 +375,79 @@ impl<C: Part> Model<C> {
             values: values.to_vec(),
             eigenvalues: sweep?,
         })
+    }
+}
+
+impl<C: Part> Model<C> {
+    /// The loop broken at input `at` (see [`Model::cut`]), linearised at `(t, x)` as
+    /// [`Model::linearize`] does: the loop transfer `L = -G`, where `G` is the response
+    /// of the signal that fed `at` to a signal injected at `at` with the loop open. With
+    /// that sign a loop closed by negative feedback is stable with the margins of `L`
+    /// (`L.margins(input, output, ..)`, its only input and output). The links are
+    /// restored before it returns, also on an error.
+    pub fn open_loop(
+        &mut self,
+        t: f64,
+        x: &[f64],
+        at: &str,
+    ) -> Result<crate::linear::LinearModel, ModelError> {
+        let mut linear = self.with_cut(t, x, at, |model, returned| {
+            model.linearize(t, x, &[at], returned)
+        })?;
+        linear.c.neg_mut();
+        linear.d.neg_mut();
+        Ok(linear)
+    }
+
+    /// [`Model::open_loop`] for the exact sampled-data model ([`Model::linearize_sampled`]):
+    /// the injected signal is held between samples, as the signal it replaces is, and
+    /// the output is the returned signal as held after each sample, so that closing
+    /// the loop (`w[k]` = the returned value over the same interval) is exact. The
+    /// returned signal must therefore be held: read from sample states only, never
+    /// directly from continuous states (cut after a sampler, a digital controller or
+    /// a hold).
+    pub fn open_loop_sampled(
+        &mut self,
+        t: f64,
+        x: &[f64],
+        at: &str,
+    ) -> Result<crate::linear::SampledLinearModel, ModelError> {
+        let mut sampled = self.with_cut(t, x, at, |model, returned| {
+            model.linearize_sampled(t, x, &[at], returned)
+        })?;
+        let continuous = sampled.continuous_states;
+        if let Some((row, state)) = (0..sampled.c.nrows())
+            .flat_map(|r| (0..continuous).map(move |j| (r, j)))
+            .find(|&(r, j)| sampled.c[(r, j)] != 0.0)
+        {
+            return Err(ModelError::Sampling(format!(
+                "the loop at {at} returns {}, which follows the continuous state {} \
+                 between samples; a sampled loop must be cut where the returned signal \
+                 is held (after a sampler or a digital controller), or use `open_loop`",
+                sampled.output_names[row], sampled.state_names[state]
+            )));
+        }
+        // The returned value over [t_k, t_k+1) is C z[k+1] = C F z[k] + C G w[k].
+        let after = &sampled.c * &sampled.f;
+        sampled.d = -(&sampled.c * &sampled.g);
+        sampled.c = -after;
+        Ok(sampled)
+    }
+
+    /// Runs `analysis` with input `at` cut (its value that of its source at `(t, x)`)
+    /// and the names of the signals that fed it, then reconnects it.
+    fn with_cut<R>(
+        &mut self,
+        t: f64,
+        x: &[f64],
+        at: &str,
+        analysis: impl FnOnce(&mut Self, &[&str]) -> Result<R, ModelError>,
+    ) -> Result<R, ModelError> {
+        self.outputs_at(t, x)?;
+        let returned = self.cut(at)?;
+        let names: Vec<&str> = returned.iter().map(String::as_str).collect();
+        let result = analysis(self, &names);
+        self.reconnect(at)?;
+        result
     }
 }

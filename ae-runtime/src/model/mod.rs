@@ -101,6 +101,10 @@ pub enum ModelError {
     AlgebraicLoop { path: String },
     #[error("input {input} is connected to {source_port}; a value set for it would be ignored")]
     InputConnected { input: String, source_port: String },
+    #[error("input {input} is not connected: there is no link to cut")]
+    NotConnected { input: String },
+    #[error("input {input} was not cut: there is no link to restore")]
+    NotCut { input: String },
     #[error("`{name}` names no parameter, free input or state of any instance{hint}")]
     UnknownName { name: String, hint: String },
     #[error("`{name}` is not an output, a state or a sample state of any instance{hint}")]
@@ -206,6 +210,8 @@ pub struct Model<C: Part> {
     order: Vec<usize>,
     /// Source output (global) of each global input, if connected.
     source: Vec<Option<usize>>,
+    /// Inputs cut open for analysis ([`Model::cut`]), with the sources they had.
+    cuts: Vec<(usize, usize)>,
     /// Per instance: (global input, global output) copies.
     gathers: Vec<Vec<(usize, usize)>>,
     /// Per instance: every connected input comes from an instance earlier in `order`,
@@ -232,6 +238,9 @@ pub struct Model<C: Part> {
     /// computed initial values leaves these as they are.
     x_initial_set: Vec<bool>,
     s_initial_set: Vec<bool>,
+    /// States and sample states the user froze for linear analysis ([`Model::freeze`]).
+    x_frozen: Vec<bool>,
+    d_frozen: Vec<bool>,
     local_jac: Vec<f64>,
     /// Rows of dy/d(columns) for every global output, then of df/d(columns) for
     /// every state: one sparse structure, filled by `tape`.
@@ -319,36 +328,6 @@ impl<C: Part> Model<C> {
         }
         let owner_of_output = owners(&instances, |m| m.ny());
         let order = evaluation_order(&instances, &offsets, &source, &owner_of_output)?;
-        let gathers = (0..instances.len())
-            .map(|k| {
-                let range = offsets[k].u..offsets[k].u + instances[k].meta.nu();
-                range.filter_map(|i| source[i].map(|y| (i, y))).collect()
-            })
-            .collect();
-        let position: Vec<usize> = {
-            let mut p = vec![0; instances.len()];
-            for (at, &k) in order.iter().enumerate() {
-                p[k] = at;
-            }
-            p
-        };
-        let owner_of_output_slot = &owner_of_output;
-        let inputs_ready = (0..instances.len())
-            .map(|k| {
-                let range = offsets[k].u..offsets[k].u + instances[k].meta.nu();
-                range
-                    .filter_map(|i| source[i])
-                    .all(|y| position[owner_of_output_slot[y]] < position[k])
-            })
-            .collect();
-        let mut free_column = vec![None; total.u];
-        let mut free_inputs = Vec::new();
-        for i in 0..total.u {
-            if source[i].is_none() {
-                free_column[i] = Some(total.x + free_inputs.len());
-                free_inputs.push(i);
-            }
-        }
         let defaults = |f: fn(&ComponentMeta) -> &'static [f64]| -> Vec<f64> {
             instances
                 .iter()
@@ -360,7 +339,6 @@ impl<C: Part> Model<C> {
             .flat_map(|i| i.meta.switch_initial.iter().chain(i.meta.sample_initial))
             .copied()
             .collect();
-        let first_sample_column = total.x + free_inputs.len();
         let (input_defaults, state_initial) = (
             defaults(|m| m.input_defaults),
             defaults(|m| m.state_initial),
@@ -373,10 +351,11 @@ impl<C: Part> Model<C> {
             offsets,
             order,
             source,
-            gathers,
-            inputs_ready,
-            free_column,
-            free_inputs,
+            cuts: Vec::new(),
+            gathers: Vec::new(),
+            inputs_ready: Vec::new(),
+            free_column: Vec::new(),
+            free_inputs: Vec::new(),
             u: input_defaults,
             y: vec![0.0; total.y],
             s: discrete_initial.clone(),
@@ -391,6 +370,8 @@ impl<C: Part> Model<C> {
             aliases,
             x_initial_set: vec![false; total.x],
             s_initial_set: vec![false; total.s],
+            x_frozen: vec![false; total.x],
+            d_frozen: vec![false; total.d],
             local_jac: vec![0.0; total.jac],
             rows: SparseRows::default(),
             values: Vec::new(),
@@ -407,14 +388,14 @@ impl<C: Part> Model<C> {
             ny: total.y,
             nz: total.z,
             nd: total.d,
-            first_sample_column,
+            first_sample_column: 0,
             progress: None,
         };
         for k in 0..model.instances.len() {
             model.refresh_initial_values(k);
         }
         model.s.copy_from_slice(&model.s_initial);
-        model.build_tape();
+        model.wire();
         Ok(model)
     }
 

@@ -260,3 +260,94 @@ pub(super) fn evaluation_order(
         ),
     })
 }
+
+impl<C: Part> Model<C> {
+    /// Everything that follows from `source` and the evaluation order: the copies
+    /// from outputs to inputs, which instances have their inputs ready with their
+    /// outputs, the columns of the free inputs, and the chain-rule tape. Run when the
+    /// model is built and after a link is cut or restored.
+    pub(super) fn wire(&mut self) {
+        let instances = &self.instances;
+        let source = &self.source;
+        let inputs_of = |k: usize| self.offsets[k].u..self.offsets[k].u + instances[k].meta.nu();
+        self.gathers = (0..instances.len())
+            .map(|k| {
+                inputs_of(k)
+                    .filter_map(|i| source[i].map(|y| (i, y)))
+                    .collect()
+            })
+            .collect();
+        let mut position = vec![0; instances.len()];
+        for (at, &k) in self.order.iter().enumerate() {
+            position[k] = at;
+        }
+        let owner_of_output = owners(instances, |m| m.ny());
+        self.inputs_ready = (0..instances.len())
+            .map(|k| {
+                inputs_of(k)
+                    .filter_map(|i| source[i])
+                    .all(|y| position[owner_of_output[y]] < position[k])
+            })
+            .collect();
+        self.free_column = vec![None; source.len()];
+        self.free_inputs.clear();
+        for (i, from) in source.iter().enumerate() {
+            if from.is_none() {
+                self.free_column[i] = Some(self.nx + self.free_inputs.len());
+                self.free_inputs.push(i);
+            }
+        }
+        self.first_sample_column = self.nx + self.free_inputs.len();
+        self.build_tape();
+    }
+
+    /// Opens the links into input `name` (a port, or one element `name(k)`) for
+    /// analysis, as EASY5 opens a loop at a connection: the input becomes free,
+    /// holding the value its source had at the last evaluation (call
+    /// [`Model::outputs_at`] first to choose the point), and can be named as an input
+    /// of [`Model::linearize`] and [`Model::linearize_sampled`] or set with
+    /// [`Model::set_input`]. The linear model from the cut input to its former source
+    /// (named by [`Model::cut`]'s result) is then the loop's transfer with the loop
+    /// open; [`Model::reconnect`] restores the links. Returns the source of each
+    /// element cut, in order. An input that is not connected is an error.
+    pub fn cut(&mut self, name: &str) -> Result<Vec<String>, ModelError> {
+        let inputs = self.resolve(name, Kind::Input)?;
+        let mut sources = Vec::with_capacity(inputs.len());
+        for &i in &inputs {
+            if self.source[i].is_none() {
+                return Err(ModelError::NotConnected {
+                    input: self.input_label(i),
+                });
+            }
+        }
+        for &i in &inputs {
+            if let Some(y) = self.source[i].take() {
+                self.cuts.push((i, y));
+                sources.push(self.output_label(y));
+            }
+        }
+        self.wire();
+        Ok(sources)
+    }
+
+    /// Restores the links [`Model::cut`] opened into input `name` (all cut inputs for
+    /// `"*"`); the input follows its source again at the next evaluation.
+    pub fn reconnect(&mut self, name: &str) -> Result<(), ModelError> {
+        let inputs = if name == "*" {
+            self.cuts.iter().map(|&(i, _)| i).collect()
+        } else {
+            self.resolve(name, Kind::Input)?
+        };
+        for &i in &inputs {
+            let Some(at) = self.cuts.iter().position(|&(cut, _)| cut == i) else {
+                return Err(ModelError::NotCut {
+                    input: self.input_label(i),
+                });
+            };
+            let (_, y) = self.cuts.swap_remove(at);
+            self.source[i] = Some(y);
+        }
+        self.wire();
+        Ok(())
+    }
+}
