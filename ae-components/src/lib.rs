@@ -1,8 +1,10 @@
 //! The EASY5 Aerospace (AE) library components, written in ae's `component!` DSL.
 //! One file per component, named after what it is; the EASY5 code is in each doc.
 //! The general-purpose control blocks (gains, lags, limiters, sampled filters,
-//! sources, switches) share one file, [`blocks`].
+//! sources, switches) share one file, [`blocks`]; the control surface and its
+//! hydraulic actuator (CS, HY) share `actuator.rs`.
 
+mod actuator;
 pub mod blocks;
 mod gust;
 mod lateral_derivatives;
@@ -11,6 +13,7 @@ mod linear_longitudinal;
 mod longitudinal_derivatives;
 mod units;
 
+pub use actuator::{ControlSurface, HydraulicActuator};
 pub use blocks::{
     Differentiator, DigitalPid, Gain, Integrator, Lag, Limiter, Pulse, SampleHold, ScalarToVector,
     Step, Summer, Switch, TustinIntegrator, Washout,

@@ -2,6 +2,7 @@
 
 pub mod b1;
 pub mod demo1;
+pub mod hy_test;
 
 use std::path::PathBuf;
 

@@ -1,6 +1,7 @@
 //! Integration tests of ae, one crate of modules (one link step for all of them).
 //! Every test says where its expected numbers come from.
 
+mod actuator;
 mod analysis;
 mod appendix_c;
 mod b1;
