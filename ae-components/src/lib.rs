@@ -1,10 +1,12 @@
 //! The EASY5 Aerospace (AE) library components, written in ae's `component!` DSL.
 //! One file per component, named after what it is; the EASY5 code is in each doc.
 //! The general-purpose control blocks (gains, lags, limiters, sampled filters,
-//! sources, switches) share one file, [`blocks`].
+//! sources, switches) share one file, [`blocks`]; so do the two instruments, AC and
+//! RC, which share one limited sensor machine ([`instruments`]).
 
 pub mod blocks;
 mod gust;
+pub mod instruments;
 mod lateral_derivatives;
 mod linear_lateral;
 mod linear_longitudinal;
@@ -16,6 +18,7 @@ pub use blocks::{
     Step, Summer, Switch, TustinIntegrator, Washout,
 };
 pub use gust::Gust;
+pub use instruments::{Accelerometer, RateSensor};
 pub use lateral_derivatives::LateralDerivatives;
 pub use linear_lateral::LinearLateral;
 pub use linear_longitudinal::LinearLongitudinal;

@@ -13,6 +13,7 @@ mod components;
 mod demo1;
 mod dsl;
 mod hybrid;
+mod instruments;
 mod lookup2;
 mod model;
 mod sampled;
