@@ -2,11 +2,13 @@
 //! One file per component, named after what it is; the EASY5 code is in each doc.
 //! The general-purpose control blocks (gains, lags, limiters, sampled filters,
 //! sources, switches) share one file, [`blocks`]; the control surface and its
-//! hydraulic actuator (CS, HY) share `actuator.rs`.
+//! hydraulic actuator (CS, HY) share `actuator.rs`; the two instruments, AC and RC,
+//! share one limited sensor machine ([`instruments`]).
 
 mod actuator;
 pub mod blocks;
 mod gust;
+pub mod instruments;
 mod lateral_derivatives;
 mod linear_lateral;
 mod linear_longitudinal;
@@ -19,6 +21,7 @@ pub use blocks::{
     ScalarToVector, Step, Summer, Switch, TustinIntegrator, Washout,
 };
 pub use gust::Gust;
+pub use instruments::{Accelerometer, RateSensor};
 pub use lateral_derivatives::LateralDerivatives;
 pub use linear_lateral::LinearLateral;
 pub use linear_longitudinal::LinearLongitudinal;

@@ -15,6 +15,7 @@ mod control;
 mod demo1;
 mod dsl;
 mod hybrid;
+mod instruments;
 mod lookup2;
 mod model;
 mod sampled;
