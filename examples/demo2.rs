@@ -18,12 +18,13 @@ use std::path::PathBuf;
 use ae::demos::data_dir;
 use ae::demos::demo1::{prepare_folders, StagedFiles};
 use ae::demos::demo2::{
-    self, Scenario, DISPLAYS, GUST_INPUT, LATERAL_ACCELERATION, ROLL_LOOP, SIGNALS, YAW_LOOP,
+    self, margins_text, run_scenarios, RunReport, Scenario, DISPLAYS, GUST_INPUT,
+    LATERAL_ACCELERATION, ROLL_LOOP, SIGNALS, YAW_LOOP,
 };
 use ae::runtime::io::read_ax;
 use ae::runtime::linear::{log_frequencies, Margins};
-use ae::runtime::output::{plot_bode, plot_displays, write_json, Display};
-use ae::runtime::{Method, SimOptions, Simulation, Stats};
+use ae::runtime::output::{plot_bode, write_json};
+use ae::runtime::{Method, SimOptions, Simulation};
 use clap::Parser;
 
 #[derive(Parser)]
@@ -62,13 +63,6 @@ struct TurnReport {
     /// The coordinated-turn yaw rate g tan(phi) / U0 at that bank angle.
     coordinated_r_rad_s: f64,
     max_abs_beta_rad: f64,
-}
-
-#[derive(serde::Serialize)]
-struct RunReport {
-    scenario: &'static str,
-    final_state: Vec<f64>,
-    stats: Stats,
 }
 
 #[derive(serde::Serialize)]
@@ -186,64 +180,34 @@ fn run(args: Args) -> Result<(), Box<dyn std::error::Error>> {
         ..SimOptions::default()
     };
     let mut staged = StagedFiles::default();
-    let mut runs = Vec::new();
+    let runs = run_scenarios(
+        &model,
+        &options,
+        &SIGNALS,
+        &DISPLAYS,
+        ("Demo 2", "demo2"),
+        &args.out,
+        &mut staged,
+    )?;
     let mut turn = None;
-    for scenario in [Scenario::Gust, Scenario::Turn] {
-        let mut copy = model.clone();
-        scenario.apply(&mut copy)?;
-        eprintln!(
-            "simulating the {} run, 0-{} s ...",
-            scenario.name(),
-            args.t_stop
-        );
-        let run = copy.simulate(&options, &SIGNALS)?;
-        let s = run.stats;
-        println!(
-            "RUN {}: {} steps ({} rejected), {} samples, {} events",
-            scenario.name(),
-            s.steps,
-            s.rejected_steps,
-            s.samples,
-            s.events
-        );
-        if scenario == Scenario::Turn {
+    for (scenario, run) in &runs {
+        if *scenario == Scenario::Turn {
             let end = model.parameter("pilot.pulse", "t0")?[0]
                 + model.parameter("pilot.pulse", "width")?[0];
             let report = turn_report(
-                &run,
+                run,
                 end.min(args.t_stop),
                 model.parameter("air.ld", "u0")?[0],
             )?;
             println!(
-                "  at t = {} s: phi {:.4} rad, r {:.5} rad/s (coordinated {:.5}), max |beta| {:.5} rad",
+                "  turn at t = {} s: phi {:.4} rad, r {:.5} rad/s (coordinated {:.5}), max |beta| {:.5} rad",
                 report.t, report.phi_rad, report.r_rad_s, report.coordinated_r_rad_s,
                 report.max_abs_beta_rad
             );
             turn = Some(report);
         }
-        let name = scenario.name();
-        staged.write(&args.out.join(format!("demo2_{name}.csv")), |to| {
-            run.history.write_csv(to)
-        })?;
-        let displays: Vec<Display> = DISPLAYS
-            .iter()
-            .map(|(title, unit, series)| {
-                Display::new(
-                    format!("Demo 2, {name}: {title}"),
-                    *unit,
-                    series.iter().copied(),
-                )
-            })
-            .collect();
-        staged.write(&args.out.join(format!("demo2_{name}.svg")), |to| {
-            plot_displays(&run.history, &displays, to)
-        })?;
-        runs.push(RunReport {
-            scenario: name,
-            final_state: run.final_state.clone(),
-            stats: s,
-        });
     }
+    let runs: Vec<RunReport> = runs.iter().map(|(s, run)| RunReport::of(*s, run)).collect();
     staged.write(&args.out.join("demo2_open_loops.svg"), |to| {
         plot_bode(
             "Demo 2: open loops at the rudder and aileron commands",
@@ -290,18 +254,6 @@ fn run(args: Args) -> Result<(), Box<dyn std::error::Error>> {
         println!("wrote {}", path.display());
     }
     Ok(())
-}
-
-fn margins_text(m: &Margins) -> String {
-    let gain = match (m.gain_margin_db, m.phase_crossover) {
-        (Some(db), Some(w)) => format!("gain margin {db:.2} dB at {w:.4} rad/s"),
-        _ => "gain margin infinite (no phase crossover)".to_string(),
-    };
-    let phase = match (m.phase_margin_deg, m.gain_crossover) {
-        (Some(deg), Some(w)) => format!("phase margin {deg:.1} deg at {w:.4} rad/s"),
-        _ => "phase margin infinite (no gain crossover)".to_string(),
-    };
-    format!("{gain}; {phase}")
 }
 
 /// The turn at time `t`: bank angle, yaw rate against the coordinated turn's

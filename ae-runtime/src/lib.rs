@@ -22,6 +22,7 @@ pub mod output;
 pub mod random;
 pub mod simulation;
 pub mod solve;
+
 pub mod table;
 
 pub use component::{
@@ -38,3 +39,7 @@ pub use table::{Segment, Segment2, Table1, Table2, TableError};
 pub mod __private {
     pub use core;
 }
+
+/// The matrix types of the linear models (`DMatrix`, `Complex`), re-exported so that a
+/// user of ae need not pin the same nalgebra version.
+pub use nalgebra;

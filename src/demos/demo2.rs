@@ -15,17 +15,20 @@
 //!   `KP = 1.5 s`, a well-damped roll response (about 0.83 rad/s, damping 0.88) and
 //!   the spiral mode moved to about -0.17 1/s.
 //!
-//! With them the sampled closed loop's airframe modes are -0.167, -0.214 +- 0.690i
-//! and -0.778 +- 0.394i: within 1.2 %, 1 % and 7 % of the -0.1647, -0.2102 +- 0.6969i
-//! and -0.7253 +- 0.3925i the guide prints for demo 3 (the same loops with sensor and
-//! actuator dynamics added), which is how these values were checked. The turn settles
+//! With them the sampled closed loop's airframe modes are -0.167, -0.208 +- 0.696i
+//! and -0.748 +- 0.393i: within 1.5 %, 0.3 % and 3 % of the -0.1647, -0.2102 +-
+//! 0.6969i and -0.7253 +- 0.3925i the guide prints for demo 3 (the same loops with
+//! sensor and actuator dynamics added), which is how these values were checked. The
+//! yaw loop has no gain crossover problem (no phase crossover: gain margin infinite)
+//! and a phase margin of 77 degrees (the guide: infinite, about 90); the turn settles
 //! at phi = 0.246 rad with r = 0.0101 rad/s (the guide: "a steady 0.01 rad/sec") and
-//! |beta| below 0.0104 rad.
+//! |beta| below 0.0105 rad.
 //!
 //! At one sample instant every sampled block sees the values from before it
-//! (`component!`'s rule), so the washout, which reads the sampled yaw rate, runs one
-//! sample behind the sensors: the yaw loop carries one sample of delay more than the
-//! roll loop, visible as its finite gain margin near 21 rad/s.
+//! (`component!`'s rule): a digital filter fed by a sampler of the same rate would
+//! see the previous sample, one sample late. The washout therefore samples the yaw
+//! rate itself (its input is the continuous `r - r_c`), which is what EASY5's
+//! sampler-then-filter chain computes; the yaw-rate sampler stays for the displays.
 
 use std::path::Path;
 
@@ -44,7 +47,7 @@ crate::model! {
 }
 
 crate::model! {
-    /// Yaw damper: `dr = KR washout(r - r_c)`.
+    /// Yaw damper: `dr = KR washout(r - r_c)`, the washout sampling its input.
     pub struct YawDamper { err: Summer, wo: Washout, kr: Gain }
     connect {
         err.y => wo.u;
@@ -93,7 +96,7 @@ crate::model! {
         t05.y => yaw.wo.tau;
         t05.y => pilot.phic.tau;
         t05.y => pilot.rc.tau;
-        sensors.r.y => yaw.err.u1;
+        air.ld.r => yaw.err.u1;
         pilot.rc.y => yaw.err.u2;
         yaw.kr.y => air.ld.dr;
         sensors.phi.y => roll.law.u1;
@@ -204,3 +207,81 @@ pub const DISPLAYS: [(&str, &str, &[&str]); 4] = [
         &["air.gu11.wm(2)", "air.ld.vd", "sensors.vd.y"],
     ),
 ];
+
+/// A run of one [`Scenario`], as the demos report it.
+#[derive(Debug, Clone, serde::Serialize)]
+pub struct RunReport {
+    pub scenario: &'static str,
+    pub final_state: Vec<f64>,
+    pub stats: crate::runtime::Stats,
+}
+
+/// Runs the gust and turn scenarios on copies of `model`, recording `signals`; stages
+/// each run's CSV and plot (`{prefix}_{scenario}.csv` and `.svg` in `out`, the
+/// `displays` titled with `title` and the scenario) and prints its statistics.
+/// Returns the runs, gust first.
+#[allow(clippy::too_many_arguments)]
+pub fn run_scenarios<C: Part>(
+    model: &Model<C>,
+    options: &crate::runtime::SimOptions,
+    signals: &[&str],
+    displays: &[(&str, &str, &[&str])],
+    (title, prefix): (&str, &str),
+    out: &Path,
+    staged: &mut super::demo1::StagedFiles,
+) -> Result<Vec<(Scenario, crate::runtime::Simulation)>, Box<dyn std::error::Error>> {
+    let mut runs = Vec::new();
+    for scenario in [Scenario::Gust, Scenario::Turn] {
+        let name = scenario.name();
+        let mut copy = model.clone();
+        scenario.apply(&mut copy)?;
+        eprintln!("simulating the {name} run, 0-{} s ...", options.t_stop);
+        let run = copy.simulate(options, signals)?;
+        let s = run.stats;
+        println!(
+            "RUN {name}: {} steps ({} rejected), {} samples, {} events",
+            s.steps, s.rejected_steps, s.samples, s.events
+        );
+        staged.write(&out.join(format!("{prefix}_{name}.csv")), |to| {
+            run.history.write_csv(to)
+        })?;
+        let plots: Vec<crate::runtime::output::Display> = displays
+            .iter()
+            .map(|(display, unit, series)| {
+                crate::runtime::output::Display::new(
+                    format!("{title}, {name}: {display}"),
+                    *unit,
+                    series.iter().copied(),
+                )
+            })
+            .collect();
+        staged.write(&out.join(format!("{prefix}_{name}.svg")), |to| {
+            crate::runtime::output::plot_displays(&run.history, &plots, to)
+        })?;
+        runs.push((scenario, run));
+    }
+    Ok(runs)
+}
+
+impl RunReport {
+    pub fn of(scenario: Scenario, run: &crate::runtime::Simulation) -> RunReport {
+        RunReport {
+            scenario: scenario.name(),
+            final_state: run.final_state.clone(),
+            stats: run.stats,
+        }
+    }
+}
+
+/// A loop's margins in words: "gain margin 13.2 dB at 5.8 rad/s; phase margin ...".
+pub fn margins_text(m: &crate::runtime::linear::Margins) -> String {
+    let gain = match (m.gain_margin_db, m.phase_crossover) {
+        (Some(db), Some(w)) => format!("gain margin {db:.2} dB at {w:.4} rad/s"),
+        _ => "gain margin infinite (no phase crossover)".to_string(),
+    };
+    let phase = match (m.phase_margin_deg, m.gain_crossover) {
+        (Some(deg), Some(w)) => format!("phase margin {deg:.1} deg at {w:.4} rad/s"),
+        _ => "phase margin infinite (no gain crossover)".to_string(),
+    };
+    format!("{gain}; {phase}")
+}

@@ -3,6 +3,7 @@
 pub mod b1;
 pub mod demo1;
 pub mod demo2;
+pub mod demo3;
 pub mod hy_test;
 
 use std::path::PathBuf;
@@ -19,4 +20,6 @@ pub enum DemoError {
     File(#[from] crate::runtime::io::AuxError),
     #[error(transparent)]
     Model(#[from] crate::runtime::ModelError),
+    #[error("linear analysis: {0}")]
+    Analysis(String),
 }

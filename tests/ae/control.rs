@@ -154,6 +154,24 @@ fn a_chain_of_samplers_is_deadbeat_and_has_no_s_plane_mode() {
     assert_eq!(modes.len(), 1);
     assert!((modes[0].real + 1.0).abs() < 1e-12, "{modes:?}");
     assert!(sampled.mode_table().contains("and 2 deadbeat"));
+    // The lag has dynamics of its own; the samplers, overwritten, do not.
+    assert_eq!(sampled.recurrent(), [true, false, false]);
+}
+
+#[test]
+fn participation_factors_name_the_state_an_eigenvalue_belongs_to() {
+    // Expected (by hand): A = [[-1, 1], [0, -2]]. For -1 the right eigenvector is
+    // (1, 0) and the left (1, 1): participation (1, 0). For -2 the right is (1, -1),
+    // the left (0, 1): participation (0, 1). Exact however the states are scaled.
+    let a = ae::runtime::nalgebra::DMatrix::from_row_slice(2, 2, &[-1.0, 1.0, 0.0, -2.0]);
+    let p1 = ae::runtime::linear::participation_in(&a, Complex::new(-1.0, 0.0)).unwrap();
+    let p2 = ae::runtime::linear::participation_in(&a, Complex::new(-2.0, 0.0)).unwrap();
+    assert!((p1[0] - 1.0).abs() < 1e-9 && p1[1].abs() < 1e-9, "{p1:?}");
+    assert!(p2[0].abs() < 1e-9 && (p2[1] - 1.0).abs() < 1e-9, "{p2:?}");
+    // Scaling the second state by 1000 changes nothing.
+    let scaled = ae::runtime::nalgebra::DMatrix::from_row_slice(2, 2, &[-1.0, 1e-3, 0.0, -2.0]);
+    let q1 = ae::runtime::linear::participation_in(&scaled, Complex::new(-1.0, 0.0)).unwrap();
+    assert!((q1[0] - 1.0).abs() < 1e-9, "{q1:?}");
 }
 
 #[test]
@@ -212,19 +230,21 @@ fn demo2s_turn_is_coordinated_as_the_guide_says() {
 
 #[test]
 fn demo2s_loops_have_the_guides_margins_and_sampling_changes_little() {
-    // Expected (guide, Example 2): the yaw damper's open loop has no gain crossover
-    // trouble (the guide: gain margin infinite, phase margin about 90 degrees; its
-    // samplers as lags add a gain margin above 25 dB here, near 20 rad/s, far above
-    // the Dutch roll), the roll loop "acceptable" margins; the closed-loop response
-    // from side gust to sampled lateral acceleration changes little from 100 Hz to
-    // 10 Hz sampling (Figure 20): within 1 dB below 1 rad/s (0.59 dB at most, at the Dutch roll).
+    // Expected (guide, Example 2): the yaw damper's open loop has an infinite gain
+    // margin and a phase margin of about 90 degrees (77 here, within 15), the roll
+    // loop "acceptable" margins (above 45 degrees); the closed-loop response from
+    // side gust to sampled lateral acceleration changes little from 100 Hz to 10 Hz
+    // sampling (Figure 20): within 1 dB below 1 rad/s (0.59 dB at most, at the Dutch
+    // roll).
     let mut model = demo2::build(&data_dir()).unwrap();
     let x0 = model.initial_state().to_vec();
-    let yaw = model.open_loop(0.0, &x0, demo2::YAW_LOOP).unwrap();
-    let m = yaw.margins("air.ld.dr", "yaw.kr.y", 0.01, 100.0).unwrap();
+    let yaw = model.open_loop_sampled(0.0, &x0, demo2::YAW_LOOP).unwrap();
+    let m = yaw
+        .margins("air.ld.dr", "yaw.kr.y", 0.01, std::f64::consts::PI / 0.05)
+        .unwrap();
     let pm = m.phase_margin_deg.unwrap();
     assert!((pm - 90.0).abs() < 15.0, "yaw phase margin {pm}");
-    assert!(m.gain_margin_db.unwrap() > 25.0, "{m:?}");
+    assert_eq!(m.gain_margin_db, None, "{m:?}");
     let roll = model.open_loop_sampled(0.0, &x0, demo2::ROLL_LOOP).unwrap();
     let m = roll
         .margins("air.ld.da", "roll.law.y", 0.01, std::f64::consts::PI / 0.05)

@@ -41,7 +41,7 @@ mod structure;
 pub use format::{easy5_number, format_matrix, format_state_space, fortran_g, mode_table_of};
 pub use frequency::{log_frequencies, FrequencyResponse, Margins};
 pub use locus::RootLocus;
-pub use modes::{EigenDecomposition, Mode};
+pub use modes::{participation_in, EigenDecomposition, Mode};
 pub use sampled::{zero_order_hold, SampledBlocks, SampledLinearModel};
 pub use structure::{rank, rank_with_tolerance};
 

@@ -71,6 +71,49 @@ pub struct EigenDecomposition {
     pub modes: Vec<Mode>,
 }
 
+/// Participation of each state in the eigenvalue `lambda` of `a`: `|v_i w_i|`
+/// (v the right and w the left eigenvector), scaled to sum to 1. Unlike the
+/// eigenvector alone it does not depend on the states' units, so it says which part
+/// of a model an eigenvalue comes from. Both vectors are found by inverse iteration
+/// near `lambda`, so only that eigenvalue need be simple: the matrix may be defective
+/// elsewhere (a sampled-data model's deadbeat states). `None` if `a` is not square or
+/// the iteration breaks down.
+pub fn participation_in(a: &DMatrix<f64>, lambda: Complex<f64>) -> Option<Vec<f64>> {
+    let n = a.nrows();
+    if a.ncols() != n || n == 0 {
+        return None;
+    }
+    // A shift just off the eigenvalue keeps the factorisation regular.
+    let scale = a.norm().max(1.0);
+    let shift = lambda + Complex::new(1e-10 * scale, 1e-10 * scale);
+    let iterate = |m: DMatrix<f64>| -> Option<nalgebra::DVector<Complex<f64>>> {
+        let shifted = DMatrix::from_fn(n, n, |i, j| {
+            let diagonal = if i == j {
+                shift
+            } else {
+                Complex::new(0.0, 0.0)
+            };
+            Complex::new(m[(i, j)], 0.0) - diagonal
+        });
+        let lu = shifted.lu();
+        let mut v = nalgebra::DVector::from_element(n, Complex::new(1.0, 0.0));
+        for _ in 0..4 {
+            v = lu.solve(&v)?;
+            let norm = v.norm();
+            if !(norm > 0.0 && norm.is_finite()) {
+                return None;
+            }
+            v /= Complex::new(norm, 0.0);
+        }
+        Some(v)
+    };
+    let right = iterate(a.clone())?;
+    let left = iterate(a.transpose())?;
+    let products: Vec<f64> = (0..n).map(|i| (right[i] * left[i]).norm()).collect();
+    let total: f64 = products.iter().sum();
+    (total > 0.0 && total.is_finite()).then(|| products.iter().map(|p| p / total).collect())
+}
+
 /// A mode and the indices of its eigenvalues in the solver's output.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub(crate) struct ModeGroup {

@@ -129,6 +129,31 @@ impl SampledLinearModel {
         values
     }
 
+    /// Which states of `z` carry dynamics of their own: every continuous state, and
+    /// the sample states on a cycle of the sample-to-sample map `G_d` (an update that
+    /// reads its own state, directly or through others: a filter, an integrator).
+    /// The others (samplers, holds, delays) are overwritten from the continuous
+    /// states and inputs within a few samples: the deadbeat states. Counting these
+    /// per part of a model is what the guide's "sources of the eigenvalues" lists.
+    pub fn recurrent(&self) -> Vec<bool> {
+        let (n, nc) = (self.f.nrows(), self.continuous_states);
+        let nd = n - nc;
+        // reach[i][j]: sample state j is reached from i in one or more updates.
+        let mut reach: Vec<Vec<bool>> = (0..nd)
+            .map(|i| (0..nd).map(|j| self.f[(nc + j, nc + i)] != 0.0).collect())
+            .collect();
+        // Transitive closure (Warshall): through k, i reaches whatever k reaches.
+        for k in 0..nd {
+            let through = reach[k].clone();
+            for row in reach.iter_mut().filter(|row| row[k]) {
+                for (to, &via) in row.iter_mut().zip(&through) {
+                    *to |= via;
+                }
+            }
+        }
+        (0..n).map(|i| i < nc || reach[i - nc][i - nc]).collect()
+    }
+
     /// The dimension of the nilpotent part of F: `n - rank(F^k)` for the first `k`
     /// at which the rank stops falling.
     fn deadbeat_count(&self) -> usize {

@@ -361,12 +361,47 @@ impl<C: Part> Model<C> {
         t: f64,
         x: &[f64],
     ) -> Result<crate::linear::RootLocus, ModelError> {
+        self.sweep(instance, parameter, values, |model| {
+            Ok(model.linearize(t, x, &[], &[])?.eigenvalues())
+        })
+    }
+
+    /// [`Model::root_locus`] of the exact sampled-data model ([`Model::linearize_sampled`]):
+    /// its s-plane eigenvalues `ln(z) / tau`, the deadbeat states (samplers, `z = 0`)
+    /// left out.
+    pub fn root_locus_sampled(
+        &mut self,
+        instance: &str,
+        parameter: &str,
+        values: &[f64],
+        t: f64,
+        x: &[f64],
+    ) -> Result<crate::linear::RootLocus, ModelError> {
+        self.sweep(instance, parameter, values, |model| {
+            let sampled = model.linearize_sampled(t, x, &[], &[])?;
+            Ok(sampled
+                .s_eigenvalues()
+                .into_iter()
+                .filter(|s| s.re.is_finite())
+                .collect())
+        })
+    }
+
+    /// `eigenvalues` at each of `values` of `instance.parameter`, the parameter set
+    /// back afterwards.
+    fn sweep(
+        &mut self,
+        instance: &str,
+        parameter: &str,
+        values: &[f64],
+        mut eigenvalues: impl FnMut(&mut Self) -> Result<Vec<nalgebra::Complex<f64>>, ModelError>,
+    ) -> Result<crate::linear::RootLocus, ModelError> {
         let original = self.parameter(instance, parameter)?;
         let sweep = values
             .iter()
             .map(|&value| {
                 self.set_parameter(instance, parameter, &[value])?;
-                Ok(self.linearize(t, x, &[], &[])?.eigenvalues())
+                eigenvalues(self)
             })
             .collect::<Result<Vec<_>, ModelError>>();
         self.set_parameter(instance, parameter, &original)?;
