@@ -77,6 +77,36 @@ component! {
 }
 
 component! {
+    /// Vector summer: `y = c1 u1 + c2 u2 + c3 u3` for 3-vectors (forces, moments, wind
+    /// components); the default weights (1, 1, 0) add the first two.
+    pub struct VectorSummer {
+        parameters {
+            /// Weight of `u1`
+            c1: f64 [-] = 1.0,
+            /// Weight of `u2`
+            c2: f64 [-] = 1.0,
+            /// Weight of `u3`
+            c3: f64 [-] = 0.0,
+        }
+        inputs {
+            /// First vector
+            u1: [f64; 3] [-] = 0.0,
+            /// Second vector
+            u2: [f64; 3] [-] = 0.0,
+            /// Third vector
+            u3: [f64; 3] [-] = 0.0,
+        }
+        outputs {
+            /// Weighted sum
+            y: [f64; 3] [-],
+        }
+        equations {
+            y = c1 * u1 + c2 * u2 + c3 * u3;
+        }
+    }
+}
+
+component! {
     /// Integrator: `x' = u`, `y = x`, `x(0) = x0` (the state's initial value follows the
     /// parameter `x0` unless the state is set by name).
     pub struct Integrator {

@@ -18,7 +18,7 @@ mod units;
 pub use actuator::{ControlSurface, HydraulicActuator};
 pub use blocks::{
     Constant, Differentiator, DigitalPid, Gain, Integrator, Lag, Limiter, Pulse, SampleHold,
-    ScalarToVector, Step, Summer, Switch, TustinIntegrator, Washout,
+    ScalarToVector, Step, Summer, Switch, TustinIntegrator, VectorSummer, Washout,
 };
 pub use gust::Gust;
 pub use instruments::{Accelerometer, RateSensor};

@@ -6,7 +6,7 @@
 use ae::component;
 use ae::components::blocks::{
     Constant, Differentiator, DigitalPid, Gain, Integrator, Lag, Limiter, Pulse, SampleHold,
-    ScalarToVector, Step, Summer, Switch, TustinIntegrator, Washout,
+    ScalarToVector, Step, Summer, Switch, TustinIntegrator, VectorSummer, Washout,
 };
 use ae::runtime::check::component_jacobian;
 use ae::runtime::{Component, Method, SimOptions};
@@ -68,6 +68,9 @@ fn every_block_jacobian_matches_central_differences() {
     assert_jacobian("tustin", &tustin, 0.0, &[], &[0.3, -0.4], &[0.8, 0.1]);
     let pid: DigitalPid = with(&[("kp", 2.0), ("ki", 3.0), ("kd", 0.1)]);
     assert_jacobian("pid", &pid, 0.0, &[], &[0.3, -0.4, 0.2], &[0.8, 0.1]);
+    let vsum: VectorSummer = with(&[("c1", 2.0), ("c2", -1.0), ("c3", 0.5)]);
+    let u: Vec<f64> = (0..9).map(|k| 0.1 * k as f64 - 0.3).collect();
+    assert_jacobian("vector summer", &vsum, 0.0, &[], &[], &u);
     let constant: Constant = with(&[("c", 0.25)]);
     assert_jacobian("constant", &constant, 0.0, &[], &[], &[]);
     let step: Step = with(&[("t0", 0.5), ("a", 3.0)]);
@@ -459,4 +462,14 @@ fn one_constant_sets_the_interval_of_every_sampled_block() {
     model.set_parameter("t05", "c", &[0.0]).unwrap();
     let error = model.simulate(&options(2.0, 0.1), &["hold.y"]).unwrap_err();
     assert!(error.to_string().contains("hold"), "{error}");
+}
+
+#[test]
+fn a_vector_summer_weighs_each_element() {
+    // Expected (by hand): 2 (1, 2, 3) - (0.5, -1, 4) + 0.5 (2, 2, 2) = (2.5, 6, 3).
+    let vsum: VectorSummer = with(&[("c1", 2.0), ("c2", -1.0), ("c3", 0.5)]);
+    let u = [1.0, 2.0, 3.0, 0.5, -1.0, 4.0, 2.0, 2.0, 2.0];
+    let mut y = [0.0; 3];
+    ae::runtime::Component::outputs(&vsum, 0.0, &[], &[], &u, &mut y);
+    assert_eq!(y, [2.5, 6.0, 3.0]);
 }
