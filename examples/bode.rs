@@ -1,5 +1,6 @@
 //! Frequency response of demo 1's linear 747: pitch rate per elevator and yaw rate per
-//! rudder, 0.01 to 10 rad/s, printed at each decade and drawn as a Bode plot.
+//! rudder, 0.01 to 10 rad/s, printed at each decade with the transfer function (gain,
+//! zeros, poles) and drawn as a Bode plot.
 //!
 //! `cargo run --release --example bode -- [--out DIR]`
 
@@ -38,6 +39,8 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         }
         let peak = (0..omega.len()).fold(0, |best, k| if db[k] > db[best] { k } else { best });
         println!("  peak {:.3} dB at {:.4} rad/s", db[peak], omega[peak]);
+        // The same pair in factored form: the zeros and gain behind the curves.
+        println!("{}", linear.transfer_function(input, output)?);
         responses.push(response);
     }
     let path = args.out.join("bode.svg");

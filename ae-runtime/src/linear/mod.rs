@@ -37,6 +37,7 @@ mod locus;
 mod modes;
 mod sampled;
 mod structure;
+mod transfer;
 
 pub use format::{easy5_number, format_matrix, format_state_space, fortran_g, mode_table_of};
 pub use frequency::{log_frequencies, FrequencyResponse, Margins};
@@ -44,6 +45,7 @@ pub use locus::RootLocus;
 pub use modes::{EigenDecomposition, Mode};
 pub use sampled::{zero_order_hold, SampledBlocks, SampledLinearModel};
 pub use structure::{rank, rank_with_tolerance};
+pub use transfer::TransferFunction;
 
 use nalgebra::{Complex, DMatrix};
 
