@@ -3,6 +3,7 @@
 pub mod b1;
 pub mod demo1;
 pub mod demo2;
+pub mod demo4;
 pub mod hy_test;
 
 use std::path::PathBuf;

@@ -13,6 +13,7 @@ mod compile_errors;
 mod components;
 mod control;
 mod demo1;
+mod demo4;
 mod dsl;
 mod hybrid;
 mod instruments;
