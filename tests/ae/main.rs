@@ -14,6 +14,7 @@ mod components;
 mod control;
 mod demo1;
 mod demo3;
+mod demo4;
 mod dsl;
 mod hybrid;
 mod instruments;
