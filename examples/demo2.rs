@@ -127,10 +127,10 @@ fn run(args: Args) -> Result<(), Box<dyn std::error::Error>> {
         let margins = l.margins(&input, &output, 0.01, nyquist)?;
         // The quick look without sampling (samplers as lags of TAU), as the guide's
         // continuous analysis gives it.
-        let continuous = model
-            .open_loop(0.0, &x0, at)?
-            .margins(&input, &output, 0.01, 100.0)?;
+        let quick = model.open_loop(0.0, &x0, at)?;
+        let continuous = quick.margins(&input, &output, 0.01, 100.0)?;
         println!("OPEN LOOP, {label}: opened at {input}, returned by {output}");
+        println!("{}", quick.transfer_function(&input, &output)?);
         println!("  sampled:    {}", margins_text(&margins));
         println!("  continuous: {}", margins_text(&continuous));
         let mut response = l.frequency_response(&input, &output, &omega)?;

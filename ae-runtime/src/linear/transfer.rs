@@ -19,8 +19,11 @@ const MARKOV_ULPS: f64 = 100.0;
 /// A root within `POINT_TOL` times the largest root modulus (or 1 for z) of the
 /// point where [`TransferFunction::dc_gain`] is taken counts as lying on it: an
 /// integrator's computed eigenvalue is only zero to within the eigensolver's
-/// backward error, relative to the size of A.
-const POINT_TOL: f64 = 1e-9;
+/// backward error, relative to the size of A, and a double root (a washout behind a
+/// differentiating path: two zeros at the origin) only to about `sqrt(eps)`, which
+/// splits it into `+-3.5e-8` in demo 2's yaw loop. `1e-6` lies above both and far
+/// below any root a flight model puts near the origin on purpose.
+const POINT_TOL: f64 = 1e-6;
 
 /// `G = gain * prod(x - zeros) / prod(x - poles)` from `input` to `output`, with `x`
 /// the Laplace variable `s` of a continuous model or the `z` of a sampled one
@@ -108,8 +111,8 @@ impl TransferFunction {
     }
 
     /// The steady-state gain: `G(0)` in `s`, `G(1)` in `z`, as the limit there. Roots
-    /// on that point (within `1e-9` of the largest root modulus, the rounding of an
-    /// integrator's computed eigenvalue) cancel in pairs, a zero against a pole: a
+    /// on that point (within `1e-6` of the largest root modulus: the rounding of an
+    /// integrator's computed eigenvalue, or of a double root) cancel in pairs, a zero against a pole: a
     /// washout in series with an integrator has a finite DC gain. `None` when poles
     /// remain there (the DC gain is infinite); `Some(0.0)` when zeros remain.
     pub fn dc_gain(&self) -> Option<f64> {
