@@ -40,7 +40,7 @@ struct Args {
     #[arg(long)]
     ax: Vec<PathBuf>,
     /// End of both runs, in seconds.
-    #[arg(long, default_value_t = 100.0)]
+    #[arg(long, default_value_t = 100.0, allow_negative_numbers = true)]
     t_stop: f64,
 }
 
