@@ -1,8 +1,8 @@
-//! Results: time histories as CSV, plots of EASY5-style displays as SVG, anything
-//! serialisable as JSON.
+//! Results: time histories as CSV, plots of EASY5-style displays as SVG (and, from
+//! the SVG, a PNG to paste into a report), anything serialisable as JSON.
 //!
 //! ```no_run
-//! use ae_runtime::output::{plot_displays, Display, TimeHistory};
+//! use ae_runtime::output::{plot_displays, svg_to_png, Display, TimeHistory};
 //! use std::path::Path;
 //!
 //! let mut history = TimeHistory::new(["theta", "q"], ["rad", "rad/s"]);
@@ -13,14 +13,20 @@
 //! history.write_csv("run.csv")?;
 //! let pitch = Display::new("Pitch", "rad, rad/s", ["theta", "q"]);
 //! plot_displays(&history, &[pitch], Path::new("run.svg"))?;
+//! let png = svg_to_png(Path::new("run.svg"), Path::new("run.png"), 1200)?;
+//! if let Some(warning) = &png.warning {
+//!     eprintln!("{warning}");
+//! }
 //! # Ok::<(), ae_runtime::output::OutputError>(())
 //! ```
 
 mod history;
 mod plot;
+mod png;
 
 pub use history::TimeHistory;
 pub use plot::{plot_bode, plot_displays, plot_root_locus, Display};
+pub use png::{svg_to_png, PngReport};
 
 use std::fs::File;
 use std::io::{BufWriter, Write};
@@ -49,6 +55,14 @@ pub enum OutputError {
         path: PathBuf,
         #[source]
         source: serde_json::Error,
+    },
+    /// An SVG could not be read, parsed or drawn as a PNG (writing the PNG file is
+    /// [`OutputError::Io`]).
+    #[error("cannot draw {} as PNG {}: {message}", .svg.display(), .png.display())]
+    Png {
+        svg: PathBuf,
+        png: PathBuf,
+        message: String,
     },
     /// Drawing a plot failed.
     #[error("cannot draw plot {}: {message}", .path.display())]
