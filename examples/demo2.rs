@@ -208,14 +208,14 @@ fn run(args: Args) -> Result<(), Box<dyn std::error::Error>> {
         }
     }
     let runs: Vec<RunReport> = runs.iter().map(|(s, run)| RunReport::of(*s, run)).collect();
-    staged.write(&args.out.join("demo2_open_loops.svg"), |to| {
+    staged.write_plot(&args.out.join("demo2_open_loops.svg"), |to| {
         plot_bode(
             "Demo 2: open loops at the rudder and aileron commands",
             &open,
             to,
         )
     })?;
-    staged.write(
+    staged.write_plot(
         &args.out.join("demo2_gust_to_lateral_acceleration.svg"),
         |to| {
             plot_bode(

@@ -257,7 +257,7 @@ fn run(args: Args) -> Result<(), Box<dyn std::error::Error>> {
         );
     }
     let runs: Vec<RunReport> = runs.iter().map(|(s, run)| RunReport::of(*s, run)).collect();
-    staged.write(&args.out.join("demo3_open_loops.svg"), |to| {
+    staged.write_plot(&args.out.join("demo3_open_loops.svg"), |to| {
         plot_bode(
             "Demo 3: open loops at the actuator commands",
             &responses,
@@ -272,7 +272,7 @@ fn run(args: Args) -> Result<(), Box<dyn std::error::Error>> {
             "Demo 3: root locus on {}, 0.5 to 20 rad/s, sensors at the origin",
             locus.parameter
         );
-        staged.write(&args.out.join(file), |to| {
+        staged.write_plot(&args.out.join(file), |to| {
             plot_root_locus(&title, locus, to)
         })?;
     }

@@ -9,7 +9,7 @@ use crate::components::{
 };
 use crate::runtime::io::{read_ax, read_matrix_file};
 use crate::runtime::linear::LinearModel;
-use crate::runtime::output::OutputError;
+use crate::runtime::output::{svg_to_png, OutputError};
 use crate::runtime::solve::rk4_step_limit;
 use crate::runtime::{Method, Model, Part};
 
@@ -159,6 +159,9 @@ fn rounded_down(x: f64) -> String {
     format!("{:.*}", digits as usize, (x * scale).floor() / scale)
 }
 
+/// Width of the PNG copies of the plots, px.
+pub const PNG_WIDTH: u32 = 1600;
+
 /// The default step of `--method rk4`, in seconds.
 pub const RK4_STEP: f64 = 0.01;
 
@@ -302,6 +305,25 @@ impl StagedFiles {
         write(&temporary).map_err(|source| RunError::Write {
             path: path.to_path_buf(),
             source,
+        })
+    }
+
+    /// Writes a plot, by `draw`, as SVG to `svg`, and its PNG copy beside it (the
+    /// same name with `.png`, 1600 px wide, for pasting into a report); a machine
+    /// without fonts gets a PNG without text and a warning on stderr.
+    pub fn write_plot(
+        &mut self,
+        svg: &Path,
+        draw: impl FnOnce(&Path) -> Result<(), OutputError>,
+    ) -> Result<(), RunError> {
+        self.write(svg, draw)?;
+        let drawn = staged(svg);
+        self.write(&svg.with_extension("png"), |to| {
+            let report = svg_to_png(&drawn, to, PNG_WIDTH)?;
+            if let Some(warning) = report.warning {
+                eprintln!("warning: {warning}");
+            }
+            Ok(())
         })
     }
 

@@ -255,7 +255,7 @@ pub fn run_scenarios<C: Part>(
                 )
             })
             .collect();
-        staged.write(&out.join(format!("{prefix}_{name}.svg")), |to| {
+        staged.write_plot(&out.join(format!("{prefix}_{name}.svg")), |to| {
             crate::runtime::output::plot_displays(&run.history, &plots, to)
         })?;
         runs.push((scenario, run));

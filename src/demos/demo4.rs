@@ -848,7 +848,7 @@ pub fn run(
             history.write_csv(to)
         })?;
         let full = displays(&format!("Demo 4, {name}"), &DISPLAYS, None);
-        staged.write(&options.out.join(format!("demo4_{name}.svg")), |to| {
+        staged.write_plot(&options.out.join(format!("demo4_{name}.svg")), |to| {
             plot_displays(history, &full, to)
         })?;
         if scenario == Scenario::Step {
@@ -857,13 +857,13 @@ pub fn run(
                 &ONSET_DISPLAYS,
                 Some(ONSET),
             );
-            staged.write(&options.out.join("demo4_step_onset.svg"), |to| {
+            staged.write_plot(&options.out.join("demo4_step_onset.svg"), |to| {
                 plot_displays(history, &onset, to)
             })?;
         }
         responses.push(r);
     }
-    staged.write(&options.out.join("demo4_open_loops.svg"), |to| {
+    staged.write_plot(&options.out.join("demo4_open_loops.svg"), |to| {
         plot_bode("Demo 4: open loops (sampled, exact)", &bode, to)
     })?;
     let mut responses = responses.into_iter();

@@ -394,7 +394,7 @@ pub fn write_outputs(summary: &Summary, paths: &OutputPaths) -> Result<(), HyTes
     let combined = summary.combined()?;
     let mut files = StagedFiles::default();
     files.write(&paths.csv, |to| combined.write_csv(to))?;
-    files.write(&paths.plot, |to| {
+    files.write_plot(&paths.plot, |to| {
         plot_displays(&combined, &displays(t_stop), to)
     })?;
     if let Some(path) = &paths.json {
