@@ -320,6 +320,24 @@ impl SampledLinearModel {
     }
 }
 
+/// The test loop of the margins and transfer-function tests: an integrator held over
+/// `tau` behind one sample of delay, `L(z) = tau / (z (z - 1))`.
+#[cfg(test)]
+pub(super) fn delayed_integrator(tau: f64) -> SampledLinearModel {
+    SampledLinearModel {
+        tau,
+        f: DMatrix::from_row_slice(2, 2, &[0.0, 1.0, 0.0, 1.0]),
+        g: DMatrix::from_row_slice(2, 1, &[0.0, 1.0]),
+        c: DMatrix::from_row_slice(1, 2, &[tau, 0.0]),
+        d: DMatrix::zeros(1, 1),
+        continuous_states: 0,
+        state_names: vec!["d1".into(), "d2".into()],
+        input_names: vec!["u".into()],
+        output_names: vec!["y".into()],
+        frozen_states: Vec::new(),
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -450,18 +468,7 @@ mod tests {
         // w = pi / (3 tau), where |L| = tau, a gain margin of 20 dB; |L| = 1 at
         // w = 2 asin(tau / 2) / tau, with a phase margin of 90 - 1.5 w tau there.
         let tau = 0.1;
-        let sampled = SampledLinearModel {
-            tau,
-            f: DMatrix::from_row_slice(2, 2, &[0.0, 1.0, 0.0, 1.0]),
-            g: DMatrix::from_row_slice(2, 1, &[0.0, 1.0]),
-            c: DMatrix::from_row_slice(1, 2, &[tau, 0.0]),
-            d: DMatrix::zeros(1, 1),
-            continuous_states: 0,
-            state_names: vec!["d1".into(), "d2".into()],
-            input_names: vec!["u".into()],
-            output_names: vec!["y".into()],
-            frozen_states: Vec::new(),
-        };
+        let sampled = delayed_integrator(tau);
         let nyquist = std::f64::consts::PI / tau;
         let margins = sampled.margins("u", "y", 0.01, 0.99 * nyquist).unwrap();
         let wpc = std::f64::consts::PI / (3.0 * tau);

@@ -678,18 +678,7 @@ mod tests {
         // relative degree 2), no zeros, poles 0 (exactly, deadbeat) and 1, DC gain
         // infinite.
         let tau = 0.1;
-        let sampled = SampledLinearModel {
-            tau,
-            f: DMatrix::from_row_slice(2, 2, &[0.0, 1.0, 0.0, 1.0]),
-            g: DMatrix::from_row_slice(2, 1, &[0.0, 1.0]),
-            c: DMatrix::from_row_slice(1, 2, &[tau, 0.0]),
-            d: DMatrix::zeros(1, 1),
-            continuous_states: 0,
-            state_names: vec!["d1".into(), "d2".into()],
-            input_names: vec!["u".into()],
-            output_names: vec!["y".into()],
-            frozen_states: Vec::new(),
-        };
+        let sampled = super::super::frequency::delayed_integrator(tau);
         let g = sampled.transfer_function("u", "y").unwrap();
         assert_eq!(g.gain, tau);
         assert!(g.zeros.is_empty());
