@@ -150,12 +150,11 @@ fn run(args: Args) -> Result<(), Box<dyn std::error::Error>> {
     let mut gust = Vec::new();
     for tau_k in [0.01, 0.1] {
         model.set_parameter("t05", "c", &[tau_k])?;
-        model.outputs_at(0.0, &x0)?;
-        model.cut("air.ld.wm")?;
-        let sampled = model.linearize_sampled(0.0, &x0, &[GUST_INPUT], &[LATERAL_ACCELERATION]);
-        model.reconnect("air.ld.wm")?;
+        let sampled = model.with_cut(0.0, &x0, "air.ld.wm", |model, _| {
+            model.linearize_sampled(0.0, &x0, &[GUST_INPUT], &[LATERAL_ACCELERATION])
+        })?;
         let mut response =
-            sampled?.frequency_response(GUST_INPUT, LATERAL_ACCELERATION, &gust_omega)?;
+            sampled.frequency_response(GUST_INPUT, LATERAL_ACCELERATION, &gust_omega)?;
         response.output = format!("{LATERAL_ACCELERATION} (TAU = {tau_k} s)");
         gust.push(response);
     }

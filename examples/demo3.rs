@@ -142,7 +142,8 @@ fn run(args: Args) -> Result<(), Box<dyn std::error::Error>> {
     let x0 = model.initial_state().to_vec();
 
     // The 19 eigenvalues of the sampled closed loop, with their sources.
-    let sources = demo3::eigenvalue_sources(&mut model, 0.0, &x0)?;
+    let closed = model.linearize_sampled(0.0, &x0, &[], &[])?;
+    let sources = demo3::eigenvalue_sources(&closed)?;
     println!(
         "CLOSED LOOP, sampled every {tau} s: {} eigenvalues (s = ln(z) / TAU; deadbeat \
          sampler states left out)",
@@ -161,7 +162,7 @@ fn run(args: Args) -> Result<(), Box<dyn std::error::Error>> {
     for (k, (l, source)) in ordered.iter().enumerate() {
         println!("  {:>3}  {:>12.6}  {:>12.6}   {source}", k + 1, l.re, l.im);
     }
-    let counts = demo3::source_counts(&mut model, 0.0, &x0)?;
+    let counts = demo3::source_counts(&closed);
     println!("  sources, states with dynamics of their own (ae / guide):");
     for (source, guide) in SOURCES {
         let ours = counts.iter().find(|(s, _)| *s == source).map_or(0, |c| c.1);

@@ -31,7 +31,7 @@ use crate::components::{
     SampleHold, ScalarToVector, TustinIntegrator,
 };
 use crate::runtime::io::read_ax;
-use crate::runtime::linear::participation_in;
+use crate::runtime::linear::{participation_in, SampledLinearModel};
 use crate::runtime::{Model, Part};
 
 use super::demo1::Demo1;
@@ -202,12 +202,9 @@ fn group_of(state: &str) -> &'static str {
 /// eigenvalues, deadbeat states left out), each with the part of the model that
 /// dominates it: the group of states with the largest participation in it
 /// ([`participation_in`] on the sampled model's F at `z = e^(s tau)`).
-pub fn eigenvalue_sources<C: Part>(
-    model: &mut Model<C>,
-    t: f64,
-    x: &[f64],
+pub fn eigenvalue_sources(
+    sampled: &SampledLinearModel,
 ) -> Result<Vec<(Complex<f64>, &'static str)>, DemoError> {
-    let sampled = model.linearize_sampled(t, x, &[], &[])?;
     let mut sources = Vec::new();
     for s in sampled
         .s_eigenvalues()
@@ -239,13 +236,7 @@ pub fn eigenvalue_sources<C: Part>(
 /// states that read themselves: [`SampledLinearModel::recurrent`]), frozen ones left
 /// out. Their total is the number of finite eigenvalues.
 ///
-/// [`SampledLinearModel::recurrent`]: crate::runtime::linear::SampledLinearModel::recurrent
-pub fn source_counts<C: Part>(
-    model: &mut Model<C>,
-    t: f64,
-    x: &[f64],
-) -> Result<Vec<(&'static str, usize)>, DemoError> {
-    let sampled = model.linearize_sampled(t, x, &[], &[])?;
+pub fn source_counts(sampled: &SampledLinearModel) -> Vec<(&'static str, usize)> {
     let mut counts: Vec<(&'static str, usize)> = Vec::new();
     for (name, recurrent) in sampled.state_names.iter().zip(sampled.recurrent()) {
         if !recurrent {
@@ -257,5 +248,5 @@ pub fn source_counts<C: Part>(
             None => counts.push((g, 1)),
         }
     }
-    Ok(counts)
+    counts
 }

@@ -537,15 +537,12 @@ fn open_loop<C: Part>(
     (name, at, also): (&'static str, &str, Option<&'static str>),
     nyquist: f64,
 ) -> Result<(SampledLinearModel, LoopReport), Demo4Error> {
-    if let Some(also) = also {
-        model.outputs_at(0.0, x0)?;
-        model.cut(also)?;
-    }
-    let l = model.open_loop_sampled(0.0, x0, at);
-    if let Some(also) = also {
-        model.reconnect(also)?;
-    }
-    let l = l?;
+    let l = match also {
+        Some(also) => model.with_cut(0.0, x0, also, |model, _| {
+            model.open_loop_sampled(0.0, x0, at)
+        })?,
+        None => model.open_loop_sampled(0.0, x0, at)?,
+    };
     let (input, output) = match (l.input_names.first(), l.output_names.first()) {
         (Some(i), Some(o)) => (i.clone(), o.clone()),
         _ => {

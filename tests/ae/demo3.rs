@@ -18,9 +18,10 @@ fn demo3_has_the_guides_19_eigenvalues_and_sources() {
     // are chosen by its procedure (src/demos/demo3.rs).
     let mut model = demo3::build(&data_dir()).unwrap();
     let x0 = model.initial_state().to_vec();
-    let sources = demo3::eigenvalue_sources(&mut model, 0.0, &x0).unwrap();
+    let closed = model.linearize_sampled(0.0, &x0, &[], &[]).unwrap();
+    let sources = demo3::eigenvalue_sources(&closed).unwrap();
     assert_eq!(sources.len(), 19, "{sources:?}");
-    let counts = demo3::source_counts(&mut model, 0.0, &x0).unwrap();
+    let counts = demo3::source_counts(&closed);
     for (source, guide) in demo3::SOURCES {
         let ours = counts.iter().find(|(s, _)| *s == source).map_or(0, |c| c.1);
         assert_eq!(ours, guide, "{source}: {counts:?}");

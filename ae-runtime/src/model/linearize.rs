@@ -469,9 +469,12 @@ impl<C: Part> Model<C> {
         Ok(sampled)
     }
 
-    /// Runs `analysis` with input `at` cut (its value that of its source at `(t, x)`)
-    /// and the names of the signals that fed it, then reconnects it.
-    fn with_cut<R>(
+    /// Runs `analysis` with input `at` cut ([`Model::cut`], its value that of its
+    /// source at `(t, x)`), given the names of the signals that fed it, then
+    /// reconnects it, also when the analysis fails: a closed-loop response from a
+    /// connected input (a gust into the airframe), or a loop analysed with another
+    /// loop open.
+    pub fn with_cut<R>(
         &mut self,
         t: f64,
         x: &[f64],
