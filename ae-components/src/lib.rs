@@ -8,6 +8,7 @@
 mod actuator;
 mod atmosphere;
 pub mod blocks;
+pub mod earth;
 mod functions;
 mod gust;
 pub mod instruments;
@@ -25,6 +26,7 @@ pub use blocks::{
     Constant, Differentiator, DigitalPid, Gain, Integrator, Lag, Limiter, Pulse, SampleHold,
     ScalarToVector, Step, Summer, Switch, TustinIntegrator, VectorSummer, Washout,
 };
+pub use earth::Earth;
 pub use functions::{FunctionsOfOne, FunctionsOfTwo};
 pub use gust::Gust;
 pub use instruments::{Accelerometer, RateSensor};

@@ -17,6 +17,7 @@ mod demo1;
 mod demo3;
 mod demo4;
 mod dsl;
+mod earth;
 mod functions;
 mod hybrid;
 mod instruments;
