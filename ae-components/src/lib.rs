@@ -8,6 +8,8 @@
 mod actuator;
 mod atmosphere;
 pub mod blocks;
+mod engine;
+mod force_transform;
 mod functions;
 mod gust;
 pub mod instruments;
@@ -16,6 +18,8 @@ mod linear_lateral;
 mod linear_longitudinal;
 mod longitudinal_derivatives;
 mod noise;
+mod point_mass;
+mod station_accelerometers;
 pub mod turbulence;
 mod units;
 
@@ -25,6 +29,8 @@ pub use blocks::{
     Constant, Differentiator, DigitalPid, Gain, Integrator, Lag, Limiter, Pulse, SampleHold,
     ScalarToVector, Step, Summer, Switch, TustinIntegrator, VectorSummer, Washout,
 };
+pub use engine::Engine;
+pub use force_transform::ForceTransform;
 pub use functions::{FunctionsOfOne, FunctionsOfTwo};
 pub use gust::Gust;
 pub use instruments::{Accelerometer, RateSensor};
@@ -33,5 +39,7 @@ pub use linear_lateral::LinearLateral;
 pub use linear_longitudinal::LinearLongitudinal;
 pub use longitudinal_derivatives::LongitudinalDerivatives;
 pub use noise::{BandLimitedNoise, GaussianNoise};
+pub use point_mass::PointMass;
+pub use station_accelerometers::StationAccelerometers;
 pub use turbulence::WindModel;
 pub use units::Units;
