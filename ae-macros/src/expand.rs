@@ -649,11 +649,13 @@ fn doc_tables(component: &Component) -> String {
             } else {
                 String::new()
             };
+            // A `|` between SI and U.S. units (`m|ft`) would end the table cell, and
+            // the raw-identifier prefix of a keyword name (`r#fn`) is not the port's name.
             text.push_str(&format!(
                 "| `{}` | {size} | {} | {default} |{range} {} |\n",
-                item.name,
-                item.unit,
-                item.docs.join(" ")
+                item.name.to_string().trim_start_matches("r#"),
+                item.unit.to_string().replace('|', "\\|"),
+                item.docs.join(" ").replace('|', "\\|")
             ));
         }
         text.push('\n');
