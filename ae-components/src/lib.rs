@@ -6,6 +6,8 @@
 //! share one limited sensor machine ([`instruments`]).
 
 mod actuator;
+mod aero_forces;
+mod aero_parameters;
 mod atmosphere;
 pub mod blocks;
 mod functions;
@@ -20,6 +22,8 @@ pub mod turbulence;
 mod units;
 
 pub use actuator::{ControlSurface, HydraulicActuator};
+pub use aero_forces::AeroForces;
+pub use aero_parameters::AeroParameters;
 pub use atmosphere::StandardAtmosphere;
 pub use blocks::{
     Constant, Differentiator, DigitalPid, Gain, Integrator, Lag, Limiter, Pulse, SampleHold,

@@ -2,6 +2,7 @@
 //! Every test says where its expected numbers come from.
 
 mod actuator;
+mod aero;
 mod analysis;
 mod appendix_c;
 mod atmosphere;
