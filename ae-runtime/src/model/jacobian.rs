@@ -136,7 +136,11 @@ impl<C: Part> Model<C> {
             .map(|&k| (k, Pass::Outputs))
             .chain((0..instances.len()).map(|k| (k, Pass::States)))
             .chain((0..instances.len()).map(|k| (k, Pass::Samples)));
+        let mut output_rows = None;
         for (k, pass) in passes {
+            if pass != Pass::Outputs {
+                output_rows.get_or_insert(start.len() - 1);
+            }
             if pass == Pass::Samples {
                 integration_tape_end.get_or_insert(tape.len());
             }
@@ -205,6 +209,8 @@ impl<C: Part> Model<C> {
                     }
                 }
                 if pass == Pass::Outputs {
+                    // An instance evaluated twice (a loop of instances, not of
+                    // ports) gets rows again; its consumers after it read these.
                     row_of_output[off.y + local_row] = start.len() - 1;
                 }
                 let mut row_cols: Vec<u32> = contributions.iter().map(|c| c.0).collect();
@@ -232,6 +238,7 @@ impl<C: Part> Model<C> {
             .filter(|op| (cols[op.dst as usize] as usize) < self.nx)
             .collect();
         self.tape = tape;
+        self.output_rows = output_rows.unwrap_or(start.len() - 1);
         self.rows = SparseRows { start, cols };
         self.row_of_output = row_of_output;
         self.build_state_pattern();
@@ -434,7 +441,12 @@ impl<C: Part> Model<C> {
     }
 
     pub(super) fn state_row(&self, i: usize) -> usize {
-        self.ny + i
+        self.output_rows + i
+    }
+
+    /// The tape's row of sample update `j`.
+    pub(super) fn sample_row(&self, j: usize) -> usize {
+        self.output_rows + self.nx + j
     }
 
     /// Entries `(rows, columns)` of the last full Jacobian evaluation, dense.

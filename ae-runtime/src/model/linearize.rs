@@ -159,8 +159,8 @@ impl<C: Part> Model<C> {
             .collect::<Result<Vec<_>, _>>()
             .map_err(|e| ModelError::Sampling(e.to_string()))?;
         self.evaluate_jacobian(t, x, false);
-        let x_rows: Vec<usize> = states.iter().map(|&i| self.ny + i).collect();
-        let d_rows: Vec<usize> = samples.iter().map(|&j| self.ny + self.nx + j).collect();
+        let x_rows: Vec<usize> = states.iter().map(|&i| self.state_row(i)).collect();
+        let d_rows: Vec<usize> = samples.iter().map(|&j| self.sample_row(j)).collect();
         let d_cols: Vec<usize> = samples
             .iter()
             .map(|&j| self.first_sample_column + j)

@@ -251,6 +251,9 @@ pub struct Model<C: Part> {
     /// needs (an entry's column never changes along the chain rule).
     state_tape: Vec<ChainOp>,
     row_of_output: Vec<usize>,
+    /// Rows of outputs on the tape: one per output, more where an instance is
+    /// evaluated twice (see `wiring::order_through_instance_loops`).
+    output_rows: usize,
     /// df/dx by column (the integrator's sparse pattern), and how its values are
     /// assembled from the local Jacobians.
     state_pattern: crate::ode::SparsityPattern,
@@ -378,6 +381,7 @@ impl<C: Part> Model<C> {
             tape: Vec::new(),
             state_tape: Vec::new(),
             row_of_output: Vec::new(),
+            output_rows: 0,
             state_pattern: crate::ode::SparsityPattern {
                 n: total.x,
                 col_ptr: Vec::new(),

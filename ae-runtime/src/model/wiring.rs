@@ -230,6 +230,10 @@ pub(super) fn evaluation_order(
     if order.len() == n {
         return Ok(order);
     }
+    if let Some(order) = order_through_instance_loops(instances, offsets, source, owner_of_output)
+    {
+        return Ok(order);
+    }
     // Walk the loop among the instances left, naming the ports on the way.
     let left: Vec<usize> = (0..n).filter(|k| !order.contains(k)).collect();
     let mut path = Vec::new();
@@ -259,6 +263,94 @@ pub(super) fn evaluation_order(
             path.join(", ")
         ),
     })
+}
+
+/// An evaluation order for instances that form a loop while their ports do not, as in
+/// a six-degree-of-freedom model: RB's velocity (from its states) feeds EA, and EA's
+/// gravity feeds RB's accelerations; RB's body velocity feeds AP and AF, whose forces
+/// feed RB's accelerations again. An instance in such a loop is evaluated more than
+/// once: first for the outputs that the inputs already known determine, again when
+/// the rest are in, so an instance can appear in the order twice or more. Every
+/// evaluation computes all of an instance's outputs; an output counts from the first
+/// evaluation after the outputs it reads (through the component's feedthrough pattern)
+/// are final, and later evaluations give it the same value. `None` when the outputs
+/// themselves form a loop: a true algebraic loop.
+///
+/// Work is linear in the ports and links: a worklist of outputs whose reads are all
+/// final, an instance taken first when all its outputs can be final at once, else one
+/// where some can.
+fn order_through_instance_loops(
+    instances: &[Instance],
+    offsets: &[Offsets],
+    source: &[Option<usize>],
+    owner_of_output: &[usize],
+) -> Option<Vec<usize>> {
+    let n = instances.len();
+    let ny = owner_of_output.len();
+    // pending[y]: the outputs y reads that are not final yet; readers[y]: who reads y.
+    let mut pending = vec![0usize; ny];
+    let mut readers: Vec<Vec<usize>> = vec![Vec::new(); ny];
+    for (b, instance) in instances.iter().enumerate() {
+        for &(r, j) in instance.meta.dydu {
+            if let Some(y) = source[offsets[b].u + j as usize] {
+                let reader = offsets[b].y + r as usize;
+                pending[reader] += 1;
+                readers[y].push(reader);
+            }
+        }
+    }
+    let outputs = |k: usize| offsets[k].y..offsets[k].y + instances[k].meta.ny();
+    let mut left: Vec<usize> = (0..n).map(|k| instances[k].meta.ny()).collect();
+    let mut ready: Vec<usize> = (0..n)
+        .map(|k| outputs(k).filter(|&y| pending[y] == 0).count())
+        .collect();
+    let mut done = vec![false; ny];
+    let mut complete = vec![false; n];
+    let mut whole: std::collections::VecDeque<usize> =
+        (0..n).filter(|&k| ready[k] == left[k]).collect();
+    let mut partial: std::collections::VecDeque<usize> =
+        (0..n).filter(|&k| ready[k] > 0 && ready[k] < left[k]).collect();
+    let mut order = Vec::new();
+    let mut finished = 0;
+    while finished < n {
+        let k = loop {
+            if let Some(k) = whole.pop_front() {
+                if !complete[k] && ready[k] == left[k] {
+                    break k;
+                }
+            } else if let Some(k) = partial.pop_front() {
+                if !complete[k] && ready[k] > 0 {
+                    break k;
+                }
+            } else {
+                return None;
+            }
+        };
+        order.push(k);
+        let now: Vec<usize> = outputs(k).filter(|&y| !done[y] && pending[y] == 0).collect();
+        left[k] -= now.len();
+        ready[k] -= now.len();
+        if left[k] == 0 {
+            complete[k] = true;
+            finished += 1;
+        }
+        for y in now {
+            done[y] = true;
+            for &z in &readers[y] {
+                pending[z] -= 1;
+                if pending[z] == 0 {
+                    let owner = owner_of_output[z];
+                    ready[owner] += 1;
+                    if ready[owner] == left[owner] {
+                        whole.push_back(owner);
+                    } else {
+                        partial.push_back(owner);
+                    }
+                }
+            }
+        }
+    }
+    Some(order)
 }
 
 impl<C: Part> Model<C> {
