@@ -30,7 +30,9 @@ pub mod table;
 pub use component::{
     Component, ComponentMeta, Direction, JacobianBlocks, ParameterError, Port, SampleJacobianBlocks,
 };
-pub use model::{Instance, Link, Model, ModelError, Part, Signal, Step};
+pub use model::{
+    Instance, Link, Model, ModelError, Part, Signal, Step, Trim, TrimError, TrimReport,
+};
 pub use ode::{OdeSystem, SparsityPattern};
 pub use simulation::{Simulation, SimulationError};
 pub use solve::{simulate, Event, LinearSolver, Method, RunSummary, SimOptions, SolveError, Stats};

@@ -26,4 +26,5 @@ mod monte_carlo;
 mod noise;
 mod sampled;
 mod structure;
+mod trim;
 mod turbulence;

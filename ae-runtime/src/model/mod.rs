@@ -11,7 +11,7 @@
 //! One job per file: `parts` (what a model is made of), `wiring` (links and the
 //! evaluation order), `jacobian` (the chain-rule tape), `names` (paths, labels,
 //! setters), `discrete` (switches, samples, clocks, random streams), `linearize`,
-//! `aux` (EASY5 files), `system` (the integrators' view).
+//! `aux` (EASY5 files), `system` (the integrators' view), `trim` (steady states).
 
 mod aux;
 mod discrete;
@@ -20,10 +20,15 @@ mod linearize;
 mod names;
 mod parts;
 mod system;
+mod trim;
 mod wiring;
 
 pub use names::Signal;
 pub use parts::{checks, join_path, Instance, Link, Part, Step};
+pub use trim::{
+    ConditionKind, Trim, TrimCondition, TrimError, TrimMethod, TrimReport, TrimStep, TrimUnknown,
+    UnknownKind,
+};
 
 use discrete::Clock;
 use jacobian::{block_starts, Assembly, ChainOp, SparseRows};
