@@ -32,4 +32,5 @@ mod point_mass;
 mod sampled;
 mod station_accelerometers;
 mod structure;
+mod trim;
 mod turbulence;
