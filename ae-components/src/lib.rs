@@ -16,6 +16,7 @@ mod linear_lateral;
 mod linear_longitudinal;
 mod longitudinal_derivatives;
 mod noise;
+mod rigid_body;
 pub mod turbulence;
 mod units;
 
@@ -33,5 +34,6 @@ pub use linear_lateral::LinearLateral;
 pub use linear_longitudinal::LinearLongitudinal;
 pub use longitudinal_derivatives::LongitudinalDerivatives;
 pub use noise::{BandLimitedNoise, GaussianNoise};
+pub use rigid_body::RigidBody;
 pub use turbulence::WindModel;
 pub use units::Units;

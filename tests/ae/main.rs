@@ -24,6 +24,7 @@ mod lookup2;
 mod model;
 mod monte_carlo;
 mod noise;
+mod rigid_body;
 mod sampled;
 mod structure;
 mod turbulence;
