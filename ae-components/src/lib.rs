@@ -23,6 +23,7 @@ mod longitudinal_derivatives;
 mod noise;
 mod point_mass;
 mod station_accelerometers;
+mod rigid_body;
 pub mod turbulence;
 mod units;
 
@@ -47,5 +48,6 @@ pub use longitudinal_derivatives::LongitudinalDerivatives;
 pub use noise::{BandLimitedNoise, GaussianNoise};
 pub use point_mass::PointMass;
 pub use station_accelerometers::StationAccelerometers;
+pub use rigid_body::RigidBody;
 pub use turbulence::WindModel;
 pub use units::Units;

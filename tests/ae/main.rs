@@ -29,6 +29,7 @@ mod model;
 mod monte_carlo;
 mod noise;
 mod point_mass;
+mod rigid_body;
 mod sampled;
 mod station_accelerometers;
 mod structure;
