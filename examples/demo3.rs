@@ -117,13 +117,7 @@ fn main() {
 }
 
 fn run(args: Args) -> Result<(), Box<dyn std::error::Error>> {
-    if !(args.t_stop > 0.0 && args.t_stop.is_finite()) {
-        return Err(format!(
-            "--t-stop {} must be a positive number of seconds",
-            args.t_stop
-        )
-        .into());
-    }
+    ae::demos::check_t_stop(args.t_stop)?;
     let files = [
         "demo3_gust.csv",
         "demo3_turn.csv",

@@ -17,6 +17,7 @@ mod control;
 mod demo1;
 mod demo3;
 mod demo4;
+mod demo5;
 mod dsl;
 mod earth;
 mod engine;
