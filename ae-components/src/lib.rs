@@ -22,8 +22,8 @@ mod linear_longitudinal;
 mod longitudinal_derivatives;
 mod noise;
 mod point_mass;
-mod station_accelerometers;
 mod rigid_body;
+mod station_accelerometers;
 pub mod turbulence;
 mod units;
 
@@ -47,7 +47,7 @@ pub use linear_longitudinal::LinearLongitudinal;
 pub use longitudinal_derivatives::LongitudinalDerivatives;
 pub use noise::{BandLimitedNoise, GaussianNoise};
 pub use point_mass::PointMass;
-pub use station_accelerometers::StationAccelerometers;
 pub use rigid_body::RigidBody;
+pub use station_accelerometers::StationAccelerometers;
 pub use turbulence::WindModel;
 pub use units::Units;

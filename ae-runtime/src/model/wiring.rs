@@ -230,8 +230,7 @@ pub(super) fn evaluation_order(
     if order.len() == n {
         return Ok(order);
     }
-    if let Some(order) = order_through_instance_loops(instances, offsets, source, owner_of_output)
-    {
+    if let Some(order) = order_through_instance_loops(instances, offsets, source, owner_of_output) {
         return Ok(order);
     }
     // Walk the loop among the instances left, naming the ports on the way.
@@ -308,8 +307,9 @@ fn order_through_instance_loops(
     let mut complete = vec![false; n];
     let mut whole: std::collections::VecDeque<usize> =
         (0..n).filter(|&k| ready[k] == left[k]).collect();
-    let mut partial: std::collections::VecDeque<usize> =
-        (0..n).filter(|&k| ready[k] > 0 && ready[k] < left[k]).collect();
+    let mut partial: std::collections::VecDeque<usize> = (0..n)
+        .filter(|&k| ready[k] > 0 && ready[k] < left[k])
+        .collect();
     let mut order = Vec::new();
     let mut finished = 0;
     while finished < n {
@@ -327,7 +327,9 @@ fn order_through_instance_loops(
             }
         };
         order.push(k);
-        let now: Vec<usize> = outputs(k).filter(|&y| !done[y] && pending[y] == 0).collect();
+        let now: Vec<usize> = outputs(k)
+            .filter(|&y| !done[y] && pending[y] == 0)
+            .collect();
         left[k] -= now.len();
         ready[k] -= now.len();
         if left[k] == 0 {
