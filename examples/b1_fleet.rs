@@ -6,12 +6,18 @@
 //! and the time to build the model.
 //!
 //! `cargo run --release --example b1_fleet -- --n 1,10,100,1000 --rtol 1e-8 --json out/b1.json`
+//!
+//! `--airframe components` builds each copy from the library's components (RB, EA
+//! flat, AP, AF, four EN/XF, two GU: `ae::demos::b1_components`, 21 states a copy, B1's
+//! 19 and the gusts' two) instead of the one-component airframe (`dsl`, the default,
+//! which the speed figures measure); the final states are reported in B1's order.
 
 use std::hint::black_box;
 use std::time::Instant;
 
 use ae::demos::b1::{self, HandFleet, STATES};
-use ae::runtime::{OdeSystem, SimOptions};
+use ae::demos::b1_components::{self, COPY_STATES, SPEC_TO_COPY};
+use ae::runtime::{Model, ModelError, OdeSystem, Part, SimOptions, Simulation};
 use clap::Parser;
 
 #[derive(Parser)]
@@ -28,6 +34,17 @@ struct Args {
     /// Write the runs as a JSON array to this file.
     #[arg(long)]
     json: Option<std::path::PathBuf>,
+    /// How each copy is built.
+    #[arg(long, value_enum, default_value_t = Airframe::Dsl)]
+    airframe: Airframe,
+}
+
+#[derive(Clone, Copy, PartialEq, clap::ValueEnum)]
+enum Airframe {
+    /// One DSL component holding B1's equations (19 states a copy)
+    Dsl,
+    /// RB, EA, AP, AF, four EN/XF and two GU (21 states a copy)
+    Components,
 }
 
 #[derive(serde::Serialize)]
@@ -65,7 +82,31 @@ fn time_call(batch: usize, repeats: usize, mut f: impl FnMut()) -> f64 {
     median(samples)
 }
 
-fn run_one(n: usize, rtol: f64, runs: usize) -> Result<Run, Box<dyn std::error::Error>> {
+/// `runs` timed simulations of the fleet `build` makes; the median wall time and the
+/// last run.
+fn simulate<C: Part>(
+    build: impl Fn() -> Result<Model<C>, ModelError>,
+    options: &SimOptions,
+    runs: usize,
+) -> Result<(f64, Simulation), Box<dyn std::error::Error>> {
+    let mut walls = Vec::new();
+    let mut last = None;
+    for _ in 0..runs.max(1) {
+        let mut model = build()?;
+        let started = Instant::now();
+        let run = model.simulate(options, &[])?;
+        walls.push(started.elapsed().as_secs_f64());
+        last = Some(run);
+    }
+    Ok((median(walls), last.ok_or("no run")?))
+}
+
+fn run_one(
+    n: usize,
+    rtol: f64,
+    runs: usize,
+    airframe: Airframe,
+) -> Result<Run, Box<dyn std::error::Error>> {
     let options = SimOptions {
         t_stop: 100.0,
         dt_out: 100.0,
@@ -73,30 +114,33 @@ fn run_one(n: usize, rtol: f64, runs: usize) -> Result<Run, Box<dyn std::error::
         atol: rtol,
         ..SimOptions::default()
     };
-    let mut walls = Vec::new();
-    let mut last = None;
-    for _ in 0..runs.max(1) {
-        let mut model = b1::fleet(n)?;
-        let started = Instant::now();
-        let run = model.simulate(&options, &[])?;
-        walls.push(started.elapsed().as_secs_f64());
-        last = Some(run);
-    }
-    let run = last.ok_or("no run")?;
+    // Where B1's 19 states of a copy lie: a stride and their places in a copy.
+    let (wall_s, run, stride, places) = match airframe {
+        Airframe::Dsl => {
+            let (wall, run) = simulate(|| b1::fleet(n), &options, runs)?;
+            (wall, run, STATES, (0..STATES).collect::<Vec<_>>())
+        }
+        Airframe::Components => {
+            let (wall, run) = simulate(|| b1_components::fleet(n), &options, runs)?;
+            (wall, run, COPY_STATES, SPEC_TO_COPY.to_vec())
+        }
+    };
+    let copy =
+        |x: &[f64], i: usize| -> Vec<f64> { places.iter().map(|&c| x[i * stride + c]).collect() };
     let stats = run.stats;
     let x = &run.final_state;
     Ok(Run {
         n,
         rtol,
-        wall_s: median(walls),
+        wall_s,
         steps: stats.steps,
         rejected_steps: stats.rejected_steps,
         rhs_evaluations: stats.rhs_evaluations,
         jacobian_evaluations: stats.jacobian_evaluations,
         lu_factorizations: stats.factorizations,
         newton_iterations: stats.newton_iterations,
-        final_copy0: x[..STATES].to_vec(),
-        final_copy_n1: x[(n - 1) * STATES..n * STATES].to_vec(),
+        final_copy0: copy(x, 0),
+        final_copy_n1: copy(x, n - 1),
     })
 }
 
@@ -193,7 +237,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     for &n in &args.n {
         for &rtol in &args.rtol {
             eprintln!("running N = {n}, rtol = {rtol:e} ({} runs) ...", args.runs);
-            let run = run_one(n, rtol, args.runs)?;
+            let run = run_one(n, rtol, args.runs, args.airframe)?;
             println!(
                 "{:>6} {:>8.0e} {:>10.4} {:>7} {:>9} {:>7} {:>7} {:>9}",
                 run.n,

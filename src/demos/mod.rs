@@ -2,6 +2,7 @@
 
 pub mod atmosphere;
 pub mod b1;
+pub mod b1_components;
 pub mod demo1;
 pub mod demo2;
 pub mod demo3;

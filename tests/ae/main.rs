@@ -7,6 +7,7 @@ mod analysis;
 mod appendix_c;
 mod atmosphere;
 mod b1;
+mod b1_components;
 mod bad_api;
 mod bad_files;
 mod bad_inputs;

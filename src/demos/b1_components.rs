@@ -1,0 +1,139 @@
+//! Benchmark B1's airframe built from the library's components (B1-fleet.md: RB, EA
+//! flat, AP, AF with constant derivatives, four EN/XF engines, two GU gusts), the
+//! same equations as [`super::b1::HandFleet`] copy by copy. Each copy has 21 states:
+//! B1's 19 and the two gusts' frozen states.
+
+use crate::components::{
+    AeroForces, AeroParameters, Earth, Engine, ForceTransform, Gust, RigidBody, VectorSummer,
+};
+use crate::runtime::{Model, ModelError, Part};
+
+use super::b1::gust_start;
+
+crate::model! {
+    /// One B1 airframe from components.
+    pub struct B1Copy {
+        rb: RigidBody,
+        ea: Earth,
+        ap: AeroParameters,
+        af: AeroForces,
+        en: [Engine; 4],
+        xf: [ForceTransform; 4],
+        gu: Gust,
+        gu11: Gust,
+        wind: VectorSummer,
+        fs: VectorSummer,
+        fsum: VectorSummer,
+        ms: VectorSummer,
+        msum: VectorSummer,
+        ftot: VectorSummer,
+        mtot: VectorSummer,
+    }
+    connect {
+        rb => ea;
+        ea => rb;
+        rb.uvw => ap.uvw;
+        rb.tnb => ap.tnb;
+        rb.uvw => af.uvw;
+        rb.pqr => af.pqr;
+        ap => af;
+        gu.wm => wind.u1;
+        gu11.wm => wind.u2;
+        wind.y => ap.uw;
+        en[k] => xf[k];
+        xf[0].fcg => fs.u1;
+        xf[1].fcg => fs.u2;
+        xf[2].fcg => fs.u3;
+        fs.y => fsum.u1;
+        xf[3].fcg => fsum.u2;
+        xf[0].mcg => ms.u1;
+        xf[1].mcg => ms.u2;
+        xf[2].mcg => ms.u3;
+        ms.y => msum.u1;
+        xf[3].mcg => msum.u2;
+        af.fab => ftot.u1;
+        fsum.y => ftot.u2;
+        ftot.y => rb.fb;
+        af.mab => mtot.u1;
+        msum.y => mtot.u2;
+        mtot.y => rb.mb;
+    }
+}
+
+crate::model! {
+    /// The fleet from components.
+    pub struct ComponentFleet { copies: Vec<B1Copy> }
+    connect {}
+}
+
+/// B1's nondimensional derivatives as AF's inputs (B1-fleet.md's tables; controls
+/// held at zero, Cm1 = 0).
+pub const DERIVATIVES: [(&str, f64); 20] = [
+    ("cxo", -0.043),
+    ("cxu", -0.10797),
+    ("cxa", 0.21928),
+    ("czo", -0.65),
+    ("czu", -1.4136),
+    ("cza", -4.9199),
+    ("czq", -5.9215),
+    ("zad", 5.8947),
+    ("cmo", 0.0),
+    ("cmu", 0.10425),
+    ("cma", -1.0233),
+    ("cmq", -23.921),
+    ("mad", -6.3136),
+    ("cyb", -0.87696),
+    ("clb", -0.27975),
+    ("clp", -0.32948),
+    ("clr", 0.30403),
+    ("cnb", 0.19462),
+    ("cnp", -0.040735),
+    ("cnr", -0.27367),
+];
+
+/// The engines' spanwise positions, m.
+pub const ENGINE_Y: [f64; 4] = [-21.0, -12.0, 12.0, 21.0];
+
+/// The fleet of `n` component-built copies, each with B1's data and its gust start.
+pub fn fleet(n: usize) -> Result<Model<ComponentFleet>, ModelError> {
+    let mut model = ComponentFleet {
+        copies: vec![B1Copy::default(); n],
+    }
+    .build()?;
+    for i in 0..n {
+        configure(&mut model, &format!("copies[{i}]."), gust_start(i))?;
+    }
+    Ok(model)
+}
+
+/// Gives the copy under `prefix` (`"copies[3]."`, or `""` for a lone copy) B1's data.
+pub fn configure<C: Part>(model: &mut Model<C>, prefix: &str, tst: f64) -> Result<(), ModelError> {
+    let path = |item: &str| format!("{prefix}{item}");
+    for (name, value) in DERIVATIVES {
+        model.set_input(&path(&format!("af.{name}")), &[value])?;
+    }
+    model.set_input(&path("ap.rho"), &[2.0 * 8474.0 / (235.92 * 235.92)])?;
+    model.set_parameter(&path("ea"), "mode", &[0.0])?;
+    for (k, y) in ENGINE_Y.iter().enumerate() {
+        model.set_parameter(&path(&format!("xf[{k}]")), "loc", &[0.0, *y, 0.0])?;
+    }
+    for summer in ["fs", "ms"] {
+        model.set_parameter(&path(summer), "c3", &[1.0])?;
+    }
+    for (gust, axis) in [("gu", 2.0), ("gu11", 3.0)] {
+        model.set_parameter(&path(gust), "axs", &[axis])?;
+        model.set_parameter(&path(gust), "len", &[5.0])?;
+        model.set_input(&path(&format!("{gust}.mag")), &[10.0])?;
+        model.set_input(&path(&format!("{gust}.tst")), &[tst])?;
+    }
+    Ok(())
+}
+
+/// Where B1's 19 states of a copy (q, w, VEL, POS, T1..T4, a_f, b_f) lie among the
+/// copy's 21 (rb's quat, omega, vcg; ea's pos; ap's aaa, bbb; the engines; the gusts).
+pub const SPEC_TO_COPY: [usize; 19] = [
+    0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 15, 16, 17, 18, 13, 14,
+];
+
+/// States per component-built copy.
+pub const COPY_STATES: usize = 21;

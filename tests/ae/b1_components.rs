@@ -1,0 +1,97 @@
+//! Benchmark B1's airframe built from RB, EA, AP, AF, EN, XF and GU against the
+//! hand-written plain-Rust copy of B1-fleet.md's equations (`HandFleet`): the
+//! derivative and the Jacobian agree to 1e-12 at seeded random states.
+
+use ae::demos::b1::{HandFleet, STATES};
+use ae::demos::b1_components::{fleet, COPY_STATES, SPEC_TO_COPY};
+use ae::runtime::ode::OdeSystem;
+use rand::{Rng, SeedableRng};
+
+/// A random state of copy `i` in B1's order, near the flight condition: a unit
+/// quaternion, rates to 0.2 rad/s, velocity 235.92 m/s give or take 20, thrusts around
+/// 45,500 N, filter states to 0.1 rad.
+fn random_spec_state(rng: &mut rand::rngs::StdRng) -> [f64; STATES] {
+    let mut x = [0.0; STATES];
+    let q: [f64; 4] = std::array::from_fn(|k| {
+        if k == 0 {
+            1.0
+        } else {
+            rng.random_range(-0.3..0.3)
+        }
+    });
+    let norm = q.iter().map(|v| v * v).sum::<f64>().sqrt();
+    for k in 0..4 {
+        // Off the unit sphere by up to 1e-3, so the stabilising term is exercised.
+        x[k] = q[k] / norm * (1.0 + rng.random_range(-1e-3..1e-3));
+    }
+    for rate in &mut x[4..7] {
+        *rate = rng.random_range(-0.2..0.2);
+    }
+    x[7] = 235.92 + rng.random_range(-20.0..20.0);
+    x[8] = rng.random_range(-10.0..10.0);
+    x[9] = rng.random_range(-10.0..10.0);
+    for position in &mut x[10..13] {
+        *position = rng.random_range(-1000.0..1000.0);
+    }
+    for thrust in &mut x[13..17] {
+        *thrust = 45500.0 + rng.random_range(-5000.0..5000.0);
+    }
+    x[17] = rng.random_range(-0.1..0.1);
+    x[18] = rng.random_range(-0.1..0.1);
+    x
+}
+
+#[test]
+fn b1_from_components_has_the_hand_written_derivative_and_jacobian() {
+    let n = 3;
+    let mut model = fleet(n).unwrap();
+    assert_eq!(model.n_states(), n * COPY_STATES);
+    let mut rng = rand::rngs::StdRng::seed_from_u64(1919);
+    for trial in 0..20 {
+        // Before the gusts half the time, inside their windows (from 1, 1.5, 2 s for
+        // 5 s) the other half. (After a window `initialize_switches` leaves GU's
+        // switch at "during", not "after": a start past two thresholds moves it once.)
+        let t = if trial % 2 == 0 {
+            rng.random_range(1.0..6.0)
+        } else {
+            rng.random_range(0.0..1.0)
+        };
+        let specs: Vec<[f64; STATES]> = (0..n).map(|_| random_spec_state(&mut rng)).collect();
+        let mut x = vec![0.0; n * COPY_STATES];
+        for (i, spec) in specs.iter().enumerate() {
+            for (k, &c) in SPEC_TO_COPY.iter().enumerate() {
+                x[i * COPY_STATES + c] = spec[k];
+            }
+        }
+        // The gusts' switches as a run reaching t has them (on inside the window).
+        let x = model.initialize_switches(t, &x).unwrap();
+        let mut dx = vec![0.0; x.len()];
+        model.rhs(t, &x, &mut dx);
+        let mut jac = faer::Mat::<f64>::zeros(x.len(), x.len());
+        model.jacobian(t, &x, jac.as_mut());
+        for (i, spec) in specs.iter().enumerate() {
+            let mut hand = [0.0; STATES];
+            HandFleet::copy_rhs(i, t, spec, &mut hand);
+            let mut hand_jac = [[0.0; STATES]; STATES];
+            HandFleet::copy_jacobian(i, t, spec, &mut hand_jac);
+            let scale = hand.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+            for (k, &c) in SPEC_TO_COPY.iter().enumerate() {
+                let ours = dx[i * COPY_STATES + c];
+                assert!(
+                    (ours - hand[k]).abs() <= 1e-12 * hand[k].abs().max(1e-3 * scale),
+                    "t {t}, copy {i}, state {k}: {ours} against {}",
+                    hand[k]
+                );
+                let row_scale = hand_jac[k].iter().fold(0.0f64, |m, v| m.max(v.abs()));
+                for (l, &d) in SPEC_TO_COPY.iter().enumerate() {
+                    let ours = jac[(i * COPY_STATES + c, i * COPY_STATES + d)];
+                    assert!(
+                        (ours - hand_jac[k][l]).abs() <= 1e-12 * row_scale.max(1e-300),
+                        "t {t}, copy {i}, d state {k} / d state {l}: {ours} against {}",
+                        hand_jac[k][l]
+                    );
+                }
+            }
+        }
+    }
+}
