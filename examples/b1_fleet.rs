@@ -7,10 +7,11 @@
 //!
 //! `cargo run --release --example b1_fleet -- --n 1,10,100,1000 --rtol 1e-8 --json out/b1.json`
 //!
-//! `--airframe components` builds each copy from the library's components (RB, EA
-//! flat, AP, AF, four EN/XF, two GU: `ae::demos::b1_components`, 21 states a copy, B1's
-//! 19 and the gusts' two) instead of the one-component airframe (`dsl`, the default,
-//! which the speed figures measure); the final states are reported in B1's order.
+//! Each copy is built from the library's components (`--airframe components`, the
+//! default: RB, EA flat, AP, AF, four EN/XF, two GU, `ae::demos::b1_components`, 21
+//! states a copy, B1's 19 and the gusts' two) or as one DSL component holding B1's
+//! equations (`--airframe dsl`); the final states are reported in B1's order. The speed
+//! figures compare the one-component fleet with the hand-written one.
 
 use std::hint::black_box;
 use std::time::Instant;
@@ -35,7 +36,7 @@ struct Args {
     #[arg(long)]
     json: Option<std::path::PathBuf>,
     /// How each copy is built.
-    #[arg(long, value_enum, default_value_t = Airframe::Dsl)]
+    #[arg(long, value_enum, default_value_t = Airframe::Components)]
     airframe: Airframe,
 }
 
