@@ -9,6 +9,7 @@ use crate::components::{
 use crate::runtime::{Model, ModelError, Part};
 
 use super::b1::gust_start;
+use super::demo5::ENGINE_Y;
 
 crate::model! {
     /// One B1 airframe from components.
@@ -90,9 +91,6 @@ pub const DERIVATIVES: [(&str, f64); 20] = [
     ("cnp", -0.040735),
     ("cnr", -0.27367),
 ];
-
-/// The engines' spanwise positions, m.
-pub const ENGINE_Y: [f64; 4] = [-21.0, -12.0, 12.0, 21.0];
 
 /// The fleet of `n` component-built copies, each with B1's data and its gust start.
 pub fn fleet(n: usize) -> Result<Model<ComponentFleet>, ModelError> {
