@@ -86,14 +86,17 @@ impl Partition {
     }
 }
 
-/// Elimination of one block's pattern in its own order with diagonal pivots, worked
-/// out once and shared by every block of the same pattern (all the copies of a fleet):
-/// where the fill goes, and the list of multiply-adds a factorisation performs. The
-/// factors live in a compact array, `nnz` values a block, in column-major order of the
-/// filled pattern.
+/// Elimination of one block's pattern with diagonal pivots in an order that keeps the
+/// fill small ([`markowitz_order`]), worked out once and shared by every block of the
+/// same pattern (all the copies of a fleet): where the fill goes, and the list of
+/// multiply-adds a factorisation performs. The factors live in a compact array, `nnz`
+/// values a block, in column-major order of the filled pattern; rows and columns are
+/// numbered by elimination step.
 struct Symbolic {
     m: usize,
     nnz: usize,
+    /// The elimination step of each of the block's states (local index).
+    position: Vec<usize>,
     /// Place of `(k, k)`.
     diagonal: Vec<u32>,
     /// `L` below the diagonal by column: `(row, place)`, column `k` from `lower_start[k]`.
@@ -110,9 +113,13 @@ struct Symbolic {
 impl Symbolic {
     /// From the block's structural non-zeros `(row, column)`, local, the diagonal included.
     fn new(m: usize, entries: &[(usize, usize)]) -> Symbolic {
+        let mut position = vec![0; m];
+        for (step, k) in markowitz_order(m, entries).into_iter().enumerate() {
+            position[k] = step;
+        }
         let mut filled = vec![false; m * m];
         for &(i, j) in entries {
-            filled[j * m + i] = true;
+            filled[position[j] * m + position[i]] = true;
         }
         for k in 0..m {
             filled[k * m + k] = true;
@@ -140,6 +147,7 @@ impl Symbolic {
         let mut symbolic = Symbolic {
             m,
             nnz: nnz as usize,
+            position,
             diagonal: (0..m).map(|k| at(k, k)).collect(),
             lower: Vec::new(),
             lower_start: Vec::with_capacity(m + 1),
@@ -172,8 +180,9 @@ impl Symbolic {
         symbolic
     }
 
-    /// Place of `(i, j)` of the filled pattern among the block's values.
+    /// Place of `(i, j)` (local indices) of the filled pattern among the block's values.
     fn place(&self, i: usize, j: usize) -> usize {
+        let (i, j) = (self.position[i], self.position[j]);
         let found = if i == j {
             Some(self.diagonal[j])
         } else if i > j {
@@ -188,7 +197,8 @@ impl Symbolic {
     }
 
     /// Factorises `LANES` blocks of this pattern at once, `a` their compact values lane
-    /// by lane, in place with diagonal pivots. A lane whose pivot falls below
+    /// by lane, in place with diagonal pivots; each diagonal place ends holding the
+    /// reciprocal of its pivot. A lane whose pivot falls below
     /// [`PIVOT_THRESHOLD`] times the largest entry below it (or is zero or NaN) needs row
     /// interchanges: it comes back `false`, its values meaningless.
     fn factor(&self, a: &mut [Lanes]) -> [bool; LANES] {
@@ -209,6 +219,9 @@ impl Symbolic {
                     pivot[lane].abs() >= PIVOT_THRESHOLD * largest[lane] && pivot[lane] != 0.0;
                 inverse[lane] = 1.0 / pivot[lane];
             }
+            // Nothing after step k reads the pivot: its place keeps the reciprocal, so
+            // that the solves multiply.
+            a[self.diagonal[k] as usize] = inverse;
             for &(_, p) in lower {
                 for (v, inv) in a[p as usize].iter_mut().zip(&inverse) {
                     *v *= inv;
@@ -224,7 +237,8 @@ impl Symbolic {
         good
     }
 
-    /// Solves `LANES` systems at once with the factors of [`Self::factor`], in place.
+    /// Solves `LANES` systems at once with the factors of [`Self::factor`], in place;
+    /// `x[step]` is the value of the state eliminated at `step`.
     fn solve(&self, a: &[Lanes], x: &mut [Lanes]) {
         for k in 0..self.m {
             let xk = x[k];
@@ -241,11 +255,49 @@ impl Symbolic {
                     *s += u * xj;
                 }
             }
-            let diagonal = a[self.diagonal[k] as usize];
-            for ((v, s), d) in x[k].iter_mut().zip(&sum).zip(&diagonal) {
-                *v = (*v - s) / d;
+            let reciprocal = a[self.diagonal[k] as usize];
+            for ((v, s), r) in x[k].iter_mut().zip(&sum).zip(&reciprocal) {
+                *v = (*v - s) * r;
             }
         }
+    }
+}
+
+/// An elimination order of a block with structural non-zeros `entries` (local
+/// `(row, column)`): at each step the state whose remaining row and column would make
+/// the fewest multiply-adds (Markowitz's rule, ties to the lowest index), the fill it
+/// makes counted for the steps after. A B1 airframe's 19 states: 132 factor entries and
+/// 193 multiply-adds, against 176 and 423 in their natural order. Pivots stay on the
+/// diagonal; the threshold test guards their size.
+fn markowitz_order(m: usize, entries: &[(usize, usize)]) -> Vec<usize> {
+    let mut filled = vec![false; m * m];
+    for &(i, j) in entries {
+        filled[j * m + i] = true;
+    }
+    let mut remaining: Vec<usize> = (0..m).collect();
+    let mut order = Vec::with_capacity(m);
+    loop {
+        let below = |k: usize, filled: &[bool], remaining: &[usize]| -> (Vec<usize>, Vec<usize>) {
+            let others = remaining.iter().copied().filter(|&i| i != k);
+            let rows = others.clone().filter(|&i| filled[k * m + i]).collect();
+            let columns = others.filter(|&j| filled[j * m + k]).collect();
+            (rows, columns)
+        };
+        let cheapest = remaining.iter().enumerate().min_by_key(|&(_, &k)| {
+            let (rows, columns) = below(k, &filled, &remaining);
+            rows.len() * columns.len()
+        });
+        let Some((at, &k)) = cheapest else {
+            return order;
+        };
+        let (rows, columns) = below(k, &filled, &remaining);
+        for &j in &columns {
+            for &i in &rows {
+                filled[j * m + i] = true;
+            }
+        }
+        remaining.remove(at);
+        order.push(k);
     }
 }
 
@@ -457,6 +509,7 @@ impl Blocks {
             return;
         }
         let (symbolics, partition, values) = (&self.symbolics, &self.partition, &self.values);
+        let pivoted = &self.pivoted;
         let mut rest = self.solutions.as_mut_slice();
         let mut work = Vec::with_capacity(self.groups.len());
         for group in &self.groups {
@@ -464,33 +517,49 @@ impl Blocks {
             work.push((group, x));
             rest = after;
         }
-        let source: &[f64] = rhs;
-        let solve = |(group, x): &mut (&Group, &mut [Lanes])| {
+        // A group's right-hand sides in, its solutions out: lanes of blocks that need
+        // row interchanges are left for the dense solve after.
+        let gather_and_solve = |group: &Group, x: &mut [Lanes], source: &[f64]| {
             x.fill([0.0; LANES]);
+            let symbolic = &symbolics[group.symbolic];
             for (lane, &b) in group.blocks.iter().enumerate() {
-                for (x, &i) in x.iter_mut().zip(partition.block(b)) {
-                    x[lane] = source[i];
+                for (&step, &i) in symbolic.position.iter().zip(partition.block(b)) {
+                    x[step][lane] = source[i];
                 }
             }
-            let symbolic = &symbolics[group.symbolic];
             symbolic.solve(&values[group.values..][..symbolic.nnz], x);
         };
-        match &self.pool {
-            Some(pool) => pool.install(|| work.par_iter_mut().for_each(solve)),
-            None => work.iter_mut().for_each(solve),
-        }
-        for (group, x) in &work {
+        let scatter = |group: &Group, x: &[Lanes], rhs: &mut [f64]| {
+            let position = &symbolics[group.symbolic].position;
             for (lane, &b) in group.blocks.iter().enumerate() {
-                let states = partition.block(b);
-                if self.pivoted[b].is_none() {
-                    for (x, &i) in x.iter().zip(states) {
-                        rhs[i] = x[lane];
+                if pivoted[b].is_none() {
+                    for (&step, &i) in position.iter().zip(partition.block(b)) {
+                        rhs[i] = x[step][lane];
                     }
                 }
             }
+        };
+        match &self.pool {
+            Some(pool) => {
+                let source: &[f64] = rhs;
+                pool.install(|| {
+                    work.par_iter_mut()
+                        .for_each(|(group, x)| gather_and_solve(group, x, source))
+                });
+                for (group, x) in &work {
+                    scatter(group, x, rhs);
+                }
+            }
+            // One thread: each group's solution goes back while it is in the cache.
+            None => {
+                for (group, x) in &mut work {
+                    gather_and_solve(group, x, rhs);
+                    scatter(group, x, rhs);
+                }
+            }
         }
-        let pivoted = self.pivoted.iter().enumerate();
-        for (b, p) in pivoted.filter_map(|(b, p)| Some((b, p.as_ref()?))) {
+        for (b, p) in pivoted.iter().enumerate() {
+            let Some(p) = p else { continue };
             let states = partition.block(b);
             let y = &mut self.dense_scratch[..states.len()];
             for (y, &i) in y.iter_mut().zip(states) {
@@ -602,6 +671,48 @@ mod tests {
         let expected = [y0, 2.0 / -0.5, y2, 4.0];
         for (x, e) in x.iter().zip(expected) {
             assert!((x - e).abs() < 1e-15, "{x} vs {e}");
+        }
+    }
+
+    #[test]
+    fn an_arrow_is_eliminated_hub_last_without_fill() {
+        // A full first row and column and the diagonal, 6 x 6: eliminated from the hub,
+        // every entry fills (36); with the hub last, none does (6 + 2 * 5 = 16). The
+        // solve of (I - cJ) x = b then leaves a residual at rounding level.
+        let m = 6;
+        let mut rows = Vec::new();
+        let mut col_ptr = vec![0];
+        for j in 0..m {
+            let column: Vec<usize> = if j == 0 { (0..m).collect() } else { vec![0, j] };
+            rows.extend(column);
+            col_ptr.push(rows.len());
+        }
+        let p = SparsityPattern {
+            n: m,
+            col_ptr,
+            row_idx: rows,
+        };
+        let mut blocks = Blocks::new(&p, Partition::of(&p).unwrap(), 1);
+        assert_eq!(blocks.symbolics[0].nnz, 16);
+        // With two states left either order costs one update: the tie goes to the hub.
+        assert_eq!(blocks.symbolics[0].position[0], m - 2);
+        let values: Vec<f64> = (0..p.row_idx.len()).map(|e| 0.3 + 0.1 * e as f64).collect();
+        blocks.jacobian.copy_from_slice(&values);
+        let c = 2.0;
+        blocks.factor(c);
+        assert!(blocks.pivoted[0].is_none());
+        let b: Vec<f64> = (0..m).map(|i| 1.0 + i as f64).collect();
+        let mut x = b.clone();
+        blocks.solve(&mut x);
+        // b - (I - cJ) x
+        let mut residual: Vec<f64> = b.iter().zip(&x).map(|(b, x)| b - x).collect();
+        for (j, xj) in x.iter().enumerate() {
+            for e in p.col_ptr[j]..p.col_ptr[j + 1] {
+                residual[p.row_idx[e]] += c * values[e] * xj;
+            }
+        }
+        for r in residual {
+            assert!(r.abs() < 1e-13, "residual {r}");
         }
     }
 
