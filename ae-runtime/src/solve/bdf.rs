@@ -534,8 +534,6 @@ impl Bdf {
         c: f64,
         stats: &mut Stats,
     ) -> Corrector {
-        self.y_new.copy_from_slice(&self.y_predict);
-        self.correction.fill(0.0);
         // With `I - c_old*J` factorised for an older `c`, CVODE's scaling of the
         // increment by 2/(1 + c/c_old) compensates most of the mismatch.
         let c_ratio = c / self.newton.c_factored.unwrap_or(c);
@@ -546,28 +544,44 @@ impl Bdf {
         };
         let weight = error_constant(self.order) / CONVERGENCE_COEFFICIENT;
         let mut previous_norm: Option<f64> = None;
+        let n = self.n;
         for k in 0..NEWTON_MAX_ITERATIONS {
-            sys.rhs(t_new, &self.y_new, &mut self.f);
+            // The first iteration starts from the prediction with no correction yet:
+            // it reads them where they are rather than copy them in.
+            let first = k == 0;
+            let y = if first { &self.y_predict } else { &self.y_new };
+            sys.rhs(t_new, y, &mut self.f);
             stats.rhs_evaluations += 1;
             stats.newton_iterations += 1;
-            if let Some(trial) = events::non_finite_trial(sys, t_new, &self.f) {
-                return Corrector::Failed(Some(trial));
-            }
-            for i in 0..self.n {
-                self.delta[i] = c * self.f[i] - self.psi[i] - self.correction[i];
+            let (f, psi, correction) = (&self.f[..n], &self.psi[..n], &mut self.correction[..n]);
+            for (i, delta) in self.delta[..n].iter_mut().enumerate() {
+                let residual = c * f[i] - psi[i];
+                *delta = if first {
+                    residual
+                } else {
+                    residual - correction[i]
+                };
             }
             self.newton.solve(&mut self.delta);
             // One pass: scale the increment, apply it, and take its norm.
-            let terms = self.delta.iter_mut().zip(&mut self.y_new);
-            for ((delta, y), correction) in terms.zip(&mut self.correction) {
-                *delta *= increment_scale;
-                *y += *delta;
-                *correction += *delta;
-            }
-            let norm = events::weighted_rms(&self.delta, &self.scale);
+            let (delta, y_new) = (&mut self.delta[..n], &mut self.y_new[..n]);
+            let (y_predict, scale) = (&self.y_predict[..n], &self.scale[..n]);
+            let norm = events::rms(n, |i| {
+                delta[i] *= increment_scale;
+                if first {
+                    y_new[i] = y_predict[i] + delta[i];
+                    correction[i] = delta[i];
+                } else {
+                    y_new[i] += delta[i];
+                    correction[i] += delta[i];
+                }
+                delta[i] / scale[i]
+            });
             if !norm.is_finite() {
-                // A singular Newton matrix: treat as divergence.
-                return Corrector::Failed(None);
+                // A non-finite derivative (reported with where it came from) carries
+                // through the solve into the norm; otherwise the Newton matrix was
+                // singular: treated as divergence.
+                return Corrector::Failed(events::non_finite_trial(sys, t_new, &self.f));
             }
             if let Some(previous) = previous_norm {
                 self.convergence_rate = (RATE_MEMORY * self.convergence_rate).max(norm / previous);

@@ -273,7 +273,7 @@ pub(super) fn step_towards(t: f64, h: f64, horizon: Horizon) -> (f64, f64) {
 }
 
 /// Root mean square of `term(i)` over `i < n`; zero for an empty system.
-pub(super) fn rms(n: usize, term: impl Fn(usize) -> f64) -> f64 {
+pub(super) fn rms(n: usize, mut term: impl FnMut(usize) -> f64) -> f64 {
     if n == 0 {
         return 0.0;
     }
