@@ -95,7 +95,7 @@ fn check_runs<S: OdeSystem>(
             );
         }
         // CVODE's Newton test with the rate remembered (issue 11's target: at most 1.3
-        // iterations a step; measured 1.01 .. 1.12 here).
+        // iterations a step; measured 1.04 .. 1.14 here).
         let per_step = s.newton_iterations as f64 / s.steps as f64;
         assert!(
             per_step <= 1.3,
@@ -141,25 +141,26 @@ fn check_jacobian<S: OdeSystem>(
 
 #[test]
 fn robertson_to_1e11_matches_the_test_set() {
-    // Reference: rober.f's solut, y(1e11). Measured: error 0.11 rtol at 1e-6 and 0.28 rtol
+    // Reference: rober.f's solut, y(1e11). Measured: error 0.23 rtol at 1e-6 and 0.014 rtol
     // at 1e-8 (y1 = 2e-8 at the end, under relative control with atol/rtol = 1e-10).
     let mut sys = Robertson;
     let (x0, reference) = (sys.initial(), sys.reference());
     // y2 at the size of its peak, about 3.6e-5 (Hairer & Wanner IV.1), not its end value.
     check_jacobian("robertson", &mut sys, &x0, &reference, &[1.0, 3.6e-5, 1.0]);
-    // Today's measured counts + 30 % bound the work.
+    // Today's measured counts + 30 % bound the work (re-measured with issue 11's step
+    // control: 2-17 % more steps at these tolerances than before, for smaller errors).
     let today = [
         Today {
             rtol: 1e-6,
-            steps: 1439,
-            rhs_evaluations: 1501,
-            newton_iterations: 1499,
+            steps: 1576,
+            rhs_evaluations: 1688,
+            newton_iterations: 1686,
         },
         Today {
             rtol: 1e-8,
-            steps: 2913,
-            rhs_evaluations: 3043,
-            newton_iterations: 3041,
+            steps: 2958,
+            rhs_evaluations: 3106,
+            newton_iterations: 3104,
         },
     ];
     let problem = (x0.as_slice(), sys.t_end(), reference.as_slice());
@@ -178,7 +179,7 @@ fn van_der_pol_at_mu_1000_matches_the_test_set() {
     // Reference: vdpol.f's solut z(2) in scaled time s = t/mu, z2 = mu y2, eps = 1/mu^2
     // = 1e-6. That rescaling maps the classic form onto vdpol.f's exactly: checked here
     // on the right-hand sides at random states (dz1/ds = mu y1', dz2/ds = mu^2 y2').
-    // Measured: error 3.2 rtol at 1e-6 and 4.7 rtol at 1e-8.
+    // Measured: error 0.52 rtol at 1e-6 and 0.59 rtol at 1e-8.
     let mut sys = VanDerPol { mu: 1000.0 };
     let eps = 1e-6;
     let mut rng = rand::rngs::StdRng::seed_from_u64(1000);
@@ -203,19 +204,20 @@ fn van_der_pol_at_mu_1000_matches_the_test_set() {
         &reference,
         &sizes(&x0, &reference),
     );
-    // Today's measured counts + 30 % bound the work.
+    // Today's measured counts + 30 % bound the work (re-measured with issue 11's step
+    // control: 2-17 % more steps at these tolerances than before, for smaller errors).
     let today = [
         Today {
             rtol: 1e-6,
-            steps: 2045,
-            rhs_evaluations: 2231,
-            newton_iterations: 2229,
+            steps: 2229,
+            rhs_evaluations: 2516,
+            newton_iterations: 2514,
         },
         Today {
             rtol: 1e-8,
-            steps: 4374,
-            rhs_evaluations: 4525,
-            newton_iterations: 4523,
+            steps: 4599,
+            rhs_evaluations: 4840,
+            newton_iterations: 4838,
         },
     ];
     let problem = (x0.as_slice(), sys.t_end(), reference.as_slice());
@@ -231,24 +233,25 @@ fn van_der_pol_at_mu_1000_matches_the_test_set() {
 
 #[test]
 fn hires_matches_the_test_set() {
-    // Reference: hires.f's solut, y(321.8122). Measured: error 2.4 rtol at 1e-6 and 4.1 rtol at
-    // 1e-8.
+    // Reference: hires.f's solut, y(321.8122). Measured: error 0.47 rtol at 1e-6 and 0.047 rtol
+    // at 1e-8.
     let mut sys = Hires;
     let (x0, reference) = (sys.initial(), sys.reference());
     check_jacobian("hires", &mut sys, &x0, &reference, &sizes(&x0, &reference));
-    // Today's measured counts + 30 % bound the work.
+    // Today's measured counts + 30 % bound the work (re-measured with issue 11's step
+    // control: 2-17 % more steps at these tolerances than before, for smaller errors).
     let today = [
         Today {
             rtol: 1e-6,
-            steps: 612,
-            rhs_evaluations: 661,
-            newton_iterations: 659,
+            steps: 648,
+            rhs_evaluations: 718,
+            newton_iterations: 716,
         },
         Today {
             rtol: 1e-8,
-            steps: 1125,
-            rhs_evaluations: 1168,
-            newton_iterations: 1166,
+            steps: 1230,
+            rhs_evaluations: 1302,
+            newton_iterations: 1300,
         },
     ];
     let problem = (x0.as_slice(), sys.t_end(), reference.as_slice());
@@ -290,7 +293,7 @@ const POLLU_JEVAL: [(usize, usize); 82] = [
 #[test]
 fn pollution_matches_the_test_set() {
     // Reference: pollu.f's solut, y(60); the Jacobian's structure is pollu.f's jeval's.
-    // Measured: error 0.10 rtol at 1e-6 and 0.06 rtol at 1e-8.
+    // Measured: error 0.023 rtol at 1e-6 and 0.055 rtol at 1e-8.
     let mut sys = Pollution::new();
     let (x0, reference) = (sys.initial(), sys.reference());
     check_jacobian(
@@ -331,19 +334,20 @@ fn pollution_matches_the_test_set() {
         }
     }
 
-    // Today's measured counts + 30 % bound the work.
+    // Today's measured counts + 30 % bound the work (re-measured with issue 11's step
+    // control: 2-17 % more steps at these tolerances than before, for smaller errors).
     let today = [
         Today {
             rtol: 1e-6,
-            steps: 518,
-            rhs_evaluations: 527,
-            newton_iterations: 525,
+            steps: 604,
+            rhs_evaluations: 638,
+            newton_iterations: 636,
         },
         Today {
             rtol: 1e-8,
-            steps: 1010,
-            rhs_evaluations: 1029,
-            newton_iterations: 1027,
+            steps: 1108,
+            rhs_evaluations: 1151,
+            newton_iterations: 1149,
         },
     ];
     let problem = (x0.as_slice(), sys.t_end(), reference.as_slice());
@@ -371,8 +375,8 @@ fn pollution_matches_the_test_set() {
 
 #[test]
 fn oregonator_matches_the_test_set() {
-    // Reference: orego.f's solut, y(360). Measured: error 14 rtol at 1e-6 and 5.0 rtol at
-    // 1e-8 (with SciPy's looser step safety of 0.9 it was 59 and 124: over a period whose
+    // Reference: orego.f's solut, y(360). Measured: error 1.6 rtol at 1e-6 and 0.57 rtol
+    // at 1e-8 (with SciPy's looser step safety of 0.9 it was 59 and 124: over a period whose
     // spikes rise five orders of magnitude, the global error grows past the local
     // tolerance); bounded at 30 rtol as the others.
     let mut sys = Oregonator;
@@ -384,19 +388,20 @@ fn oregonator_matches_the_test_set() {
         &reference,
         &sizes(&x0, &reference),
     );
-    // Today's measured counts + 30 % bound the work.
+    // Today's measured counts + 30 % bound the work (re-measured with issue 11's step
+    // control: 2-17 % more steps at these tolerances than before, for smaller errors).
     let today = [
         Today {
             rtol: 1e-6,
-            steps: 2666,
-            rhs_evaluations: 2996,
-            newton_iterations: 2994,
+            steps: 3015,
+            rhs_evaluations: 3440,
+            newton_iterations: 3438,
         },
         Today {
             rtol: 1e-8,
-            steps: 5373,
-            rhs_evaluations: 5666,
-            newton_iterations: 5664,
+            steps: 5767,
+            rhs_evaluations: 6132,
+            newton_iterations: 6130,
         },
     ];
     let problem = (x0.as_slice(), sys.t_end(), reference.as_slice());

@@ -11,8 +11,14 @@
 //! to converge or it is [`JACOBIAN_MAX_AGE`] steps old, and `I - c*J` is refactorised
 //! only after a new `J` or when `c` drifted by more than [`REFACTOR_CHANGE`]. The
 //! iteration stops as CVODE's does (see [`Bdf::newton_iterations`]), remembering the
-//! convergence rate across steps, so that most steps take one iteration; the step-size
-//! safety factor ([`SAFETY`]) is set for the less exact correction that leaves.
+//! convergence rate across steps, so that most steps take one iteration; its
+//! convergence coefficient tightens with the order ([`convergence_coefficient`]).
+//!
+//! Step size and order are chosen as in SciPy, once `order + 1` steps of equal size
+//! have been taken, but with CVODE's rules for the ratio: the error estimate is biased
+//! ([`ERROR_BIAS`], [`HIGHER_ORDER_BIAS`]) rather than the step scaled by one safety
+//! factor, and a proposed increase below [`KEEP_STEP_BELOW`] keeps step and order (and
+//! with them the factorised Newton matrix and the difference array as they are).
 
 use super::events::{self, AcceptedStep, AfterStep, InitialStep, Monitor, NonFiniteTrial, Restart};
 use super::newton::NewtonMatrix;
@@ -24,21 +30,40 @@ const MAX_ORDER: usize = 5;
 /// differences the order `k+1` error estimate needs.
 const DIFFERENCE_ROWS: usize = MAX_ORDER + 3;
 /// CVODE's Newton iteration: at most 3 iterations (`NLS_MAXCOR`); converged when the
-/// weighted increment times the rate and the error constant is below 0.1 (`NLSCOEF`);
-/// the rate estimate decays by 0.3 a step at most (`CRDOWN`); diverging when an
-/// increment is twice the one before (`RDIV`).
+/// weighted increment times the rate and the error constant is below 0.1 (`NLSCOEF`)
+/// at order 1, less at higher orders ([`convergence_coefficient`]); the rate estimate
+/// decays by 0.3 a step at most (`CRDOWN`); diverging when an increment is twice the
+/// one before (`RDIV`).
 const NEWTON_MAX_ITERATIONS: usize = 3;
 const CONVERGENCE_COEFFICIENT: f64 = 0.1;
 const RATE_MEMORY: f64 = 0.3;
 const DIVERGENCE_RATIO: f64 = 2.0;
-/// Step-size safety factor after a step whose Newton iteration took one iteration
-/// (SciPy's is 0.9, with a Newton iteration converged far tighter). CVODE's test leaves
-/// the error estimate less exact; with 0.9, a step chosen from it failed the next error
-/// test often (Robertson to 1e11 at rtol 1e-6: 195 rejected steps in 1117). Measured on
-/// Robertson, Van der Pol (mu = 1000) and B1, 0.5 gives the fewest rejected steps and
-/// Newton iterations (1.03 a step on Robertson and B1) for the same error reached in
-/// about as many steps as 0.6 .. 0.9.
-const SAFETY: f64 = 0.5;
+/// Bias on the error estimate when the next step is chosen from it: the step ratio at
+/// order `k` is `1 / (ERROR_BIAS * err)^(1/(k+1))`, aiming every order at the same
+/// error, `1/ERROR_BIAS` of the tolerance, where a constant safety factor aims the low
+/// orders at far larger errors than the high ones. This is CVODE's rule (`BIAS1`,
+/// `BIAS2`), whose bias is 6; with CVODE's Newton test, which leaves the correction and
+/// so the error estimate less exact than CVODE's own needs, a bias of 6 .. 20 took
+/// several times the rejected steps of the Gear of 32c246a on the stiff set (issue 11).
+/// 64 (the old safety factor 0.5 at order 5: `0.5^6 = 1/64`) .. 100 take 0.9 .. 1.2
+/// times CVODES's steps at equal error (the Oregonator the most, more with the larger
+/// bias); at 80, eight in nine slightly perturbed runs (the bias moved by up to 0.4 %)
+/// rejected no more steps than 32c246a at any problem and tolerance, and none took
+/// more than 1.27 Newton iterations a step.
+const ERROR_BIAS: f64 = 80.0;
+/// Extra bias of the order `k+1` estimate, the least reliable of the three (it
+/// differences two corrections): CVODE's `BIAS3 / BIAS2 = 10 / 6`. Measured within the
+/// noise of the comparison with CVODES, with slightly fewer Newton iterations.
+const HIGHER_ORDER_BIAS: f64 = 10.0 / 6.0;
+/// A proposed step ratio in `[1, KEEP_STEP_BELOW)` keeps step and order: a small
+/// increase does not pay for rescaling the differences, refactorising `I - c*J` (whose
+/// convergence rate is then unknown, so the next Newton iteration usually takes two)
+/// and the waiting for `order + 1` equal steps that restarts with every change.
+/// CVODE's threshold (`ETA_MAX_FX`, formerly `THRESH`) is 1.5, which took about 10 %
+/// more steps at equal error on the stiff set; no threshold, 1.1, 1.2 and 1.3 measured
+/// alike there, and with 1.2 B1 (N = 100, rtol 1e-6 .. 1e-10) changes its step at 5 %
+/// of its steps instead of 18 %.
+const KEEP_STEP_BELOW: f64 = 1.2;
 /// Bounds of the step ratio chosen after an error test.
 const MIN_RATIO: f64 = 0.2;
 const MAX_RATIO: f64 = 10.0;
@@ -66,6 +91,36 @@ const GAMMA: [f64; MAX_ORDER + 1] = [
 
 fn gamma(k: usize) -> f64 {
     GAMMA[k]
+}
+
+/// How much the order-`k` predictor amplifies independent errors in the last `k+1`
+/// solution values: it extrapolates them with the weights `C(k+1, j)`, `j = 1..=k+1`
+/// (alternating in sign), whose squares sum to `C(2k+2, k+1) - 1`.
+fn predictor_noise_gain(k: usize) -> f64 {
+    let central_binomial = (0..=k).fold(1.0, |b, i| b * (2 * k + 2 - i) as f64 / (i + 1) as f64);
+    (central_binomial - 1.0).sqrt()
+}
+
+/// Newton convergence coefficient at order `k`: CVODE's `NLSCOEF` at order 1, divided
+/// by the square root of how much more the order-`k` predictor amplifies what the
+/// iteration leaves unconverged ([`predictor_noise_gain`]; 0.1, 0.072, 0.052, 0.038,
+/// 0.027 for orders 1 to 5). The correction left in one step's solution enters the
+/// history, and the next step's predictor, and with it the error estimate, carry it
+/// amplified; at orders 4 and 5 (2.7 and 3.7 times order 1 in this square root) that
+/// made the error estimate noisy enough to fail steps the controller had chosen. Only
+/// the square root: the full gain (an upper bound, for uncorrelated errors) took up to
+/// 1.43 Newton iterations a step at rtol 1e-4. On the stiff set (nine slightly
+/// perturbed runs each), 0.1 at every order rejected more steps than the Gear of
+/// 32c246a at 7.4 problems and tolerances a run (24 steps more in all); this, at 0.6
+/// (under one step).
+fn convergence_coefficient(k: usize) -> f64 {
+    CONVERGENCE_COEFFICIENT * (predictor_noise_gain(1) / predictor_noise_gain(k)).sqrt()
+}
+
+/// The step ratio that the error `error` of a formula of order `k` allows, with the
+/// bias `bias` on it and the factor `safety` for the Newton iterations taken.
+fn step_ratio(error: f64, k: usize, bias: f64, safety: f64) -> f64 {
+    safety * (bias * error).powf(-1.0 / (k + 1) as f64)
 }
 
 /// Error constant of the order-`k` BDF: the local error is about this times
@@ -186,7 +241,8 @@ struct Bdf {
     /// Convergence rate of the Newton iteration, remembered across steps; 1 after a
     /// factorisation, when nothing is known.
     convergence_rate: f64,
-    /// Error norm and step-size safety factor of the last accepted step.
+    /// Error norm of the last accepted step, and its step-size safety factor for the
+    /// Newton iterations it took.
     error_norm: f64,
     safety: f64,
 
@@ -440,15 +496,16 @@ impl Bdf {
                     self.rescale_step(ratio);
                 }
                 Corrector::Converged { iterations } => {
-                    // Fewer Newton iterations suggest the step could be a bit longer.
+                    // Fewer Newton iterations suggest the step could be a bit longer
+                    // (SciPy's factor: 1 after one iteration, 7/9 after three).
                     let max_iterations = NEWTON_MAX_ITERATIONS as f64;
-                    let safety = SAFETY * (2.0 * max_iterations + 1.0)
-                        / (2.0 * max_iterations + iterations as f64);
+                    let safety =
+                        (2.0 * max_iterations + 1.0) / (2.0 * max_iterations + iterations as f64);
                     let error_norm = self.local_error_norm();
                     if error_norm > 1.0 {
                         stats.rejected_steps += 1;
-                        let exponent = -1.0 / (self.order + 1) as f64;
-                        self.rescale_step(MIN_RATIO.max(safety * error_norm.powf(exponent)));
+                        let ratio = step_ratio(error_norm, self.order, ERROR_BIAS, safety);
+                        self.rescale_step(MIN_RATIO.max(ratio));
                         continue;
                     }
                     self.accept(t, t_new, error_norm, safety);
@@ -544,7 +601,7 @@ impl Bdf {
         } else {
             2.0 / (1.0 + c_ratio)
         };
-        let weight = error_constant(self.order) / CONVERGENCE_COEFFICIENT;
+        let weight = error_constant(self.order) / convergence_coefficient(self.order);
         let mut previous_norm: Option<f64> = None;
         for k in 0..NEWTON_MAX_ITERATIONS {
             sys.rhs(t_new, &self.y_new, &mut self.f);
@@ -603,7 +660,9 @@ impl Bdf {
     }
 
     /// After `order + 1` steps of equal size, moves to the order (`k-1`, `k` or `k+1`)
-    /// allowing the longest next step, and rescales to that step.
+    /// allowing the longest next step, and rescales to that step, unless that would
+    /// lengthen the step by less than [`KEEP_STEP_BELOW`]: then step and order stay,
+    /// and the choice is made again after the next step.
     fn choose_order_and_step(&mut self) {
         let order = self.order;
         if self.equal_steps < order + 1 {
@@ -613,21 +672,20 @@ impl Bdf {
         let weighted = |k: usize, row: usize| {
             error_constant(k) * events::weighted_rms(d.row(row), &self.scale)
         };
-        let error_lower = if order > 1 {
-            weighted(order - 1, order)
+        let safety = self.safety;
+        let ratio_lower = if order > 1 {
+            step_ratio(weighted(order - 1, order), order - 1, ERROR_BIAS, safety)
         } else {
-            f64::INFINITY
+            0.0
         };
-        let error_higher = if order < MAX_ORDER {
-            weighted(order + 1, order + 2)
+        let ratio_higher = if order < MAX_ORDER {
+            let bias = ERROR_BIAS * HIGHER_ORDER_BIAS;
+            step_ratio(weighted(order + 1, order + 2), order + 1, bias, safety)
         } else {
-            f64::INFINITY
+            0.0
         };
-        let ratios = [
-            error_lower.powf(-1.0 / order as f64),
-            self.error_norm.powf(-1.0 / (order + 1) as f64),
-            error_higher.powf(-1.0 / (order + 2) as f64),
-        ];
+        let ratio_same = step_ratio(self.error_norm, order, ERROR_BIAS, safety);
+        let ratios = [ratio_lower, ratio_same, ratio_higher];
         // The first of equal ratios wins, as numpy's argmax in SciPy.
         let (best, best_ratio) =
             ratios
@@ -641,8 +699,11 @@ impl Bdf {
                         best
                     }
                 });
+        if (1.0..KEEP_STEP_BELOW).contains(&best_ratio) {
+            return;
+        }
         self.order = order + best - 1;
-        self.rescale_step(MAX_RATIO.min(self.safety * best_ratio));
+        self.rescale_step(MAX_RATIO.min(best_ratio));
     }
 }
 

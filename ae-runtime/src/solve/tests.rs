@@ -533,8 +533,8 @@ fn gear_agrees_with_dopri5_on_van_der_pol() {
     // period, so the comparison covers step rejections, order changes and Jacobian
     // reuse along with the smooth phases. The bound is from a tolerance study: the
     // largest difference is 7.5e-4, 4.6e-5, 7.3e-6, 8.6e-7, 9.3e-8 at rtol 1e-6 ... 1e-10
-    // (global error proportional to the tolerance, as it should be), so at rtol 1e-8
-    // it must stay below 1e-4.
+    // (global error proportional to the tolerance, as it should be; 6.1e-6 at 1e-8 with
+    // issue 11's step control), so at rtol 1e-8 it must stay below 1e-4.
     let t_stop = 10.0;
     let mu = 100.0;
     let reference_opts = options(Method::DormandPrince, t_stop, 0.25, 1e-12, 1e-12);
@@ -551,8 +551,8 @@ fn gear_agrees_with_dopri5_on_van_der_pol() {
         gear.stats
     );
     assert!(worst < 1e-4, "max |x - x_ref| = {worst:e}");
-    // CVODE's Newton test with the rate remembered: about one iteration a step (1.006
-    // measured; the issue's target is at most 1.3).
+    // CVODE's Newton test with the rate remembered: about one iteration a step (1.02
+    // measured, with issue 11's step control; the issue's target is at most 1.3).
     let per_step = gear.stats.newton_iterations as f64 / gear.stats.steps as f64;
     assert!(per_step < 1.1, "{per_step} Newton iterations a step");
 }
