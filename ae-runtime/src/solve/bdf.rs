@@ -657,10 +657,18 @@ impl Bdf {
     /// RMS norm of the local error estimate `C_k * D^(k+1)`, weighted at the new state;
     /// leaves those weights in `scale` for the order selection.
     fn local_error_norm(&mut self) -> f64 {
-        for (scale, y) in self.scale.iter_mut().zip(&self.y_new) {
-            *scale = self.atol + self.rtol * y.abs();
-        }
-        error_constant(self.order) * events::weighted_rms(&self.correction, &self.scale)
+        let n = self.n;
+        let (scale, y_new, correction) = (
+            &mut self.scale[..n],
+            &self.y_new[..n],
+            &self.correction[..n],
+        );
+        // One pass: the weights and the norm they weigh (the sums of `weighted_rms`).
+        let norm = events::rms(n, |i| {
+            scale[i] = self.atol + self.rtol * y_new[i].abs();
+            correction[i] / scale[i]
+        });
+        error_constant(self.order) * norm
     }
 
     fn accept(&mut self, t: f64, t_new: f64, error_norm: f64, safety: f64) {
@@ -783,11 +791,12 @@ impl Differences {
     fn absorb_step(&mut self, order: usize, correction: &[f64]) {
         let n = self.n;
         let (head, tail) = self.rows.split_at_mut((order + 2) * n);
-        let previous_top = &head[(order + 1) * n..];
-        for i in 0..n {
-            tail[i] = correction[i] - previous_top[i];
+        // One pass: the new top difference, and the correction in the row below it.
+        let top = &mut head[(order + 1) * n..];
+        for ((new_top, previous_top), &d) in tail[..n].iter_mut().zip(top).zip(correction) {
+            *new_top = d - *previous_top;
+            *previous_top = d;
         }
-        head[(order + 1) * n..].copy_from_slice(correction);
         for j in (0..=order).rev() {
             let (lower, upper) = self.rows.split_at_mut((j + 1) * n);
             for (d, &above) in lower[j * n..].iter_mut().zip(&upper[..n]) {

@@ -5,8 +5,6 @@
 //! pivot too small for its column (threshold partial pivoting) sends that block, for
 //! that factorisation, to a dense LU with row interchanges.
 
-use rayon::prelude::*;
-
 use crate::ode::SparsityPattern;
 
 /// Largest block: past it the dense fallback's O(m^3) and the elimination lists lose to
@@ -318,6 +316,9 @@ struct Group {
     /// Where the group's values start in `Blocks::values`.
     values: usize,
     blocks: Vec<usize>,
+    /// The group's part of `Blocks::scatter` and of `Blocks::diagonals`.
+    scatter: std::ops::Range<usize>,
+    diagonals: std::ops::Range<usize>,
 }
 
 /// Dense factors with partial pivoting, column-major `m x m`.
@@ -334,11 +335,11 @@ pub(super) struct Blocks {
     partition: Partition,
     symbolics: Vec<Symbolic>,
     groups: Vec<Group>,
-    /// For each pattern entry, its place in `values` (flattened).
-    entry_place: Vec<usize>,
-    /// For each state, the place of its diagonal entry in `values` (flattened); the
-    /// empty lanes' diagonals follow.
-    diagonal_place: Vec<usize>,
+    /// Group after group, each pattern entry of the group's blocks and its place in the
+    /// group's values (flattened).
+    scatter: Vec<(u32, u32)>,
+    /// Group after group, the places of the group's diagonal entries (empty lanes too).
+    diagonals: Vec<u32>,
     /// Every group's compact values: `I - c*J`, then its factors.
     values: Vec<Lanes>,
     /// Factors with row interchanges of the blocks whose diagonal pivots would not do,
@@ -351,6 +352,8 @@ pub(super) struct Blocks {
     dense_scratch: Vec<f64>,
     /// Threads that factorise and solve groups side by side (`None`: this thread).
     pool: Option<rayon::ThreadPool>,
+    /// With a pool, its thread `i` takes the groups `chunks[i]..chunks[i + 1]`.
+    chunks: Vec<usize>,
 }
 
 impl Blocks {
@@ -392,52 +395,68 @@ impl Blocks {
                         symbolic,
                         values: size,
                         blocks: vec![b],
+                        scatter: 0..0,
+                        diagonals: 0..0,
                     });
                     size += symbolics[symbolic].nnz;
                 }
             }
         }
-        let mut entry_place = vec![0; pattern.row_idx.len()];
-        let mut diagonal_place = Vec::with_capacity(n);
-        for group in &groups {
+        let (mut scatter, mut diagonals) = (Vec::new(), Vec::with_capacity(n));
+        for group in &mut groups {
             let symbolic = &symbolics[group.symbolic];
+            let (scatter_start, diagonals_start) = (scatter.len(), diagonals.len());
+            let flat = |place: usize, lane: usize| (place * LANES + lane) as u32;
             for lane in 0..LANES {
                 let Some(&b) = group.blocks.get(lane) else {
                     // An empty lane: the identity, so that it factorises and solves.
-                    diagonal_place.extend(
-                        (0..symbolic.m)
-                            .map(|k| (group.values + symbolic.place(k, k)) * LANES + lane),
-                    );
+                    diagonals.extend((0..symbolic.m).map(|k| flat(symbolic.place(k, k), lane)));
                     continue;
                 };
                 for &j in partition.block(b) {
                     for e in pattern.col_ptr[j]..pattern.col_ptr[j + 1] {
                         let place = symbolic.place(local[pattern.row_idx[e]], local[j]);
-                        entry_place[e] = (group.values + place) * LANES + lane;
+                        scatter.push((e as u32, flat(place, lane)));
                     }
-                    let place = symbolic.place(local[j], local[j]);
-                    diagonal_place.push((group.values + place) * LANES + lane);
+                    diagonals.push(flat(symbolic.place(local[j], local[j]), lane));
                 }
             }
+            group.scatter = scatter_start..scatter.len();
+            group.diagonals = diagonals_start..diagonals.len();
         }
+        let pool = (threads > 1)
+            .then(|| {
+                rayon::ThreadPoolBuilder::new()
+                    .num_threads(threads)
+                    .build()
+                    .ok()
+            })
+            .flatten();
+        // Runs of groups of about equal work, one for each thread.
+        let work = |g: &Group| symbolics[g.symbolic].updates.len() + symbolics[g.symbolic].nnz;
+        let total: usize = groups.iter().map(work).sum();
+        let parts = pool.as_ref().map_or(1, |p| p.current_num_threads());
+        let mut chunks = vec![0];
+        let mut done = 0;
+        for (g, group) in groups.iter().enumerate() {
+            done += work(group);
+            if done * parts >= total * chunks.len() && chunks.len() < parts {
+                chunks.push(g + 1);
+            }
+        }
+        chunks.resize(parts + 1, groups.len());
         Blocks {
             pattern: pattern.clone(),
             jacobian: vec![0.0; pattern.row_idx.len()],
-            entry_place,
-            diagonal_place,
+            scatter,
+            diagonals,
             values: vec![[0.0; LANES]; size],
             pivoted: (0..partition.len()).map(|_| None).collect(),
             singular: false,
             solutions: vec![[0.0; LANES]; groups.iter().map(|g| symbolics[g.symbolic].m).sum()],
             dense_scratch: vec![0.0; partition.largest()],
-            pool: (threads > 1)
-                .then(|| {
-                    rayon::ThreadPoolBuilder::new()
-                        .num_threads(threads)
-                        .build()
-                        .ok()
-                })
-                .flatten(),
+            pool,
+            chunks,
             partition,
             symbolics,
             groups,
@@ -446,14 +465,6 @@ impl Blocks {
 
     /// Factorise every block of `I - c*J`.
     pub(super) fn factor(&mut self, c: f64) {
-        self.values.fill([0.0; LANES]);
-        let values = self.values.as_flattened_mut();
-        for (&place, &value) in self.entry_place.iter().zip(&self.jacobian) {
-            values[place] = -c * value;
-        }
-        for &place in &self.diagonal_place {
-            values[place] += 1.0;
-        }
         self.singular = false;
         self.pivoted.iter_mut().for_each(|p| *p = None);
         // Each group's values, and the lanes whose diagonal pivots would not do.
@@ -464,14 +475,21 @@ impl Blocks {
             work.push((group, values, [true; LANES]));
             rest = after;
         }
-        let symbolics = &self.symbolics;
+        let (symbolics, jacobian) = (&self.symbolics, &self.jacobian);
+        let (scatter, diagonals) = (&self.scatter, &self.diagonals);
+        // A group's `I - c*J` is written and factorised while it is in the cache.
         let factor = |(group, values, good): &mut (&Group, &mut [Lanes], [bool; LANES])| {
+            values.fill([0.0; LANES]);
+            let flat = values.as_flattened_mut();
+            for &(e, place) in &scatter[group.scatter.clone()] {
+                flat[place as usize] = -c * jacobian[e as usize];
+            }
+            for &place in &diagonals[group.diagonals.clone()] {
+                flat[place as usize] += 1.0;
+            }
             *good = symbolics[group.symbolic].factor(values);
         };
-        match &self.pool {
-            Some(pool) => pool.install(|| work.par_iter_mut().for_each(factor)),
-            None => work.iter_mut().for_each(factor),
-        }
+        for_each_in_chunks(self.pool.as_ref(), &self.chunks, &mut work, factor);
         let failed: Vec<usize> = work
             .iter()
             .flat_map(|(group, _, good)| group.blocks.iter().zip(good).filter(|g| !*g.1))
@@ -542,10 +560,9 @@ impl Blocks {
         match &self.pool {
             Some(pool) => {
                 let source: &[f64] = rhs;
-                pool.install(|| {
-                    work.par_iter_mut()
-                        .for_each(|(group, x)| gather_and_solve(group, x, source))
-                });
+                let solve =
+                    |(group, x): &mut (&Group, &mut [Lanes])| gather_and_solve(group, x, source);
+                for_each_in_chunks(Some(pool), &self.chunks, &mut work, solve);
                 for (group, x) in &work {
                     scatter(group, x, rhs);
                 }
@@ -571,6 +588,38 @@ impl Blocks {
             }
         }
     }
+}
+
+/// Runs `task` on every item of `work`: here, or on the threads of `pool`, thread `i`
+/// always taking the items `chunks[i]..chunks[i + 1]`, so that a thread finds the groups
+/// it factorised in its own cache when it solves them. (On this project's 2-core machine
+/// two threads are still slower than one for B1 up to N = 1000: waking the pool for each
+/// solve costs about as much as the half of the solve it takes over.)
+fn for_each_in_chunks<W: Send>(
+    pool: Option<&rayon::ThreadPool>,
+    chunks: &[usize],
+    work: &mut [W],
+    task: impl Fn(&mut W) + Sync,
+) {
+    let Some(pool) = pool else {
+        work.iter_mut().for_each(task);
+        return;
+    };
+    let mut rest = work;
+    let mut parts = Vec::with_capacity(chunks.len());
+    for run in chunks.windows(2) {
+        let (part, after) = std::mem::take(&mut rest).split_at_mut(run[1] - run[0]);
+        parts.push(std::sync::Mutex::new(part));
+        rest = after;
+    }
+    pool.broadcast(|thread| {
+        if let Some(part) = parts.get(thread.index()) {
+            let mut part = part
+                .lock()
+                .unwrap_or_else(std::sync::PoisonError::into_inner);
+            part.iter_mut().for_each(&task);
+        }
+    });
 }
 
 /// LU with partial pivoting of the column-major `m x m` matrix `a`, in place; `false` if
