@@ -148,19 +148,19 @@ fn robertson_to_1e11_matches_the_test_set() {
     // y2 at the size of its peak, about 3.6e-5 (Hairer & Wanner IV.1), not its end value.
     check_jacobian("robertson", &mut sys, &x0, &reference, &[1.0, 3.6e-5, 1.0]);
     // Today's measured counts + 30 % bound the work (re-measured with issue 11's step
-    // control: 2-17 % more steps at these tolerances than before, for smaller errors).
+    // control and its new Jacobian after slow convergence).
     let today = [
         Today {
             rtol: 1e-6,
-            steps: 1576,
-            rhs_evaluations: 1688,
-            newton_iterations: 1686,
+            steps: 1346,
+            rhs_evaluations: 1438,
+            newton_iterations: 1436,
         },
         Today {
             rtol: 1e-8,
-            steps: 2958,
-            rhs_evaluations: 3106,
-            newton_iterations: 3104,
+            steps: 2692,
+            rhs_evaluations: 2827,
+            newton_iterations: 2825,
         },
     ];
     let problem = (x0.as_slice(), sys.t_end(), reference.as_slice());
@@ -205,19 +205,19 @@ fn van_der_pol_at_mu_1000_matches_the_test_set() {
         &sizes(&x0, &reference),
     );
     // Today's measured counts + 30 % bound the work (re-measured with issue 11's step
-    // control: 2-17 % more steps at these tolerances than before, for smaller errors).
+    // control and its new Jacobian after slow convergence).
     let today = [
         Today {
             rtol: 1e-6,
-            steps: 2229,
-            rhs_evaluations: 2516,
-            newton_iterations: 2514,
+            steps: 1968,
+            rhs_evaluations: 2229,
+            newton_iterations: 2227,
         },
         Today {
             rtol: 1e-8,
-            steps: 4599,
-            rhs_evaluations: 4840,
-            newton_iterations: 4838,
+            steps: 4171,
+            rhs_evaluations: 4430,
+            newton_iterations: 4428,
         },
     ];
     let problem = (x0.as_slice(), sys.t_end(), reference.as_slice());
@@ -239,19 +239,19 @@ fn hires_matches_the_test_set() {
     let (x0, reference) = (sys.initial(), sys.reference());
     check_jacobian("hires", &mut sys, &x0, &reference, &sizes(&x0, &reference));
     // Today's measured counts + 30 % bound the work (re-measured with issue 11's step
-    // control: 2-17 % more steps at these tolerances than before, for smaller errors).
+    // control and its new Jacobian after slow convergence).
     let today = [
         Today {
             rtol: 1e-6,
-            steps: 648,
-            rhs_evaluations: 718,
-            newton_iterations: 716,
+            steps: 633,
+            rhs_evaluations: 704,
+            newton_iterations: 702,
         },
         Today {
             rtol: 1e-8,
-            steps: 1230,
-            rhs_evaluations: 1302,
-            newton_iterations: 1300,
+            steps: 1116,
+            rhs_evaluations: 1179,
+            newton_iterations: 1177,
         },
     ];
     let problem = (x0.as_slice(), sys.t_end(), reference.as_slice());
@@ -335,19 +335,19 @@ fn pollution_matches_the_test_set() {
     }
 
     // Today's measured counts + 30 % bound the work (re-measured with issue 11's step
-    // control: 2-17 % more steps at these tolerances than before, for smaller errors).
+    // control and its new Jacobian after slow convergence).
     let today = [
         Today {
             rtol: 1e-6,
-            steps: 604,
-            rhs_evaluations: 638,
-            newton_iterations: 636,
+            steps: 561,
+            rhs_evaluations: 593,
+            newton_iterations: 591,
         },
         Today {
             rtol: 1e-8,
-            steps: 1108,
-            rhs_evaluations: 1151,
-            newton_iterations: 1149,
+            steps: 1034,
+            rhs_evaluations: 1077,
+            newton_iterations: 1075,
         },
     ];
     let problem = (x0.as_slice(), sys.t_end(), reference.as_slice());
@@ -360,7 +360,10 @@ fn pollution_matches_the_test_set() {
         &today,
     );
 
-    // The sparse LU (on the pattern) solves the same Newton systems as the dense one.
+    // The sparse LU (on the pattern) solves the same Newton systems as the dense one, to
+    // rounding. A rounding difference can move one step-size decision (at rtol 1e-6 the
+    // sparse run takes 562 steps to the dense run's 561), so the two final states agree
+    // to a small part of the tolerance rather than to rounding.
     let t_end = sys.t_end();
     let factor = Pollution::ATOL_PER_RTOL;
     let dense_run = gear(&mut sys, &x0, t_end, 1e-6, factor, LinearSolver::Dense);
@@ -370,7 +373,9 @@ fn pollution_matches_the_test_set() {
         "pollution rtol 1e-6, sparse LU: {:?}; final state {difference:.1e} from the dense LU's",
         sparse_run.stats
     );
-    assert!(difference < 1e-10, "{difference:e}");
+    assert!(difference < 0.01 * 1e-6, "{difference:e}");
+    let sparse_error = mixed_error(&sparse_run.final_state, &sys.reference(), factor);
+    assert!(sparse_error < 30.0 * 1e-6, "{sparse_error:e}");
 }
 
 #[test]
@@ -389,19 +394,19 @@ fn oregonator_matches_the_test_set() {
         &sizes(&x0, &reference),
     );
     // Today's measured counts + 30 % bound the work (re-measured with issue 11's step
-    // control: 2-17 % more steps at these tolerances than before, for smaller errors).
+    // control and its new Jacobian after slow convergence).
     let today = [
         Today {
             rtol: 1e-6,
-            steps: 3015,
-            rhs_evaluations: 3440,
-            newton_iterations: 3438,
+            steps: 2581,
+            rhs_evaluations: 2968,
+            newton_iterations: 2966,
         },
         Today {
             rtol: 1e-8,
-            steps: 5767,
-            rhs_evaluations: 6132,
-            newton_iterations: 6130,
+            steps: 5241,
+            rhs_evaluations: 5605,
+            newton_iterations: 5603,
         },
     ];
     let problem = (x0.as_slice(), sys.t_end(), reference.as_slice());

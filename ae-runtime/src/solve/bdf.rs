@@ -8,7 +8,8 @@
 //!
 //! The corrector is solved by a simplified Newton iteration on `I - c*J` with the
 //! system's exact Jacobian. As in CVODE, `J` is kept until the Newton iteration fails
-//! to converge or it is [`JACOBIAN_MAX_AGE`] steps old, and `I - c*J` is refactorised
+//! to converge or it is [`JACOBIAN_MAX_AGE`] steps old (or, here, converged slowly:
+//! [`SLOW_CONVERGENCE`]), and `I - c*J` is refactorised
 //! only after a new `J` or when `c` drifted by more than [`REFACTOR_CHANGE`]. The
 //! iteration stops as CVODE's does (see [`Bdf::newton_iterations`]), remembering the
 //! convergence rate across steps, so that most steps take one iteration; its
@@ -47,10 +48,12 @@ const DIVERGENCE_RATIO: f64 = 2.0;
 /// several times the rejected steps of the Gear of 32c246a on the stiff set (issue 11).
 /// 64 (the old safety factor 0.5 at order 5: `0.5^6 = 1/64`) .. 100 take 0.9 .. 1.2
 /// times CVODES's steps at equal error (the Oregonator the most, more with the larger
-/// bias); at 80, eight in nine slightly perturbed runs (the bias moved by up to 0.4 %)
-/// rejected no more steps than 32c246a at any problem and tolerance, and none took
-/// more than 1.27 Newton iterations a step.
-const ERROR_BIAS: f64 = 80.0;
+/// bias). Alone, 80 was the smallest with no more rejected steps than 32c246a in eight
+/// of nine slightly perturbed runs (the bias moved by up to 0.4 %); with a new Jacobian
+/// after slow convergence ([`SLOW_CONVERGENCE`]), 64 rejects no more than 32c246a in
+/// every one of five such runs, in fewer steps (Oregonator 1.11 .. 1.14 times CVODES at
+/// equal error, the others 0.82 .. 1.00), with at most 1.28 Newton iterations a step.
+const ERROR_BIAS: f64 = 64.0;
 /// Extra bias of the order `k+1` estimate, the least reliable of the three (it
 /// differences two corrections): CVODE's `BIAS3 / BIAS2 = 10 / 6`. Measured within the
 /// noise of the comparison with CVODES, with slightly fewer Newton iterations.
@@ -74,6 +77,13 @@ const NON_CONVERGENCE_RATIO: f64 = 0.5;
 const NON_FINITE_RATIO: f64 = 0.25;
 /// Accepted steps after which the Jacobian is re-evaluated even if Newton converges.
 const JACOBIAN_MAX_AGE: usize = 20;
+/// A Newton iteration that converged with a measured rate above this, on a Jacobian
+/// that was not new, has the next step start from a new one: the matrix has drifted
+/// from the problem, and on the stiff set the steps the controller then chose failed
+/// or were short (Oregonator 1.17 -> 1.10 times CVODES's steps at equal error with
+/// `ERROR_BIAS` 80; B1 takes 8 % more Jacobians, which cost it under 0.5 %, and 1 %
+/// more LUs). 0.3 changed less.
+const SLOW_CONVERGENCE: f64 = 0.2;
 /// Relative change of `c` beyond which `I - c*J` is refactorised.
 const REFACTOR_CHANGE: f64 = 0.3;
 
@@ -644,6 +654,10 @@ impl Bdf {
                 self.convergence_rate = (RATE_MEMORY * self.convergence_rate).max(norm / previous);
             }
             if norm * self.convergence_rate.min(1.0) * weight <= 1.0 {
+                let measured = previous_norm.is_some();
+                if measured && self.convergence_rate > SLOW_CONVERGENCE && !self.jacobian_fresh {
+                    self.jacobian_age = JACOBIAN_MAX_AGE;
+                }
                 return Corrector::Converged { iterations: k + 1 };
             }
             if previous_norm.is_some_and(|previous| norm > DIVERGENCE_RATIO * previous) {
