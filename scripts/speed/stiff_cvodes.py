@@ -5,7 +5,8 @@ Reads the JSON array that `stiff_set` writes (one object per problem and toleran
 "problem", "rtol", "atol", "t_end", "initial", "reference", ...), integrates the same
 problem from the same initial state to the same t_end by CVODES (BDF, Newton, direct
 sparse solve by CSparse, the Jacobian by CasADi's AD) at the same rtol and atol, and
-writes the same keys plus "tool" and "casadi_version". The error of both tools is
+writes the same keys plus "tool", "casadi_version" and CVODES's derivative and Jacobian wall
+times ("rhs_wall_s", "jacobian_wall_s"). The error of both tools is
 `error()` below, on "final" and "reference".
 
 The equations are those of the Bari test set (Mazzia & Magherini 2008, problems ROBER,
@@ -28,6 +29,8 @@ for _var in ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS"):
     os.environ[_var] = "1"
 
 import casadi as ca  # noqa: E402
+
+from b1_casadi import cvodes_options, stats_keys  # noqa: E402  (this script's folder)
 
 
 def error(final, reference, rtol, atol):
@@ -136,10 +139,8 @@ def run_one(entry, runs):
     initial = [float(v) for v in entry["initial"]]
     y = ca.SX.sym("y", len(initial))
     started = time.perf_counter()
-    options = {"abstol": atol, "reltol": rtol, "linear_solver": "csparse", "newton_scheme": "direct",
-               "max_num_steps": 10**8}
     integrator = ca.integrator("F", "cvodes", {"x": y, "ode": PROBLEMS[name](y, t_end)}, 0.0, [t_end],
-                               options)
+                               cvodes_options(rtol, atol))
     build_s = time.perf_counter() - started
     walls = []
     for _ in range(max(runs, 1)):
@@ -156,14 +157,7 @@ def run_one(entry, runs):
         "rtol": rtol,
         "atol": atol,
         "t_end": t_end,
-        "steps": int(stats["nsteps"]),
-        "rejected_steps": int(stats["netfails"] + stats["nncfails"]),
-        "error_test_failures": int(stats["netfails"]),
-        "convergence_failures": int(stats["nncfails"]),
-        "rhs_evaluations": int(stats["nfevals"]),
-        "jacobian_evaluations": int(stats["n_call_jacF"]),
-        "lu_factorizations": int(stats["nlinsetups"]),
-        "newton_iterations": int(stats["nniters"]),
+        **stats_keys(stats),
         "wall_s": statistics.median(walls),
         "wall_runs_s": walls,
         "build_s": build_s,

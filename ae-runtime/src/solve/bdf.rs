@@ -677,7 +677,7 @@ impl Bdf {
             &self.y_new[..n],
             &self.correction[..n],
         );
-        // One pass: the weights and the norm they weigh (the sums of `weighted_rms`).
+        // One pass: the weights and the norm they weigh (the sums of `events::rms`).
         let norm = events::rms(n, |i| {
             scale[i] = self.atol + self.rtol * y_new[i].abs();
             correction[i] / scale[i]
@@ -706,7 +706,8 @@ impl Bdf {
         }
         let d = &self.differences;
         let weighted = |k: usize, row: usize| {
-            error_constant(k) * events::weighted_rms(d.row(row), &self.scale)
+            let (row, scale) = (d.row(row), &self.scale[..self.n]);
+            error_constant(k) * events::rms(self.n, |i| row[i] / scale[i])
         };
         let safety = self.safety;
         let ratio_lower = if order > 1 {

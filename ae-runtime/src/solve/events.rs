@@ -293,27 +293,6 @@ pub(super) fn rms(n: usize, mut term: impl FnMut(usize) -> f64) -> f64 {
     (sum / n as f64).sqrt()
 }
 
-/// `rms(v_i / w_i)` over two slices of one length, as [`rms`] but without an index
-/// per term: the hot norm of the implicit integrator.
-pub(super) fn weighted_rms(values: &[f64], weights: &[f64]) -> f64 {
-    if values.is_empty() {
-        return 0.0;
-    }
-    let mut partial = [0.0; 4];
-    let (values_whole, values_rest) = values.as_chunks::<4>();
-    let (weights_whole, weights_rest) = weights.as_chunks::<4>();
-    for (v, w) in values_whole.iter().zip(weights_whole) {
-        for lane in 0..4 {
-            partial[lane] += (v[lane] / w[lane]).powi(2);
-        }
-    }
-    for (v, w) in values_rest.iter().zip(weights_rest) {
-        partial[0] += (v / w).powi(2);
-    }
-    let sum = (partial[0] + partial[1]) + (partial[2] + partial[3]);
-    (sum / values.len() as f64).sqrt()
-}
-
 /// Workspace and inputs of [`initial_step`].
 pub(super) struct InitialStep<'a> {
     pub t0: f64,
