@@ -528,24 +528,14 @@ impl Bdf {
     /// The predictor (the interpolating polynomial extrapolated to `t + h`), the error
     /// weights at it and `psi`, the history term of the corrector equation.
     fn predict(&mut self) {
-        let d = &self.differences;
-        // Row by row, so that every pass runs down contiguous memory.
-        self.y_predict.copy_from_slice(d.row(0));
-        self.psi.fill(0.0);
-        for j in 1..=self.order {
-            let weight = gamma(j);
-            let terms = self.y_predict.iter_mut().zip(&mut self.psi);
-            for ((y, psi), &dj) in terms.zip(d.row(j)) {
-                *y += dj;
-                *psi += weight * dj;
-            }
-        }
-        let alpha = gamma(self.order);
-        let terms = self.scale.iter_mut().zip(&mut self.psi);
-        for ((scale, psi), &y) in terms.zip(&self.y_predict) {
-            *scale = self.atol + self.rtol * y.abs();
-            *psi /= alpha;
-        }
+        let (atol, rtol) = (self.atol, self.rtol);
+        let outputs = (
+            &mut self.y_predict[..],
+            &mut self.psi[..],
+            &mut self.scale[..],
+        );
+        self.differences
+            .predict(self.order, outputs, |y| atol + rtol * y.abs());
     }
 
     /// Solves the corrector equation at `t_new`, refreshing the Jacobian once if the
@@ -805,20 +795,98 @@ impl Differences {
     /// `D^(j+1) y_n = D^j y_n - D^j y_(n-1)` rearranged, as in SciPy.
     fn absorb_step(&mut self, order: usize, correction: &[f64]) {
         let n = self.n;
-        let (head, tail) = self.rows.split_at_mut((order + 2) * n);
-        // One pass: the new top difference, and the correction in the row below it.
-        let top = &mut head[(order + 1) * n..];
-        for ((new_top, previous_top), &d) in tail[..n].iter_mut().zip(top).zip(correction) {
-            *new_top = d - *previous_top;
-            *previous_top = d;
-        }
-        for j in (0..=order).rev() {
-            let (lower, upper) = self.rows.split_at_mut((j + 1) * n);
-            for (d, &above) in lower[j * n..].iter_mut().zip(&upper[..n]) {
-                *d += above;
+        for states in chunks(n) {
+            let (head, tail) = self.rows.split_at_mut((order + 2) * n);
+            // One pass: the new top difference, and the correction in the row below it.
+            let top = &mut head[(order + 1) * n..][states.clone()];
+            let new_top = &mut tail[states.clone()];
+            for ((new_top, previous_top), &d) in
+                new_top.iter_mut().zip(top).zip(&correction[states.clone()])
+            {
+                *new_top = d - *previous_top;
+                *previous_top = d;
+            }
+            for j in (0..=order).rev() {
+                let (lower, upper) = self.rows.split_at_mut((j + 1) * n);
+                add_assign(&mut lower[j * n..][states.clone()], &upper[states.clone()]);
             }
         }
     }
+
+    /// The predictor of order `order` from the differences (`y = sum_j D^j`), the
+    /// corrector's history term (`psi = sum_j gamma_j D^j / alpha`) and `weight(y)`.
+    fn predict(
+        &self,
+        order: usize,
+        outputs: (&mut [f64], &mut [f64], &mut [f64]),
+        weight: impl Fn(f64) -> f64,
+    ) {
+        match order {
+            1 => self.predict_of::<1>(outputs, weight),
+            2 => self.predict_of::<2>(outputs, weight),
+            3 => self.predict_of::<3>(outputs, weight),
+            4 => self.predict_of::<4>(outputs, weight),
+            _ => self.predict_of::<MAX_ORDER>(outputs, weight),
+        }
+    }
+
+    /// [`Self::predict`] at order `K`, state by state: one pass that reads each row
+    /// once and writes each output once, where a pass per row reads and writes the
+    /// outputs `K` times (a large state's outputs do not stay in the cache).
+    fn predict_of<const K: usize>(
+        &self,
+        (y_predict, psi, scale): (&mut [f64], &mut [f64], &mut [f64]),
+        weight: impl Fn(f64) -> f64,
+    ) {
+        let n = self.n;
+        if n == 0 {
+            return;
+        }
+        let mut rows: [&[f64]; MAX_ORDER + 1] = Default::default();
+        for (row, chunk) in rows.iter_mut().zip(self.rows.chunks_exact(n)) {
+            *row = chunk;
+        }
+        let alpha = gamma(K);
+        let outputs = y_predict
+            .iter_mut()
+            .zip(psi.iter_mut())
+            .zip(scale.iter_mut());
+        for (i, ((y, psi), scale)) in outputs.enumerate().take(n) {
+            // The sums in the order of the rows, as a pass per row would add them.
+            let (mut sum, mut history) = (rows[0][i], 0.0);
+            for (j, row) in rows.iter().enumerate().take(K + 1).skip(1) {
+                sum += row[i];
+                history += GAMMA[j] * row[i];
+            }
+            *y = sum;
+            *psi = history / alpha;
+            *scale = weight(sum);
+        }
+    }
+}
+
+/// States [`Differences::absorb_step`] updates at a time, every row's part of them
+/// before the next states: the parts (at most 8 rows of 2 KB) stay in a core's 32 KB
+/// L1 cache from one row to the next, where whole rows of a large state do not (152 KB
+/// each for B1 at N = 1000). Each state's arithmetic is as in a pass per row.
+const CHUNK: usize = 256;
+
+/// `sum += terms`, element by element. Not inlined: as a function of its own its two
+/// slices are known not to overlap, and the loop is vectorised without the run-time
+/// overlap test that, inlined into [`Differences::absorb_step`], sent it down the
+/// scalar loop.
+#[inline(never)]
+fn add_assign(sum: &mut [f64], terms: &[f64]) {
+    for (sum, &term) in sum.iter_mut().zip(terms) {
+        *sum += term;
+    }
+}
+
+/// `0..n` in pieces of [`CHUNK`] states.
+fn chunks(n: usize) -> impl Iterator<Item = std::ops::Range<usize>> {
+    (0..n)
+        .step_by(CHUNK)
+        .map(move |start| start..(start + CHUNK).min(n))
 }
 
 type SmallMatrix = [[f64; MAX_ORDER + 1]; MAX_ORDER + 1];
