@@ -734,13 +734,25 @@ impl Bdf {
     }
 }
 
+/// `this.f::<K>(args)` with the order `order` as the constant `K` (the state-by-state
+/// passes over the differences unroll their loops over the rows at each order).
+macro_rules! at_order {
+    ($order:expr, $this:ident . $f:ident ($($arg:expr),*)) => {
+        match $order {
+            1 => $this.$f::<1>($($arg),*),
+            2 => $this.$f::<2>($($arg),*),
+            3 => $this.$f::<3>($($arg),*),
+            4 => $this.$f::<4>($($arg),*),
+            _ => $this.$f::<MAX_ORDER>($($arg),*),
+        }
+    };
+}
+
 /// The modified divided differences of Shampine & Reichelt: row 0 is the current state,
 /// row `j` the `j`-th backward difference for steps of the current size `h`.
 struct Differences {
     n: usize,
     rows: Vec<f64>,
-    /// For the rescaling, which mixes rows.
-    scratch: Vec<f64>,
 }
 
 impl Differences {
@@ -748,7 +760,6 @@ impl Differences {
         Differences {
             n,
             rows: vec![0.0; DIFFERENCE_ROWS * n],
-            scratch: vec![0.0; (MAX_ORDER + 1) * n],
         }
     }
 
@@ -772,23 +783,26 @@ impl Differences {
     /// Rescales rows `0..=order` from step `h` to `ratio*h`: SciPy's `change_D`,
     /// `D <- (R(ratio) U)^T D` with the matrices of Shampine & Reichelt.
     fn rescale(&mut self, order: usize, ratio: f64) {
-        let n = self.n;
-        if n == 0 {
-            return;
-        }
         let weights = rescale_weights(order, ratio);
-        let targets = self.scratch.chunks_exact_mut(n).take(order + 1);
-        for (i, target) in targets.enumerate() {
-            target.fill(0.0);
-            let sources = self.rows.chunks_exact(n).take(order + 1);
-            for (weight_row, source) in weights.iter().zip(sources) {
-                let weight = weight_row[i];
-                for (t, &s) in target.iter_mut().zip(source) {
-                    *t += weight * s;
-                }
+        at_order!(order, self.rescale_of(&weights))
+    }
+
+    /// [`Self::rescale`] at order `K`, state by state, in place: each row read and
+    /// written once (a pass per new row reads every old row again).
+    fn rescale_of<const K: usize>(&mut self, weights: &SmallMatrix) {
+        let n = self.n;
+        let rows = &mut self.rows[..(K + 1) * n];
+        for i in 0..n {
+            let mut old = [0.0; MAX_ORDER + 1];
+            for (k, value) in old.iter_mut().enumerate().take(K + 1) {
+                *value = rows[k * n + i];
+            }
+            for j in 0..=K {
+                // Summed in the order of the old rows, from zero.
+                let terms = weights.iter().zip(&old).take(K + 1);
+                rows[j * n + i] = terms.fold(0.0, |sum, (w, &d)| sum + w[j] * d);
             }
         }
-        self.rows[..(order + 1) * n].copy_from_slice(&self.scratch[..(order + 1) * n]);
     }
 
     /// Updates the differences with the accepted step's correction `d = D^(k+1) y_new`:
@@ -821,13 +835,7 @@ impl Differences {
         outputs: (&mut [f64], &mut [f64], &mut [f64]),
         weight: impl Fn(f64) -> f64,
     ) {
-        match order {
-            1 => self.predict_of::<1>(outputs, weight),
-            2 => self.predict_of::<2>(outputs, weight),
-            3 => self.predict_of::<3>(outputs, weight),
-            4 => self.predict_of::<4>(outputs, weight),
-            _ => self.predict_of::<MAX_ORDER>(outputs, weight),
-        }
+        at_order!(order, self.predict_of(outputs, weight))
     }
 
     /// [`Self::predict`] at order `K`, state by state: one pass that reads each row
