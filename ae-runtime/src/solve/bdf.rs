@@ -620,19 +620,20 @@ impl Bdf {
                 };
             }
             self.newton.solve(&mut self.delta);
-            // One pass: scale the increment, apply it, and take its norm.
-            let (delta, y_new) = (&mut self.delta[..n], &mut self.y_new[..n]);
+            // One pass: scale the increment, apply it, and take its norm (the scaled
+            // increment is not stored back: nothing reads it after this pass).
+            let (delta, y_new) = (&self.delta[..n], &mut self.y_new[..n]);
             let (y_predict, scale) = (&self.y_predict[..n], &self.scale[..n]);
             let norm = events::rms(n, |i| {
-                delta[i] *= increment_scale;
+                let delta = delta[i] * increment_scale;
                 if first {
-                    y_new[i] = y_predict[i] + delta[i];
-                    correction[i] = delta[i];
+                    y_new[i] = y_predict[i] + delta;
+                    correction[i] = delta;
                 } else {
-                    y_new[i] += delta[i];
-                    correction[i] += delta[i];
+                    y_new[i] += delta;
+                    correction[i] += delta;
                 }
-                delta[i] / scale[i]
+                delta / scale[i]
             });
             if !norm.is_finite() {
                 // A non-finite derivative (reported with where it came from) carries
