@@ -529,13 +529,10 @@ impl Bdf {
     /// weights at it and `psi`, the history term of the corrector equation.
     fn predict(&mut self) {
         let (atol, rtol) = (self.atol, self.rtol);
-        let outputs = (
-            &mut self.y_predict[..],
-            &mut self.psi[..],
-            &mut self.scale[..],
-        );
+        let weight = |y: f64| atol + rtol * y.abs();
+        let (y_predict, psi, scale) = (&mut self.y_predict, &mut self.psi, &mut self.scale);
         self.differences
-            .predict(self.order, outputs, |y| atol + rtol * y.abs());
+            .predict(self.order, y_predict, psi, scale, weight);
     }
 
     /// Solves the corrector equation at `t_new`, refreshing the Jacobian once if the
@@ -833,10 +830,12 @@ impl Differences {
     fn predict(
         &self,
         order: usize,
-        outputs: (&mut [f64], &mut [f64], &mut [f64]),
+        y_predict: &mut [f64],
+        psi: &mut [f64],
+        scale: &mut [f64],
         weight: impl Fn(f64) -> f64,
     ) {
-        at_order!(order, self.predict_of(outputs, weight))
+        at_order!(order, self.predict_of(y_predict, psi, scale, weight))
     }
 
     /// [`Self::predict`] at order `K`, state by state: one pass that reads each row
@@ -844,23 +843,15 @@ impl Differences {
     /// outputs `K` times (a large state's outputs do not stay in the cache).
     fn predict_of<const K: usize>(
         &self,
-        (y_predict, psi, scale): (&mut [f64], &mut [f64], &mut [f64]),
+        y_predict: &mut [f64],
+        psi: &mut [f64],
+        scale: &mut [f64],
         weight: impl Fn(f64) -> f64,
     ) {
-        let n = self.n;
-        if n == 0 {
-            return;
-        }
-        let mut rows: [&[f64]; MAX_ORDER + 1] = Default::default();
-        for (row, chunk) in rows.iter_mut().zip(self.rows.chunks_exact(n)) {
-            *row = chunk;
-        }
+        let rows: [&[f64]; MAX_ORDER + 1] = std::array::from_fn(|j| self.row(j));
         let alpha = gamma(K);
-        let outputs = y_predict
-            .iter_mut()
-            .zip(psi.iter_mut())
-            .zip(scale.iter_mut());
-        for (i, ((y, psi), scale)) in outputs.enumerate().take(n) {
+        let outputs = y_predict.iter_mut().zip(psi).zip(scale);
+        for (i, ((y, psi), scale)) in outputs.enumerate() {
             // The sums in the order of the rows, as a pass per row would add them.
             let (mut sum, mut history) = (rows[0][i], 0.0);
             for (j, row) in rows.iter().enumerate().take(K + 1).skip(1) {
