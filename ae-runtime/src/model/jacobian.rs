@@ -25,6 +25,7 @@ pub(super) fn block_starts(m: &ComponentMeta) -> [usize; 10] {
 }
 
 /// The nine blocks of an instance's local Jacobian buffer, at `starts` ([`block_starts`]).
+#[inline]
 pub(super) fn split_blocks<'a>(
     mut local: &'a mut [f64],
     starts: &[usize; 10],

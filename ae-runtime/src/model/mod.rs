@@ -213,6 +213,8 @@ pub struct Model<C: Part> {
     /// Each instance's full path, lowercased, to its index: a fleet of a thousand
     /// copies is configured by name without a scan per name.
     instance_by_path: std::collections::HashMap<String, usize>,
+    /// Where each instance's slices begin, and one more entry: the totals (so that
+    /// instance `k`'s end is `offsets[k + 1]`, with no sum over its ports per call).
     offsets: Vec<Offsets>,
     /// Instances in output evaluation order (direct feedthrough respected).
     order: Vec<usize>,
@@ -331,6 +333,8 @@ impl<C: Part> Model<C> {
             total.d += inst.meta.nd();
             total.jac += block_starts(inst.meta)[9];
         }
+        // The totals last: instance k's slices end where instance k + 1's begin.
+        offsets.push(total.clone());
         let source = resolve_links(&instances, &offsets, total.u, &links)?;
         for (k, inst) in instances.iter().enumerate() {
             for port in inst.meta.inputs.iter().filter(|p| p.required) {
@@ -453,6 +457,7 @@ impl<C: Part> Model<C> {
         &self.x_initial
     }
 
+    #[inline]
     fn slices<'a>(
         &self,
         k: usize,
@@ -463,14 +468,8 @@ impl<C: Part> Model<C> {
         std::ops::Range<usize>,
         std::ops::Range<usize>,
     ) {
-        let meta = self.instances[k].meta;
-        let o = &self.offsets[k];
-        (
-            o.s..o.s + meta.ns() + meta.nd(),
-            &x[o.x..o.x + meta.nx()],
-            o.u..o.u + meta.nu(),
-            o.y..o.y + meta.ny(),
-        )
+        let (o, end) = (&self.offsets[k], &self.offsets[k + 1]);
+        (o.s..end.s, &x[o.x..end.x], o.u..end.u, o.y..end.y)
     }
 
     fn gather(&mut self, k: usize) {
