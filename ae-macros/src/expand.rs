@@ -950,7 +950,12 @@ fn requirement_function(graph: &Graph, emit: &Emit, lowered: &Lowered) -> TokenS
     if lowered.requirements.is_empty() {
         return quote!();
     }
-    let roots: Vec<Id> = lowered.requirements.iter().map(|r| r.condition).collect();
+    // The values a message shows are read after the lets: computed at the top.
+    let roots: Vec<Id> = lowered
+        .requirements
+        .iter()
+        .flat_map(|r| std::iter::once(r.condition).chain(r.reads.iter().map(|&(_, id)| id)))
+        .collect();
     let lets = lets(graph, emit, &roots);
     let checks = lowered.requirements.iter().map(|r| {
         let condition = node_name(r.condition);
@@ -1003,24 +1008,129 @@ fn switch_updates(graph: &Graph, emit: &Emit, lowered: &Lowered) -> TokenStream 
     quote!(#lets #(#blocks)*)
 }
 
-/// One `let` per live node of the roots, in topological order. Lookups in one table
-/// at one argument share the search for the segment, emitted before the first.
+/// One `let` per live node of the roots, in topological order, except that what only
+/// one branch of an `if` needs is computed inside that branch ([`Scopes`]): a branch
+/// not taken costs nothing. Lookups in one table at one argument share the search for
+/// the segment, emitted before the first in each block.
 fn lets(graph: &Graph, emit: &Emit, roots: &[Id]) -> TokenStream {
-    let params = emit.params;
+    let scopes = Scopes::of(graph, roots);
     let mut located = std::collections::HashSet::new();
-    let statements = graph.cone(roots).into_iter().map(|id| {
+    scope_lets(graph, emit, &scopes, Scopes::TOP, &mut located)
+}
+
+/// Where each node of a cone is computed: at the top of the function, or inside the
+/// branch of an `if` (a `Node::Select`) that alone uses it. A node used in several
+/// places goes to the innermost block that holds them all; roots, numbers and reads of
+/// the arguments stay at the top.
+struct Scopes {
+    /// The nodes of each block, ascending (so topological).
+    members: Vec<Vec<Id>>,
+    /// The enclosing block of each block (the top encloses itself).
+    parent: Vec<usize>,
+    depth: Vec<usize>,
+    /// The blocks of a select's two branches, by the select.
+    branches: std::collections::HashMap<Id, [usize; 2]>,
+}
+
+impl Scopes {
+    const TOP: usize = 0;
+
+    fn of(graph: &Graph, roots: &[Id]) -> Scopes {
+        let cone = graph.cone(roots);
+        let mut users: std::collections::HashMap<Id, Vec<Id>> = Default::default();
+        for &id in &cone {
+            for child in graph.children(id) {
+                users.entry(child).or_default().push(id);
+            }
+        }
+        let mut scopes = Scopes {
+            members: vec![Vec::new()],
+            parent: vec![Self::TOP],
+            depth: vec![0],
+            branches: Default::default(),
+        };
+        let mut scope_of: std::collections::HashMap<Id, usize> = Default::default();
+        // Users before the nodes they use: ids are topological.
+        for &id in cone.iter().rev() {
+            let pinned = roots.contains(&id)
+                || matches!(
+                    graph.nodes[id],
+                    Node::Const(_) | Node::Leaf(_) | Node::Draw(..)
+                );
+            let scope = if pinned {
+                Self::TOP
+            } else {
+                let mut uses = users[&id].iter().map(|&user| match graph.nodes[user] {
+                    Node::Select(_, a, _) if a == id => scopes.branches[&user][0],
+                    Node::Select(_, _, b) if b == id => scopes.branches[&user][1],
+                    _ => scope_of[&user],
+                });
+                let first = uses.next().unwrap_or(Self::TOP);
+                uses.fold(first, |a, b| scopes.common(a, b))
+            };
+            scope_of.insert(id, scope);
+            if let Node::Select(..) = graph.nodes[id] {
+                let open = |scopes: &mut Scopes| {
+                    scopes.members.push(Vec::new());
+                    scopes.parent.push(scope);
+                    scopes.depth.push(scopes.depth[scope] + 1);
+                    scopes.members.len() - 1
+                };
+                let then = open(&mut scopes);
+                let otherwise = open(&mut scopes);
+                scopes.branches.insert(id, [then, otherwise]);
+            }
+        }
+        for &id in &cone {
+            scopes.members[scope_of[&id]].push(id);
+        }
+        scopes
+    }
+
+    /// The innermost block enclosing blocks `a` and `b`.
+    fn common(&self, mut a: usize, mut b: usize) -> usize {
+        while a != b {
+            if self.depth[a] >= self.depth[b] {
+                a = self.parent[a];
+            } else {
+                b = self.parent[b];
+            }
+        }
+        a
+    }
+}
+
+/// The lets of block `scope`, a select's branches as blocks inside its `if`.
+fn scope_lets(
+    graph: &Graph,
+    emit: &Emit,
+    scopes: &Scopes,
+    scope: usize,
+    located: &mut std::collections::HashSet<(usize, usize, Id, Id)>,
+) -> TokenStream {
+    let params = emit.params;
+    let mut statements = Vec::new();
+    for &id in &scopes.members[scope] {
         let name = node_name(id);
-        let value = node_code(graph, emit, id);
+        let value = match (graph.nodes[id], scopes.branches.get(&id)) {
+            (Node::Select(c, a, b), Some(&[then, otherwise])) => {
+                let (c, a, b) = (node_name(c), node_name(a), node_name(b));
+                let then_lets = scope_lets(graph, emit, scopes, then, located);
+                let otherwise_lets = scope_lets(graph, emit, scopes, otherwise, located);
+                quote!(if #c { #then_lets #a } else { #otherwise_lets #b })
+            }
+            _ => node_code(graph, emit, id),
+        };
         let segment = match graph.nodes[id] {
             Node::Lookup { param, arg, .. } | Node::Slope { param, arg, .. }
-                if located.insert((param, arg, arg)) =>
+                if located.insert((scope, param, arg, arg)) =>
             {
                 let field = &params[param].name;
                 let (seg, arg) = (segment_name(param, arg, arg), node_name(arg));
                 quote!(let #seg = self.#field.locate(#arg);)
             }
             Node::Lookup2 { param, a1, a2, .. } | Node::Slope2 { param, a1, a2, .. }
-                if located.insert((param, a1, a2)) =>
+                if located.insert((scope, param, a1, a2)) =>
             {
                 let field = &params[param].name;
                 let (seg, a1, a2) = (segment_name(param, a1, a2), node_name(a1), node_name(a2));
@@ -1028,12 +1138,12 @@ fn lets(graph: &Graph, emit: &Emit, roots: &[Id]) -> TokenStream {
             }
             _ => quote!(),
         };
-        if graph.nodes[id].is_bool() {
+        statements.push(if graph.nodes[id].is_bool() {
             quote!(#segment let #name: bool = #value;)
         } else {
             quote!(#segment let #name: f64 = #value;)
-        }
-    });
+        });
+    }
     quote!(#(#statements)*)
 }
 
@@ -1256,5 +1366,37 @@ fn node_code(graph: &Graph, emit: &Emit, id: Id) -> TokenStream {
                 quote!(self.#field.slope2_at(#segment, #col))
             }
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn what_one_branch_alone_uses_is_computed_in_that_branch() {
+        // r = if x0 > 0 { sin(x0) x1 + x0 x1 } else { cos(x1) + x0 x1 }, and q = r * 2:
+        // by hand, sin(x0), its product and the sum go into the first branch, cos(x1)
+        // and its sum into the second; x0 x1 (both branches), the condition, the
+        // select and q stay at the top, and so do the leaves and numbers.
+        let mut g = Graph::default();
+        let (x0, x1) = (g.leaf(Leaf::State(0)), g.leaf(Leaf::State(1)));
+        let (zero, two) = (g.constant(0.0), g.constant(2.0));
+        let positive = g.cmp(Cmp::Gt, x0, zero);
+        let shared = g.mul(x0, x1);
+        let sine = g.call(Func::Sin, x0);
+        let product = g.mul(sine, x1);
+        let then = g.add(product, shared);
+        let cosine = g.call(Func::Cos, x1);
+        let otherwise = g.add(cosine, shared);
+        let r = g.select(positive, then, otherwise);
+        let q = g.mul(r, two);
+        let scopes = Scopes::of(&g, &[q]);
+        let [first, second] = scopes.branches[&r];
+        assert_eq!(scopes.members[first], vec![sine, product, then]);
+        assert_eq!(scopes.members[second], vec![cosine, otherwise]);
+        let mut top = vec![x0, x1, zero, two, positive, shared, r, q];
+        top.sort();
+        assert_eq!(scopes.members[Scopes::TOP], top);
     }
 }

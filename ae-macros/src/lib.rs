@@ -70,6 +70,11 @@ use proc_macro::TokenStream;
 /// Jacobian blocks with their sparsity patterns (`META.dfdx` and the others list
 /// `(row, column)` by column, then row; `jacobian` writes the values in that order).
 ///
+/// - **`if .. else`** evaluates only the branch taken: what one branch alone needs is
+///   computed inside it, in the generated functions and in the Jacobian alike (AT's
+///   atmosphere pays for one layer's formula per call, not for all seven; a `sqrt(x)`
+///   behind `if x > 0.0` never sees a negative `x`). Values both branches use are
+///   computed once, before the `if`.
 /// - **Small matrices**: `det(m)`, `inv(m)` and `solve(a, b)` (`inv(a) * b`, for a
 ///   vector or matrix `b`) of 1x1, 2x2 and 3x3 matrices, written out symbolically
 ///   (cofactors, the adjugate over the determinant), so their Jacobians are exact.
