@@ -242,6 +242,57 @@ fn a_step_pushes_a_latch_across_its_threshold_at_the_same_instant() {
 }
 
 component! {
+    /// A ramp of unit slope from zero, no switches.
+    pub struct Ramp {
+        states {
+            /// The ramp
+            x: f64 [-] = 0.0,
+        }
+        outputs {
+            /// The ramp
+            y: f64 [-],
+        }
+        equations {
+            der(x) = 1.0;
+            y = x;
+        }
+    }
+}
+
+ae::model! {
+    struct RampLatch { other: Ramp, ramp: Ramp, latch: Latch }
+    connect { ramp => latch; }
+}
+
+#[test]
+fn a_crossing_reads_an_output_of_an_instance_without_switches() {
+    // Expected (analytic): the ramp reaches 0.5 at t = 0.5, the latch fires then and
+    // x = t - 0.5, so x(3) = 2.5. The crossing reads its input from an instance with no
+    // switches of its own (an event evaluation computes that instance's outputs and no
+    // other's, here not `other`'s).
+    for method in [Method::Gear, Method::DormandPrince] {
+        let mut model = RampLatch::default().build().unwrap();
+        let run = model
+            .simulate(&options(method, 3.0, 0.5), &["latch.x", "other.y"])
+            .unwrap();
+        let fired: Vec<f64> = run.events.iter().map(|e| e.t).collect();
+        assert_eq!(fired.len(), 1, "{method:?}: {fired:?}");
+        assert!((fired[0] - 0.5).abs() < 1e-9, "{method:?}: {fired:?}");
+        let last = run.history.rows.last().unwrap();
+        assert!(
+            (last[0] - 2.5).abs() < 1e-9,
+            "{method:?}: x(3) = {}",
+            last[0]
+        );
+        assert!(
+            (last[1] - 3.0).abs() < 1e-9,
+            "{method:?}: other.y(3) = {}",
+            last[1]
+        );
+    }
+}
+
+component! {
     /// An actuator with three modes, the data sheets' state machine in miniature:
     /// free (`sta` 0, first-order lag on the command), rate-limited (1, moving at
     /// `rmax`) and position-limited (2, held at `xmax`). Its command is sampled every

@@ -231,6 +231,12 @@ pub struct Model<C: Part> {
     /// outputs (its inputs are ready and this is its last place; an instance evaluated
     /// twice, in a loop of instances, gets them at the second).
     derive_at: Vec<bool>,
+    /// The instances whose outputs the zero-crossing functions need (the sources of
+    /// the inputs of instances with switches, and theirs in turn), in evaluation order:
+    /// all that an `events` call evaluates.
+    event_order: Vec<usize>,
+    /// The instances with switches.
+    switched: Vec<usize>,
     /// Model column of each free (unconnected) input, by global input index.
     free_column: Vec<Option<usize>>,
     free_inputs: Vec<usize>,
@@ -382,6 +388,8 @@ impl<C: Part> Model<C> {
             gathers: Vec::new(),
             inputs_ready: Vec::new(),
             derive_at: Vec::new(),
+            event_order: Vec::new(),
+            switched: Vec::new(),
             free_column: Vec::new(),
             free_inputs: Vec::new(),
             u: input_defaults,
@@ -520,22 +528,26 @@ impl<C: Part> Model<C> {
     /// [`Model::outputs_at`] for a state the caller has checked (the integrators').
     pub(crate) fn evaluate_outputs(&mut self, t: f64, x: &[f64]) {
         for idx in 0..self.order.len() {
-            let k = self.order[idx];
-            self.gather(k);
-            let (s, xk, u, y) = self.slices(k, x);
-            self.components.outputs(
-                &self.instances[k].route,
-                t,
-                xk,
-                &self.s[s],
-                &self.u[u],
-                &mut self.y[y],
-            );
+            self.evaluate_outputs_of(self.order[idx], t, x);
         }
         // Inputs without feedthrough may come from instances evaluated later.
         for k in 0..self.instances.len() {
             self.gather(k);
         }
+    }
+
+    /// Instance `k`'s outputs, its inputs gathered first.
+    fn evaluate_outputs_of(&mut self, k: usize, t: f64, x: &[f64]) {
+        self.gather(k);
+        let (s, xk, u, y) = self.slices(k, x);
+        self.components.outputs(
+            &self.instances[k].route,
+            t,
+            xk,
+            &self.s[s],
+            &self.u[u],
+            &mut self.y[y],
+        );
     }
 
     /// Values of all outputs after the last evaluation.

@@ -37,30 +37,22 @@ impl<C: Part> crate::ode::OdeSystem for Model<C> {
         // gets its derivatives in the same call, the others once every input is in.
         for idx in 0..self.order.len() {
             let k = self.order[idx];
+            if !self.derive_at[idx] {
+                self.evaluate_outputs_of(k, t, x);
+                continue;
+            }
             self.gather(k);
             let (s, xk, u, y) = self.slices(k, x);
             let o = self.offsets[k].x;
-            let dxk = &mut dx[o..o + xk.len()];
-            if self.derive_at[idx] {
-                self.components.outputs_and_derivatives(
-                    &self.instances[k].route,
-                    t,
-                    xk,
-                    &self.s[s],
-                    &self.u[u],
-                    &mut self.y[y],
-                    dxk,
-                );
-            } else {
-                self.components.outputs(
-                    &self.instances[k].route,
-                    t,
-                    xk,
-                    &self.s[s],
-                    &self.u[u],
-                    &mut self.y[y],
-                );
-            }
+            self.components.outputs_and_derivatives(
+                &self.instances[k].route,
+                t,
+                xk,
+                &self.s[s],
+                &self.u[u],
+                &mut self.y[y],
+                &mut dx[o..o + xk.len()],
+            );
         }
         for k in 0..self.instances.len() {
             if self.inputs_ready[k] {
@@ -113,9 +105,15 @@ impl<C: Part> crate::ode::OdeSystem for Model<C> {
             .collect()
     }
 
+    /// Evaluates only the outputs the crossing functions read (through the inputs of
+    /// the instances with switches), as `evaluate_outputs` would compute them.
     fn events(&mut self, t: f64, x: &[f64], g: &mut [f64]) {
-        self.evaluate_outputs(t, x);
-        for k in 0..self.instances.len() {
+        for idx in 0..self.event_order.len() {
+            self.evaluate_outputs_of(self.event_order[idx], t, x);
+        }
+        for idx in 0..self.switched.len() {
+            let k = self.switched[idx];
+            self.gather(k);
             let (s, xk, u, _) = self.slices(k, x);
             let z = self.offsets[k].z;
             let range = z..z + self.instances[k].meta.ns();

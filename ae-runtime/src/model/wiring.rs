@@ -386,6 +386,22 @@ impl<C: Part> Model<C> {
         self.derive_at = (self.order.iter().enumerate())
             .map(|(at, &k)| self.inputs_ready[k] && position[k] == at)
             .collect();
+        self.switched = (0..instances.len())
+            .filter(|&k| instances[k].meta.ns() > 0)
+            .collect();
+        let mut feeds_events = vec![false; instances.len()];
+        let mut reached = self.switched.clone();
+        while let Some(k) = reached.pop() {
+            for &(_, y) in &self.gathers[k] {
+                let from = owner_of_output[y];
+                if !std::mem::replace(&mut feeds_events[from], true) {
+                    reached.push(from);
+                }
+            }
+        }
+        self.event_order = (self.order.iter().copied())
+            .filter(|&k| feeds_events[k])
+            .collect();
         self.free_column = vec![None; source.len()];
         self.free_inputs.clear();
         for (i, from) in source.iter().enumerate() {
