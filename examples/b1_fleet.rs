@@ -3,7 +3,7 @@
 //! Jacobian. Prints one line per run and, with `--json FILE`, writes one object per run.
 //! Then prints the speed figures at the largest N, measured side by side: the fleet's
 //! derivative against the hand-written one, its exact Jacobian against one derivative,
-//! and the time to build the model.
+//! and the time to build the model (`--no-figures` skips them).
 //!
 //! `cargo run --release --example b1_fleet -- --n 1,10,100,1000 --rtol 1e-8 --json out/b1.json`
 //!
@@ -45,6 +45,9 @@ struct Args {
     /// How Gear solves its Newton systems (auto: dense LU per copy for a fleet).
     #[arg(long, value_enum, default_value_t = Solver::Auto)]
     linear_solver: Solver,
+    /// Only the runs: skip the speed figures at the end (for profiles and sittings).
+    #[arg(long)]
+    no_figures: bool,
 }
 
 #[derive(Clone, Copy, PartialEq, clap::ValueEnum)]
@@ -283,6 +286,9 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         }
         std::fs::write(path, serde_json::to_string_pretty(&runs)?)?;
         println!("wrote {}", path.display());
+    }
+    if args.no_figures {
+        return Ok(());
     }
     let largest = args.n.iter().copied().max().unwrap_or(1);
     eprintln!("measuring the speed figures at N = {largest} ...");

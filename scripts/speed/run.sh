@@ -88,9 +88,9 @@ if [[ $B1 != 0 ]]; then
                 if [[ $variant == dsl_threads2 ]]; then
                     thread_args=(--threads 2)
                 fi
-                # Its one line of counts (its speed figures at the end are not needed here).
+                # Its one line of counts (no speed figures: not needed here).
                 "$BIN/b1_fleet" --airframe "${variant%_threads2}" "${thread_args[@]}" --n "$n" \
-                    --rtol "$rtol" --runs "$RUNS" --json "$part" 2>/dev/null |
+                    --rtol "$rtol" --runs "$RUNS" --json "$part" --no-figures 2>/dev/null |
                     grep -A1 '^ *N ' | tail -n 1 | sed "s/^/ae $variant: /" >&2
                 parts[$variant]+=" $part"
             done
