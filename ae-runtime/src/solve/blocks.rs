@@ -5,6 +5,7 @@
 //! pivot too small for its column (threshold partial pivoting) sends that block, for
 //! that factorisation, to a dense LU with row interchanges.
 
+use super::team::Team;
 use crate::ode::SparsityPattern;
 
 /// Largest block: past it the dense fallback's O(m^3) and the elimination lists lose to
@@ -351,7 +352,7 @@ pub(super) struct Blocks {
     solutions: Vec<Lanes>,
     dense_scratch: Vec<f64>,
     /// Threads that factorise and solve groups side by side (`None`: this thread).
-    pool: Option<rayon::ThreadPool>,
+    pool: Option<Team>,
     /// With a pool, its thread `i` takes the groups `chunks[i]..chunks[i + 1]`.
     chunks: Vec<usize>,
 }
@@ -424,18 +425,11 @@ impl Blocks {
             group.scatter = scatter_start..scatter.len();
             group.diagonals = diagonals_start..diagonals.len();
         }
-        let pool = (threads > 1)
-            .then(|| {
-                rayon::ThreadPoolBuilder::new()
-                    .num_threads(threads)
-                    .build()
-                    .ok()
-            })
-            .flatten();
+        let pool = (threads > 1).then(|| Team::new(threads));
         // Runs of groups of about equal work, one for each thread.
         let work = |g: &Group| symbolics[g.symbolic].updates.len() + symbolics[g.symbolic].nnz;
         let total: usize = groups.iter().map(work).sum();
-        let parts = pool.as_ref().map_or(1, |p| p.current_num_threads());
+        let parts = pool.as_ref().map_or(1, Team::members);
         let mut chunks = vec![0];
         let mut done = 0;
         for (g, group) in groups.iter().enumerate() {
@@ -592,11 +586,9 @@ impl Blocks {
 
 /// Runs `task` on every item of `work`: here, or on the threads of `pool`, thread `i`
 /// always taking the items `chunks[i]..chunks[i + 1]`, so that a thread finds the groups
-/// it factorised in its own cache when it solves them. (On this project's 2-core machine
-/// two threads are still slower than one for B1 up to N = 1000: waking the pool for each
-/// solve costs about as much as the half of the solve it takes over.)
+/// it factorised in its own cache when it solves them.
 fn for_each_in_chunks<W: Send>(
-    pool: Option<&rayon::ThreadPool>,
+    pool: Option<&Team>,
     chunks: &[usize],
     work: &mut [W],
     task: impl Fn(&mut W) + Sync,
@@ -612,8 +604,8 @@ fn for_each_in_chunks<W: Send>(
         parts.push(std::sync::Mutex::new(part));
         rest = after;
     }
-    pool.broadcast(|thread| {
-        if let Some(part) = parts.get(thread.index()) {
+    pool.run(&|member| {
+        if let Some(part) = parts.get(member) {
             let mut part = part
                 .lock()
                 .unwrap_or_else(std::sync::PoisonError::into_inner);

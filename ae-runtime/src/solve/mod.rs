@@ -12,6 +12,7 @@ mod hybrid_tests;
 mod newton;
 pub mod problems;
 mod rk4;
+mod team;
 #[cfg(test)]
 mod tests;
 
@@ -82,7 +83,8 @@ pub struct SimOptions {
     /// Threads for the implicit integrator's linear algebra: with more than one, the
     /// blocks of a block-diagonal Newton matrix ([`LinearSolver::Blocks`], a fleet) are
     /// factorised and solved side by side. The results are bit for bit those of one
-    /// thread. 1 by default.
+    /// thread. The extra threads spin between the solves (they sleep 2 ms after the
+    /// last), so a run takes that many cores for its whole length. 1 by default.
     pub threads: usize,
     /// Refuse, before the first step, a run that would record more output rows than
     /// this ([`SolveError::TooManyOutputs`]): 10 million by default, about 0.5 GiB for
