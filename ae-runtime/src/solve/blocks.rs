@@ -584,9 +584,10 @@ impl Blocks {
     }
 }
 
-/// Runs `task` on every item of `work`: here, or on the threads of `pool`, thread `i`
-/// always taking the items `chunks[i]..chunks[i + 1]`, so that a thread finds the groups
-/// it factorised in its own cache when it solves them.
+/// Runs `task` on every item of `work`: here, or on the threads of `pool`, part `i`
+/// being the items `chunks[i]..chunks[i + 1]`; the same thread takes the same part
+/// while the team keeps pace, and finds the groups it factorised in its cache when it
+/// solves them.
 fn for_each_in_chunks<W: Send>(
     pool: Option<&Team>,
     chunks: &[usize],
@@ -604,8 +605,8 @@ fn for_each_in_chunks<W: Send>(
         parts.push(std::sync::Mutex::new(part));
         rest = after;
     }
-    pool.run(&|member| {
-        if let Some(part) = parts.get(member) {
+    pool.run(&|index| {
+        if let Some(part) = parts.get(index) {
             let mut part = part
                 .lock()
                 .unwrap_or_else(std::sync::PoisonError::into_inner);

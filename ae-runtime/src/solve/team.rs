@@ -7,7 +7,10 @@
 //! thread, 30 µs split in halves with `rayon::ThreadPool::broadcast` and 12.7 µs with a
 //! worker that spins between regions. So the team's workers spin for a while after a
 //! region (about [`SPIN_BEFORE_SLEEP`]), and only then sleep; the thread that calls
-//! [`Team::run`] takes part as member 0.
+//! [`Team::run`] takes part too. A region has one part per member, and each part is
+//! claimed by whoever comes first: the caller takes part 0, then any part no worker
+//! has claimed, so a worker that is asleep, or not scheduled on a loaded machine,
+//! never holds the caller up for longer than a part it has begun.
 
 use std::panic::{catch_unwind, AssertUnwindSafe};
 use std::sync::atomic::{AtomicBool, AtomicU64, AtomicUsize, Ordering};
@@ -18,13 +21,17 @@ use std::time::{Duration, Instant};
 /// two regions of one integration step, far shorter than anything a user would notice.
 const SPIN_BEFORE_SLEEP: Duration = Duration::from_millis(2);
 
+/// `next` when no part is left to claim: far from both ends, so that the claims of
+/// late workers, which add to it, neither wrap nor reach a real part.
+const NONE_LEFT: usize = usize::MAX / 2;
+
 /// The threads of a team: `members - 1` workers and the caller of [`Team::run`].
 pub(super) struct Team {
     shared: Arc<Shared>,
     workers: Vec<std::thread::JoinHandle<()>>,
 }
 
-/// A region's task with its lifetime erased: `call(data, member)` runs it.
+/// A region's task with its lifetime erased: `call(data, part)` runs it.
 #[derive(Clone, Copy)]
 struct Task {
     data: *const (),
@@ -38,10 +45,13 @@ unsafe impl Send for Task {}
 struct Shared {
     /// Counts the regions; a worker runs a region when it sees the count move.
     region: AtomicU64,
-    /// The current region's task, set before `region` moves.
+    /// The current region's task, set before `next` is reset.
     task: Mutex<Option<Task>>,
-    /// Workers that have not finished the current region.
-    running: AtomicUsize,
+    /// The next part to claim; at `parts` or beyond, none is left.
+    next: AtomicUsize,
+    parts: AtomicUsize,
+    /// Parts of the current region finished.
+    finished: AtomicUsize,
     /// What a worker's task panicked with in the current region.
     panicked: Mutex<Option<Box<dyn std::any::Any + Send>>>,
     /// Workers asleep (or about to be) on `wake`.
@@ -57,7 +67,9 @@ impl Team {
         let shared = Arc::new(Shared {
             region: AtomicU64::new(0),
             task: Mutex::new(None),
-            running: AtomicUsize::new(0),
+            next: AtomicUsize::new(NONE_LEFT),
+            parts: AtomicUsize::new(0),
+            finished: AtomicUsize::new(0),
             panicked: Mutex::new(None),
             sleeping: AtomicUsize::new(0),
             sleep: Mutex::new(()),
@@ -69,7 +81,7 @@ impl Team {
                 let shared = Arc::clone(&shared);
                 std::thread::Builder::new()
                     .name(format!("ae-team-{member}"))
-                    .spawn(move || shared.work(member))
+                    .spawn(move || shared.work())
                     .ok()
             })
             .collect();
@@ -81,36 +93,50 @@ impl Team {
         self.workers.len() + 1
     }
 
-    /// Runs `task(member)` once for each member `0..members()`, member 0 on this
-    /// thread, and returns when all have finished. A panic in a worker's task is
-    /// resumed here, as rayon does.
+    /// Runs `task(part)` once for each part `0..members()`, part 0 on this thread, the
+    /// others on whichever thread claims them first, and returns when all have
+    /// finished. A panic in a task on a worker is resumed here, as rayon does.
     pub(super) fn run<F: Fn(usize) + Sync>(&self, task: &F) {
-        if self.workers.is_empty() {
+        let parts = self.members();
+        if parts == 1 {
             task(0);
             return;
         }
         /// # Safety
         /// `data` must point to a live `F`.
-        unsafe fn call<F: Fn(usize)>(data: *const (), member: usize) {
-            // SAFETY: `run` passes the `&F` it holds, and waits below until no worker
-            // can call it any more.
-            unsafe { (*data.cast::<F>())(member) }
+        unsafe fn call<F: Fn(usize)>(data: *const (), part: usize) {
+            // SAFETY: `run` passes the `&F` it holds, and waits below until every
+            // claimed part has finished.
+            unsafe { (*data.cast::<F>())(part) }
         }
         let shared = &self.shared;
         *shared.task.lock().unwrap_or_else(PoisonError::into_inner) = Some(Task {
             data: (task as *const F).cast(),
             call: call::<F>,
         });
-        shared.running.store(self.workers.len(), Ordering::SeqCst);
+        shared.finished.store(0, Ordering::SeqCst);
+        shared.parts.store(parts, Ordering::SeqCst);
+        shared.next.store(1, Ordering::SeqCst);
         shared.region.fetch_add(1, Ordering::SeqCst);
         if shared.sleeping.load(Ordering::SeqCst) > 0 {
             let _guard = shared.sleep.lock().unwrap_or_else(PoisonError::into_inner);
             shared.wake.notify_all();
         }
-        // This thread's own part; a panic here waits for the workers first, for they
+        // This thread's parts; a panic in one waits for the others first, for they
         // may still be reading what `task` borrows.
-        let own = catch_unwind(AssertUnwindSafe(|| task(0)));
-        while shared.running.load(Ordering::Acquire) != 0 {
+        let own = catch_unwind(AssertUnwindSafe(|| {
+            task(0);
+            shared.finished.fetch_add(1, Ordering::SeqCst);
+            while let Some(part) = shared.claim() {
+                task(part);
+                shared.finished.fetch_add(1, Ordering::SeqCst);
+            }
+        }));
+        // No part can be claimed from here on; `claimed` were (part 0 among them). A
+        // part this thread panicked in never finishes: the others must.
+        let claimed = shared.next.swap(NONE_LEFT, Ordering::SeqCst).min(parts);
+        let unfinished_here = usize::from(own.is_err());
+        while shared.finished.load(Ordering::SeqCst) + unfinished_here < claimed {
             std::hint::spin_loop();
         }
         *shared.task.lock().unwrap_or_else(PoisonError::into_inner) = None;
@@ -130,7 +156,7 @@ impl Team {
 
 impl Shared {
     /// A worker's life: wait for a region (spinning, then asleep), run its part.
-    fn work(&self, member: usize) {
+    fn work(&self) {
         let mut seen = 0;
         loop {
             let mut idle_since = Instant::now();
@@ -164,16 +190,27 @@ impl Shared {
                 self.sleeping.fetch_sub(1, Ordering::SeqCst);
                 idle_since = Instant::now();
             }
-            let task = *self.task.lock().unwrap_or_else(PoisonError::into_inner);
-            if let Some(task) = task {
-                // SAFETY: `run` keeps the task alive until `running` is back to zero.
-                let outcome = catch_unwind(|| unsafe { (task.call)(task.data, member) });
-                if let Err(payload) = outcome {
-                    *self.panicked.lock().unwrap_or_else(PoisonError::into_inner) = Some(payload);
+            while let Some(part) = self.claim() {
+                // The task is the claimed region's: `run` sets it before it resets
+                // `next`, and keeps it until this part has finished.
+                let task = *self.task.lock().unwrap_or_else(PoisonError::into_inner);
+                if let Some(task) = task {
+                    // SAFETY: as above, `run` keeps the task alive meanwhile.
+                    let outcome = catch_unwind(|| unsafe { (task.call)(task.data, part) });
+                    if let Err(payload) = outcome {
+                        *self.panicked.lock().unwrap_or_else(PoisonError::into_inner) =
+                            Some(payload);
+                    }
                 }
+                self.finished.fetch_add(1, Ordering::SeqCst);
             }
-            self.running.fetch_sub(1, Ordering::AcqRel);
         }
+    }
+
+    /// The next unclaimed part of the current region, if any is left.
+    fn claim(&self) -> Option<usize> {
+        let part = self.next.fetch_add(1, Ordering::SeqCst);
+        (part < self.parts.load(Ordering::SeqCst)).then_some(part)
     }
 }
 
@@ -200,7 +237,7 @@ mod tests {
     use super::*;
 
     #[test]
-    fn every_member_runs_each_region_once_and_sees_what_came_before() {
+    fn every_part_runs_once_a_region_and_sees_what_came_before() {
         let team = Team::new(2);
         assert_eq!(team.members(), 2);
         let counts: Vec<AtomicUsize> = (0..2).map(|_| AtomicUsize::new(0)).collect();
@@ -209,9 +246,9 @@ mod tests {
             // The serial work between regions: what the next region must see.
             halves[0] = region as f64;
             let parts: Vec<Mutex<&mut [f64]>> = halves.chunks_mut(500).map(Mutex::new).collect();
-            team.run(&|member: usize| {
-                counts[member].fetch_add(1, Ordering::SeqCst);
-                let mut part = parts[member].lock().unwrap();
+            team.run(&|index: usize| {
+                counts[index].fetch_add(1, Ordering::SeqCst);
+                let mut part = parts[index].lock().unwrap();
                 let first = part[0];
                 part.iter_mut().for_each(|x| *x += 1.0);
                 part[0] = first + 1.0;
@@ -231,10 +268,10 @@ mod tests {
     }
 
     #[test]
-    fn a_panic_on_a_worker_is_raised_on_the_caller() {
+    fn a_panic_in_a_part_is_raised_on_the_caller() {
         let team = Team::new(2);
         let outcome = catch_unwind(AssertUnwindSafe(|| {
-            team.run(&|member: usize| assert_ne!(member, 1, "worker fails"));
+            team.run(&|part: usize| assert_ne!(part, 1, "part 1 fails"));
         }));
         assert!(outcome.is_err());
         // The team goes on working after it.
