@@ -84,7 +84,10 @@ pub struct SimOptions {
     /// blocks of a block-diagonal Newton matrix ([`LinearSolver::Blocks`], a fleet) are
     /// factorised and solved side by side. The results are bit for bit those of one
     /// thread. The extra threads spin between the solves (they sleep 2 ms after the
-    /// last), so a run takes that many cores for its whole length. 1 by default.
+    /// last), so a run takes that many cores for its whole length. It pays for large
+    /// blocks in large numbers: B1 at N = 1000 (1000 blocks of 19 states) runs in 0.87
+    /// of one thread's time on two, while at N = 100, or for 2000 blocks of 2 states,
+    /// the solves are too short to share. 1 by default.
     pub threads: usize,
     /// Refuse, before the first step, a run that would record more output rows than
     /// this ([`SolveError::TooManyOutputs`]): 10 million by default, about 0.5 GiB for
