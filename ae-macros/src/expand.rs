@@ -1100,6 +1100,27 @@ impl Scopes {
     }
 }
 
+/// Whether block `scope` must search the table for `key` (a parameter and its
+/// arguments): no block around it has, and it had not yet. Sibling branches each
+/// search their own.
+fn first_locate(
+    scopes: &Scopes,
+    located: &mut std::collections::HashSet<(usize, usize, Id, Id)>,
+    scope: usize,
+    (param, a1, a2): (usize, Id, Id),
+) -> bool {
+    let mut around = scope;
+    loop {
+        if located.contains(&(around, param, a1, a2)) {
+            return false;
+        }
+        if around == Scopes::TOP {
+            return located.insert((scope, param, a1, a2));
+        }
+        around = scopes.parent[around];
+    }
+}
+
 /// The lets of block `scope`, a select's branches as blocks inside its `if`.
 fn scope_lets(
     graph: &Graph,
@@ -1123,14 +1144,14 @@ fn scope_lets(
         };
         let segment = match graph.nodes[id] {
             Node::Lookup { param, arg, .. } | Node::Slope { param, arg, .. }
-                if located.insert((scope, param, arg, arg)) =>
+                if first_locate(scopes, located, scope, (param, arg, arg)) =>
             {
                 let field = &params[param].name;
                 let (seg, arg) = (segment_name(param, arg, arg), node_name(arg));
                 quote!(let #seg = self.#field.locate(#arg);)
             }
             Node::Lookup2 { param, a1, a2, .. } | Node::Slope2 { param, a1, a2, .. }
-                if located.insert((scope, param, a1, a2)) =>
+                if first_locate(scopes, located, scope, (param, a1, a2)) =>
             {
                 let field = &params[param].name;
                 let (seg, a1, a2) = (segment_name(param, a1, a2), node_name(a1), node_name(a2));

@@ -115,8 +115,7 @@ impl<C: Part> crate::ode::OdeSystem for Model<C> {
             let k = self.switched[idx];
             self.gather(k);
             let (s, xk, u, _) = self.slices(k, x);
-            let z = self.offsets[k].z;
-            let range = z..z + self.instances[k].meta.ns();
+            let range = self.offsets[k].z..self.offsets[k + 1].z;
             self.components.zero_crossings(
                 &self.instances[k].route,
                 t,

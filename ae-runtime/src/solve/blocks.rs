@@ -353,7 +353,7 @@ pub(super) struct Blocks {
     dense_scratch: Vec<f64>,
     /// Threads that factorise and solve groups side by side (`None`: this thread).
     pool: Option<Team>,
-    /// With a pool, its thread `i` takes the groups `chunks[i]..chunks[i + 1]`.
+    /// With a pool, part `i` of each region is the groups `chunks[i]..chunks[i + 1]`.
     chunks: Vec<usize>,
 }
 

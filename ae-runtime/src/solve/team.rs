@@ -49,6 +49,7 @@ struct Shared {
     task: Mutex<Option<Task>>,
     /// The next part to claim; at `parts` or beyond, none is left.
     next: AtomicUsize,
+    /// Parts a region has: the team's members, set once its workers are started.
     parts: AtomicUsize,
     /// Parts of the current region finished.
     finished: AtomicUsize,
@@ -76,7 +77,7 @@ impl Team {
             wake: Condvar::new(),
             exit: AtomicBool::new(false),
         });
-        let workers = (1..members.max(1))
+        let workers: Vec<_> = (1..members.max(1))
             .filter_map(|member| {
                 let shared = Arc::clone(&shared);
                 std::thread::Builder::new()
@@ -85,6 +86,7 @@ impl Team {
                     .ok()
             })
             .collect();
+        shared.parts.store(workers.len() + 1, Ordering::SeqCst);
         Team { shared, workers }
     }
 
@@ -115,7 +117,6 @@ impl Team {
             call: call::<F>,
         });
         shared.finished.store(0, Ordering::SeqCst);
-        shared.parts.store(parts, Ordering::SeqCst);
         shared.next.store(1, Ordering::SeqCst);
         shared.region.fetch_add(1, Ordering::SeqCst);
         if shared.sleeping.load(Ordering::SeqCst) > 0 {
