@@ -224,7 +224,25 @@ fn figures(n: usize) -> Result<(), Box<dyn std::error::Error>> {
             hand.jacobian_values(t, black_box(&x), &pattern, &mut hand_values)
         }));
     }
+    // The same Jacobian with every copy differentiated alone, not two at a time in
+    // SIMD lanes (bit for bit the same values).
+    let mut alone = b1::fleet(n)?;
+    alone.set_paired_jacobians(false);
+    let mut alone_values = vec![0.0; values.len()];
+    let (mut alone_times, mut paired_times) = (Vec::new(), Vec::new());
+    for _ in 0..repeats {
+        alone_times.push(time_call(batch, 1, || {
+            alone.jacobian_values(t, black_box(&x), &mut alone_values)
+        }));
+        paired_times.push(time_call(batch, 1, || {
+            model.jacobian_values(t, black_box(&x), &mut values)
+        }));
+    }
+    if values != alone_values {
+        return Err("the paired Jacobian differs from one copy at a time".into());
+    }
     let (jacobian, hand_jacobian) = (median(jacobian_times), median(hand_jacobian_times));
+    let (paired, alone) = (median(paired_times), median(alone_times));
     let (rhs, hand_rhs) = (median(rhs_times), median(hand_times));
     println!(
         "speed at N = {n} ({} states), medians of {repeats} batches:",
@@ -241,6 +259,12 @@ fn figures(n: usize) -> Result<(), Box<dyn std::error::Error>> {
         jacobian * 1e6,
         jacobian / rhs,
         values.len()
+    );
+    println!(
+        "  one copy at a time   {:>10.1} us   paired / alone = {:.2}  (paired {:.1} us beside it)",
+        alone * 1e6,
+        paired / alone,
+        paired * 1e6
     );
     println!(
         "  hand-written         {:>10.1} us   fleet / hand = {:.2}, hand Jacobian / hand derivative = {:.2}",

@@ -74,6 +74,7 @@ pub fn component_impl(component: &Component, mut lowered: Lowered) -> TokenStrea
         params: &params,
         ns,
         drawn: false,
+        lanes: false,
     };
     let outputs_body = assignments(g, &emit, &[(quote!(y), &lowered.outputs, 0)]);
     let derivatives_body = assignments(g, &emit, &[(quote!(dx), &lowered.derivatives, 0)]);
@@ -98,6 +99,8 @@ pub fn component_impl(component: &Component, mut lowered: Lowered) -> TokenStrea
             (quote!(jac.dydu), &vyu, 0),
         ],
     );
+    let jacobian_pair = pair_jacobian(g, &emit, [&vfx, &vfu, &vyx, &vyu]);
+    let pairs = !jacobian_pair.is_empty();
     let switch_updates_body = switch_updates(g, &emit, &lowered);
     let sample_functions = lowered.clock.map(|[tau, offset]| {
         let clock_lets = lets(g, &emit, &[tau, offset]);
@@ -289,6 +292,7 @@ pub fn component_impl(component: &Component, mut lowered: Lowered) -> TokenStrea
                 dgdd: #pgd,
                 dgdu: #pgu,
                 requirements: &[#(#requirement_messages),*],
+                pairs: #pairs,
             };
 
             #[inline]
@@ -310,6 +314,8 @@ pub fn component_impl(component: &Component, mut lowered: Lowered) -> TokenStrea
             fn jacobian(&self, t: f64, x: &[f64], s: &[f64], u: &[f64], jac: #rt::JacobianBlocks<'_>) {
                 #jacobian_body
             }
+
+            #jacobian_pair
 
             fn zero_crossings(&self, t: f64, x: &[f64], s: &[f64], u: &[f64], z: &mut [f64]) {
                 #crossings_body
@@ -942,6 +948,10 @@ struct Emit<'a> {
     ns: usize,
     /// Draws read `__ae_r` (the sample update) rather than take their means.
     drawn: bool,
+    /// Two instances at once (`jacobian_pair`): values are `lanes::L2` (truth values
+    /// `M2`), reads take lane 0 from `self`, `x[0]`, ... and lane 1 from `other`,
+    /// `x[1]`, ..., and an `if` whose lanes differ returns `false`.
+    lanes: bool,
 }
 
 /// `requirement`: the first `require` whose condition is false, as its message with
@@ -1136,9 +1146,37 @@ fn scope_lets(
         let value = match (graph.nodes[id], scopes.branches.get(&id)) {
             (Node::Select(c, a, b), Some(&[then, otherwise])) => {
                 let (c, a, b) = (node_name(c), node_name(a), node_name(b));
+                let before = located.clone();
                 let then_lets = scope_lets(graph, emit, scopes, then, located);
                 let otherwise_lets = scope_lets(graph, emit, scopes, otherwise, located);
-                quote!(if #c { #then_lets #a } else { #otherwise_lets #b })
+                if emit.lanes {
+                    // Lanes that differ: both branches in both lanes, each lane's
+                    // value kept, when the branches hold no `if` of their own (so
+                    // the code stays linear in the nesting); otherwise one at a time.
+                    let nested = [then, otherwise].iter().any(|&block| {
+                        scopes.members[block]
+                            .iter()
+                            .any(|id| scopes.branches.contains_key(id))
+                    });
+                    let differ = if nested {
+                        quote!(return false)
+                    } else {
+                        let mut again = before;
+                        let then_lets = scope_lets(graph, emit, scopes, then, &mut again);
+                        let otherwise_lets = scope_lets(graph, emit, scopes, otherwise, &mut again);
+                        let rt = runtime();
+                        quote!({ #then_lets #otherwise_lets #rt::lanes::L2::select(#c, #a, #b) })
+                    };
+                    quote! {
+                        match #c.uniform() {
+                            ::core::option::Option::Some(true) => { #then_lets #a }
+                            ::core::option::Option::Some(false) => { #otherwise_lets #b }
+                            ::core::option::Option::None => #differ,
+                        }
+                    }
+                } else {
+                    quote!(if #c { #then_lets #a } else { #otherwise_lets #b })
+                }
             }
             _ => node_code(graph, emit, id),
         };
@@ -1148,21 +1186,31 @@ fn scope_lets(
             {
                 let field = &params[param].name;
                 let (seg, arg) = (segment_name(param, arg, arg), node_name(arg));
-                quote!(let #seg = self.#field.locate(#arg);)
+                if emit.lanes {
+                    quote!(let #seg = [self.#field.locate(#arg.lanes()[0]), other.#field.locate(#arg.lanes()[1])];)
+                } else {
+                    quote!(let #seg = self.#field.locate(#arg);)
+                }
             }
             Node::Lookup2 { param, a1, a2, .. } | Node::Slope2 { param, a1, a2, .. }
                 if first_locate(scopes, located, scope, (param, a1, a2)) =>
             {
                 let field = &params[param].name;
                 let (seg, a1, a2) = (segment_name(param, a1, a2), node_name(a1), node_name(a2));
-                quote!(let #seg = self.#field.locate(#a1, #a2);)
+                if emit.lanes {
+                    quote!(let #seg = [self.#field.locate(#a1.lanes()[0], #a2.lanes()[0]), other.#field.locate(#a1.lanes()[1], #a2.lanes()[1])];)
+                } else {
+                    quote!(let #seg = self.#field.locate(#a1, #a2);)
+                }
             }
             _ => quote!(),
         };
-        statements.push(if graph.nodes[id].is_bool() {
-            quote!(#segment let #name: bool = #value;)
-        } else {
-            quote!(#segment let #name: f64 = #value;)
+        let rt = runtime();
+        statements.push(match (graph.nodes[id].is_bool(), emit.lanes) {
+            (true, false) => quote!(#segment let #name: bool = #value;),
+            (false, false) => quote!(#segment let #name: f64 = #value;),
+            (true, true) => quote!(#segment let #name: #rt::lanes::M2 = #value;),
+            (false, true) => quote!(#segment let #name: #rt::lanes::L2 = #value;),
         });
     }
     quote!(#(#statements)*)
@@ -1182,24 +1230,7 @@ fn assignments(
         .iter()
         .flat_map(|(_, ids, _)| ids.iter().copied())
         .collect();
-    // Every slice cut once to the length the code uses, so that the compiler drops
-    // the bounds check of each element read and stored (one check per slice).
-    let mut used = [0usize; 3]; // x, u, s
-    for id in graph.cone(&all) {
-        let (slice, index) = match graph.nodes[id] {
-            Node::Leaf(Leaf::State(i)) => (0, i),
-            Node::Leaf(Leaf::Input(i)) => (1, i),
-            Node::Leaf(Leaf::Switch(i)) => (2, i),
-            Node::Leaf(Leaf::Sample(i)) => (2, emit.ns + i),
-            _ => continue,
-        };
-        used[slice] = used[slice].max(index + 1);
-    }
-    let cuts = [quote!(x), quote!(u), quote!(s)]
-        .into_iter()
-        .zip(used)
-        .filter(|&(_, len)| len > 0)
-        .map(|(slice, len)| quote!(let #slice = &#slice[..#len];));
+    let cuts = cuts(graph, emit, &all);
     let lets = lets(graph, emit, &all);
     let stores = targets
         .iter()
@@ -1218,10 +1249,101 @@ fn assignments(
                 quote!(let #out = &mut #target[..#len]; #(#stores)*)
             }
         });
-    quote!(#(#cuts)* #lets #(#stores)*)
+    quote!(#cuts #lets #(#stores)*)
+}
+
+/// Every slice cut once to the length the code uses, so that the compiler drops the
+/// bounds check of each element read (one check per slice); in lanes, each of the two.
+fn cuts(graph: &Graph, emit: &Emit, all: &[Id]) -> TokenStream {
+    let mut used = [0usize; 3]; // x, u, s
+    for id in graph.cone(all) {
+        let (slice, index) = match graph.nodes[id] {
+            Node::Leaf(Leaf::State(i)) => (0, i),
+            Node::Leaf(Leaf::Input(i)) => (1, i),
+            Node::Leaf(Leaf::Switch(i)) => (2, i),
+            Node::Leaf(Leaf::Sample(i)) => (2, emit.ns + i),
+            _ => continue,
+        };
+        used[slice] = used[slice].max(index + 1);
+    }
+    let cuts = [quote!(x), quote!(u), quote!(s)]
+        .into_iter()
+        .zip(used)
+        .filter(|&(_, len)| len > 0)
+        .map(|(slice, len)| {
+            if emit.lanes {
+                quote!(let #slice = [&#slice[0][..#len], &#slice[1][..#len]];)
+            } else {
+                quote!(let #slice = &#slice[..#len];)
+            }
+        });
+    quote!(#(#cuts)*)
+}
+
+/// Below this many operations a Jacobian is left to one instance at a time: the
+/// pair's gathers and scatters would cost what its lanes save.
+const PAIR_MIN_NODES: usize = 200;
+
+/// `jacobian_pair` for a component whose Jacobian is large enough to pay for lanes:
+/// the four blocks' entries of two instances, computed in the two lanes of `L2`
+/// values and stored to `jac[0]` and `jac[1]`. An `if` the two take differently
+/// computes both branches and keeps each lane's own; one with an `if` inside a
+/// branch returns `false` instead, having stored nothing (every store comes after
+/// every value).
+fn pair_jacobian(graph: &Graph, emit: &Emit, blocks: [&Vec<Id>; 4]) -> TokenStream {
+    let all: Vec<Id> = blocks.iter().flat_map(|ids| ids.iter().copied()).collect();
+    if graph.cone(&all).len() < PAIR_MIN_NODES {
+        return quote!();
+    }
+    let rt = runtime();
+    let emit = Emit {
+        lanes: true,
+        ..*emit
+    };
+    let cuts = cuts(graph, &emit, &all);
+    let lets = lets(graph, &emit, &all);
+    let names = [quote!(dfdx), quote!(dfdu), quote!(dydx), quote!(dydu)];
+    let stores = blocks.iter().zip(names).map(|(ids, block)| {
+        let len = ids.len();
+        let (lane0, lane1): (Vec<_>, Vec<_>) = ids
+            .iter()
+            .enumerate()
+            .map(|(k, &id)| {
+                let name = node_name(id);
+                (
+                    quote!(__ae_out0[#k] = #name.lanes()[0];),
+                    quote!(__ae_out1[#k] = #name.lanes()[1];),
+                )
+            })
+            .unzip();
+        if ids.is_empty() {
+            quote!()
+        } else {
+            quote! {
+                let __ae_out0 = &mut jac0.#block[..#len];
+                #(#lane0)*
+                let __ae_out1 = &mut jac1.#block[..#len];
+                #(#lane1)*
+            }
+        }
+    });
+    quote! {
+        fn jacobian_pair(&self, other: &Self, t: f64, x: [&[f64]; 2], s: [&[f64]; 2], u: [&[f64]; 2], jac: [#rt::JacobianBlocks<'_>; 2]) -> bool {
+            #cuts
+            #lets
+            let [jac0, jac1] = jac;
+            #(#stores)*
+            true
+        }
+    }
 }
 
 fn node_code(graph: &Graph, emit: &Emit, id: Id) -> TokenStream {
+    if emit.lanes {
+        if let Some(code) = lane_code(graph, emit, id) {
+            return code;
+        }
+    }
     let n = node_name;
     let params = emit.params;
     match graph.nodes[id] {
@@ -1247,30 +1369,7 @@ fn node_code(graph: &Graph, emit: &Emit, id: Id) -> TokenStream {
                 let i = emit.ns + i;
                 quote!(s[#i])
             }
-            Leaf::Param { param, element } => {
-                let item = params[param];
-                let field = &item.name;
-                if item.integer {
-                    return quote!(self.#field as f64);
-                }
-                match item.storage {
-                    Storage::Array => return quote!(self.#field[#element]),
-                    Storage::Nested { cols } => {
-                        let (r, c) = (element / cols, element % cols);
-                        return quote!(self.#field[#r][#c]);
-                    }
-                    Storage::Plain => {}
-                }
-                match item.shape {
-                    Shape::Real { rows: 1, cols: 1 } => quote!(self.#field),
-                    Shape::Real { cols: 1, .. } => quote!(self.#field[#element]),
-                    Shape::Real { cols, .. } => {
-                        let (r, c) = (element / cols, element % cols);
-                        quote!(self.#field[#r][#c])
-                    }
-                    Shape::Table { .. } | Shape::Table2 { .. } => quote!(f64::NAN),
-                }
-            }
+            Leaf::Param { param, element } => param_read(params[param], element, quote!(self)),
         },
         Node::Draw(draw, site) => {
             if emit.drawn {
@@ -1331,15 +1430,8 @@ fn node_code(graph: &Graph, emit: &Emit, id: Id) -> TokenStream {
             quote!(#a.powi(#k))
         }
         Node::Cmp(op, a, b) => {
-            let (a, b) = (n(a), n(b));
-            match op {
-                Cmp::Lt => quote!(#a < #b),
-                Cmp::Le => quote!(#a <= #b),
-                Cmp::Gt => quote!(#a > #b),
-                Cmp::Ge => quote!(#a >= #b),
-                Cmp::Eq => quote!(#a == #b),
-                Cmp::Ne => quote!(#a != #b),
-            }
+            let (a, b, operator) = (n(a), n(b), comparison(op).0);
+            quote!(#a #operator #b)
         }
         Node::And(a, b) => {
             let (a, b) = (n(a), n(b));
@@ -1357,20 +1449,29 @@ fn node_code(graph: &Graph, emit: &Emit, id: Id) -> TokenStream {
             let (c, a, b) = (n(c), n(a), n(b));
             quote!(if #c { #a } else { #b })
         }
-        Node::Lookup { param, col, arg } => {
-            let field = &params[param].name;
-            let segment = segment_name(param, arg, arg);
-            quote!(self.#field.value_at(#segment, #col))
+        Node::Lookup { .. } | Node::Slope { .. } | Node::Lookup2 { .. } | Node::Slope2 { .. } => {
+            let (field, segment, method, col) = table_read(params, graph.nodes[id]);
+            quote!(self.#field.#method(#segment, #col))
         }
-        Node::Slope { param, col, arg } => {
-            let field = &params[param].name;
-            let segment = segment_name(param, arg, arg);
-            quote!(self.#field.slope_at(#segment, #col))
-        }
+    }
+}
+
+/// A table read: the parameter holding the table, the segment its search left, the
+/// method reading it and the column.
+fn table_read(
+    params: &[&Item],
+    node: Node,
+) -> (
+    proc_macro2::Ident,
+    proc_macro2::Ident,
+    proc_macro2::Ident,
+    usize,
+) {
+    let (param, col, segment, method) = match node {
+        Node::Lookup { param, col, arg } => (param, col, segment_name(param, arg, arg), "value_at"),
+        Node::Slope { param, col, arg } => (param, col, segment_name(param, arg, arg), "slope_at"),
         Node::Lookup2 { param, col, a1, a2 } => {
-            let field = &params[param].name;
-            let segment = segment_name(param, a1, a2);
-            quote!(self.#field.value_at(#segment, #col))
+            (param, col, segment_name(param, a1, a2), "value_at")
         }
         Node::Slope2 {
             param,
@@ -1379,15 +1480,124 @@ fn node_code(graph: &Graph, emit: &Emit, id: Id) -> TokenStream {
             a2,
             wrt,
         } => {
-            let field = &params[param].name;
-            let segment = segment_name(param, a1, a2);
-            if wrt == 1 {
-                quote!(self.#field.slope1_at(#segment, #col))
-            } else {
-                quote!(self.#field.slope2_at(#segment, #col))
-            }
+            let method = if wrt == 1 { "slope1_at" } else { "slope2_at" };
+            (param, col, segment_name(param, a1, a2), method)
         }
+        _ => unreachable!("table_read of a node that reads no table"),
+    };
+    (
+        params[param].name.clone(),
+        segment,
+        format_ident!("{}", method),
+        col,
+    )
+}
+
+/// A comparison's operator (scalar code) and the `lanes::L2` method doing it lane by
+/// lane.
+fn comparison(op: Cmp) -> (TokenStream, proc_macro2::Ident) {
+    let (operator, method) = match op {
+        Cmp::Lt => (quote!(<), "lt"),
+        Cmp::Le => (quote!(<=), "le"),
+        Cmp::Gt => (quote!(>), "gt"),
+        Cmp::Ge => (quote!(>=), "ge"),
+        Cmp::Eq => (quote!(==), "eq"),
+        Cmp::Ne => (quote!(!=), "ne"),
+    };
+    (operator, format_ident!("{}", method))
+}
+
+/// Element `element` (flat) of parameter `item` of `receiver` (`self` or `other`).
+fn param_read(item: &Item, element: usize, receiver: TokenStream) -> TokenStream {
+    let field = &item.name;
+    if item.integer {
+        return quote!(#receiver.#field as f64);
     }
+    match item.storage {
+        Storage::Array => return quote!(#receiver.#field[#element]),
+        Storage::Nested { cols } => {
+            let (r, c) = (element / cols, element % cols);
+            return quote!(#receiver.#field[#r][#c]);
+        }
+        Storage::Plain => {}
+    }
+    match item.shape {
+        Shape::Real { rows: 1, cols: 1 } => quote!(#receiver.#field),
+        Shape::Real { cols: 1, .. } => quote!(#receiver.#field[#element]),
+        Shape::Real { cols, .. } => {
+            let (r, c) = (element / cols, element % cols);
+            quote!(#receiver.#field[#r][#c])
+        }
+        Shape::Table { .. } | Shape::Table2 { .. } => quote!(f64::NAN),
+    }
+}
+
+/// The code of a node in lanes where it differs from the scalar code: reads of the
+/// two instances, constants in both lanes, comparisons and `sign` as lane-wise
+/// methods, table reads per lane (`None`: the scalar code, whose operators and
+/// methods `L2` has too).
+fn lane_code(graph: &Graph, emit: &Emit, id: Id) -> Option<TokenStream> {
+    let rt = runtime();
+    let l2 = quote!(#rt::lanes::L2);
+    let n = node_name;
+    let params = emit.params;
+    let splat = |v: TokenStream| quote!(#l2::splat(#v));
+    let code = match graph.nodes[id] {
+        Node::Const(_) => {
+            let scalar = Emit {
+                lanes: false,
+                ..*emit
+            };
+            splat(node_code(graph, &scalar, id))
+        }
+        Node::Leaf(leaf) => match leaf {
+            Leaf::Time => splat(quote!(t)),
+            Leaf::State(i) => quote!(#l2::new(x[0][#i], x[1][#i])),
+            Leaf::Input(i) => quote!(#l2::new(u[0][#i], u[1][#i])),
+            Leaf::Switch(i) => quote!(#l2::new(s[0][#i], s[1][#i])),
+            Leaf::Sample(i) => {
+                let i = emit.ns + i;
+                quote!(#l2::new(s[0][#i], s[1][#i]))
+            }
+            Leaf::Param { param, element } => {
+                let (a, b) = (
+                    param_read(params[param], element, quote!(self)),
+                    param_read(params[param], element, quote!(other)),
+                );
+                quote!(#l2::new(#a, #b))
+            }
+        },
+        Node::Draw(draw, _) => {
+            let mean = Literal::f64_suffixed(draw.mean());
+            splat(quote!(#mean))
+        }
+        Node::Call(Func::Sign, a) => {
+            let a = n(a);
+            quote!(#a.sign())
+        }
+        Node::Cmp(op, a, b) => {
+            let (a, b, method) = (n(a), n(b), comparison(op).1);
+            quote!(#a.#method(#b))
+        }
+        Node::And(a, b) => {
+            let (a, b) = (n(a), n(b));
+            quote!(#a & #b)
+        }
+        Node::Or(a, b) => {
+            let (a, b) = (n(a), n(b));
+            quote!(#a | #b)
+        }
+        Node::Select(c, a, b) => {
+            let (c, a, b) = (n(c), n(a), n(b));
+            quote!(#l2::select(#c, #a, #b))
+        }
+        Node::Lookup { .. } | Node::Slope { .. } | Node::Lookup2 { .. } | Node::Slope2 { .. } => {
+            let (field, seg, method, col) = table_read(params, graph.nodes[id]);
+            quote!(#l2::new(self.#field.#method(#seg[0], #col), other.#field.#method(#seg[1], #col)))
+        }
+        _ => return None,
+    };
+    Some(code)
 }
 
 #[cfg(test)]

@@ -75,6 +75,14 @@ use proc_macro::TokenStream;
 ///   atmosphere pays for one layer's formula per call, not for all seven; a `sqrt(x)`
 ///   behind `if x > 0.0` never sees a negative `x`). Values both branches use are
 ///   computed once, before the `if`.
+/// - **Pairs**: for a component whose Jacobian takes 200 operations or more,
+///   `jacobian_pair` computes the Jacobians of two instances at once, one in each lane
+///   of SIMD registers, bit for bit what `jacobian` gives each; a model uses it for
+///   neighbouring instances of one type (array elements), which costs about 0.88 of
+///   one at a time for B1's airframe. Two instances on different sides of an `if`
+///   compute both branches, and each keeps its own (the other lane's value, NaN or
+///   not, is dropped); differing at an `if` inside a branch, they are done one at a
+///   time.
 /// - **Small matrices**: `det(m)`, `inv(m)` and `solve(a, b)` (`inv(a) * b`, for a
 ///   vector or matrix `b`) of 1x1, 2x2 and 3x3 matrices, written out symbolically
 ///   (cofactors, the adjugate over the determinant), so their Jacobians are exact.

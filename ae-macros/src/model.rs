@@ -645,6 +645,36 @@ pub fn expand(model: &ModelDecl) -> TokenStream {
         nothing.clone(),
         false,
     );
+    // Two routes at once: both must take the same field, then each its own element.
+    let pair_arms = fields.iter().enumerate().map(|(i, f)| {
+        let (field, index) = (&f.name, i as u32);
+        let targets = match f.holding {
+            Holding::One => quote!((::core::option::Option::Some(&self.#field), ::core::option::Option::Some(&other.#field))),
+            Holding::Many => quote!((self.#field.get(a.element as usize), other.#field.get(b.element as usize))),
+        };
+        quote! {
+            #index => match #targets {
+                (::core::option::Option::Some(p), ::core::option::Option::Some(q)) => {
+                    #rt::Part::jacobian_pair(p, q, [ra, rb], t, x, s, u, jac)
+                }
+                _ => false,
+            },
+        }
+    });
+    let jacobian_pair = quote! {
+        let (::core::option::Option::Some((a, ra)), ::core::option::Option::Some((b, rb))) =
+            (routes[0].split_first(), routes[1].split_first())
+        else {
+            return false;
+        };
+        if a.field != b.field {
+            return false;
+        }
+        match a.field {
+            #(#pair_arms)*
+            _ => false,
+        }
+    };
     let crossings = dispatch(
         quote!(#rt::Part::zero_crossings(part, rest, t, x, s, u, z)),
         nothing.clone(),
@@ -741,6 +771,7 @@ pub fn expand(model: &ModelDecl) -> TokenStream {
             fn outputs_and_derivatives(&self, route: &[#rt::Step], t: f64, x: &[f64], s: &[f64], u: &[f64], y: &mut [f64], dx: &mut [f64]) { #fused }
             #[inline]
             fn jacobian(&self, route: &[#rt::Step], t: f64, x: &[f64], s: &[f64], u: &[f64], jac: #rt::JacobianBlocks<'_>) { #jacobian }
+            fn jacobian_pair(&self, other: &Self, routes: [&[#rt::Step]; 2], t: f64, x: [&[f64]; 2], s: [&[f64]; 2], u: [&[f64]; 2], jac: [#rt::JacobianBlocks<'_>; 2]) -> bool { #jacobian_pair }
             fn zero_crossings(&self, route: &[#rt::Step], t: f64, x: &[f64], s: &[f64], u: &[f64], z: &mut [f64]) { #crossings }
             fn switch_updates(&self, route: &[#rt::Step], fired: &[bool], t: f64, x: &[f64], s: &[f64], u: &[f64], s_new: &mut [f64], x_new: &mut [f64]) { #switch_updates }
             fn initial_values(&self, route: &[#rt::Step], x: &mut [f64], s: &mut [f64]) { #initial_values }

@@ -73,9 +73,65 @@ pub fn jacobian_values<C: Component>(
     values
 }
 
+/// For a type with a pair Jacobian: where `jacobian_pair` of `c` at `(t, x, s, u)` and
+/// at a second state (every state moved by 1e-3 of itself plus 1e-3) differs in a
+/// bit from `jacobian` at each (`values` at the first), `None` when it agrees or
+/// declined the pair (the two took different branches).
+fn pair_mismatch<C: Component>(
+    c: &C,
+    t: f64,
+    x: &[f64],
+    s: &[f64],
+    u: &[f64],
+    values: &[Vec<f64>; 4],
+) -> Option<String> {
+    let m = C::META;
+    if !m.pairs {
+        return None;
+    }
+    let x2: Vec<f64> = x.iter().map(|v| v * 1.001 + 1e-3).collect();
+    let single = [values.clone(), jacobian_values(c, t, &x2, s, u)];
+    let mut lanes = [0, 1].map(|_| values.clone().map(|block| vec![f64::NAN; block.len()]));
+    let [lane0, lane1] = &mut lanes;
+    fn blocks(lane: &mut [Vec<f64>; 4]) -> JacobianBlocks<'_> {
+        let [dfdx, dfdu, dydx, dydu] = lane;
+        JacobianBlocks {
+            dfdx,
+            dfdu,
+            dydx,
+            dydu,
+        }
+    }
+    if !c.jacobian_pair(
+        c,
+        t,
+        [x, &x2],
+        [s, s],
+        [u, u],
+        [blocks(lane0), blocks(lane1)],
+    ) {
+        return None;
+    }
+    let names = ["df/dx", "df/du", "dy/dx", "dy/du"];
+    (0..2).find_map(|lane| {
+        (0..4).find_map(|b| {
+            let k = (0..single[lane][b].len())
+                .find(|&k| lanes[lane][b][k].to_bits() != single[lane][b][k].to_bits())?;
+            Some(format!(
+                "jacobian_pair lane {lane} differs from jacobian in {} entry {k}: {} vs {}",
+                names[b], lanes[lane][b][k], single[lane][b][k]
+            ))
+        })
+    })
+}
+
 /// Compare all four Jacobian blocks of `c` at `(t, x, s, u)` with central differences
 /// of its derivatives and outputs, over every entry (so a missing pattern entry is
-/// caught as well as a wrong value).
+/// caught as well as a wrong value). Also checked, bit for bit: the fused
+/// `outputs_and_derivatives` against the two, and for a type with a pair Jacobian
+/// ([`ComponentMeta::pairs`](crate::ComponentMeta)) `jacobian_pair` against
+/// `jacobian` at `x` and at a second state; a difference is reported as an infinite
+/// error.
 pub fn component_jacobian<C: Component>(
     c: &C,
     t: f64,
@@ -116,6 +172,11 @@ pub fn component_jacobian<C: Component>(
             "outputs_and_derivatives differs at {k}: {} vs {}",
             fused[k], separate[k]
         );
+        return check;
+    }
+    if let Some(mismatch) = pair_mismatch(c, t, x, s, u, &values) {
+        check.max_error = f64::INFINITY;
+        check.worst = mismatch;
         return check;
     }
     let mut compare =

@@ -118,6 +118,9 @@ pub struct ComponentMeta {
     pub dgdu: &'static [(u32, u32)],
     /// The messages of the component's `require(condition, "message")`s.
     pub requirements: &'static [&'static str],
+    /// Whether [`Component::jacobian_pair`] computes two instances at once (the model
+    /// tries it on neighbouring instances of this type).
+    pub pairs: bool,
 }
 
 impl ComponentMeta {
@@ -240,6 +243,28 @@ pub trait Component: Clone {
     }
     /// Exact (symbolic) Jacobian blocks at `(t, x, s, u)`.
     fn jacobian(&self, t: f64, x: &[f64], s: &[f64], u: &[f64], jac: JacobianBlocks<'_>);
+    /// The Jacobian blocks of two instances of this type at once, `self` at
+    /// `(t, x[0], s[0], u[0])` into `jac[0]` and `other` at the second of each into
+    /// `jac[1]`, each bit for bit what [`Component::jacobian`] writes. `component!`
+    /// generates it for components with large Jacobians (200 operations or more),
+    /// computing the two in the two lanes of SIMD registers ([`crate::lanes`]); where
+    /// the two take different branches of an `if`, both branches are computed and
+    /// each lane keeps its own. It returns `false`, having written nothing, when the
+    /// two differ at an `if` that holds another `if` (or, by default, when the type
+    /// has no such code), and the model then calls `jacobian` for each.
+    #[allow(clippy::too_many_arguments)]
+    fn jacobian_pair(
+        &self,
+        other: &Self,
+        t: f64,
+        x: [&[f64]; 2],
+        s: [&[f64]; 2],
+        u: [&[f64]; 2],
+        jac: [JacobianBlocks<'_>; 2],
+    ) -> bool {
+        let _ = (other, t, x, s, u, jac);
+        false
+    }
     /// One zero-crossing function per switch scalar (`z.len() == META.ns()`); the
     /// switch fires when its function crosses zero in its [`Direction`].
     fn zero_crossings(&self, t: f64, x: &[f64], s: &[f64], u: &[f64], z: &mut [f64]);

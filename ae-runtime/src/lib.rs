@@ -15,6 +15,7 @@
 pub mod check;
 pub mod component;
 pub mod io;
+pub mod lanes;
 pub mod linear;
 pub mod model;
 pub mod monte_carlo;

@@ -2,9 +2,9 @@
 //! the hand-written one, its Jacobian against finite differences, and a run against a
 //! tight-tolerance run of the same model.
 
-use ae::demos::b1::{self, HandFleet, STATES};
-use ae::runtime::check::system_jacobian;
-use ae::runtime::{Method, OdeSystem, SimOptions};
+use ae::demos::b1::{self, B1Airframe, HandFleet, STATES};
+use ae::runtime::check::{self, system_jacobian};
+use ae::runtime::{Component, Method, OdeSystem, SimOptions};
 
 /// A state off trim, different for every copy and component.
 fn perturbed(x0: &[f64], scale: f64) -> Vec<f64> {
@@ -47,6 +47,46 @@ fn the_fleet_jacobian_matches_central_differences() {
     for t in [2.0, 3.0] {
         let check = system_jacobian(&mut model, t, &x);
         assert!(check.max_error < 1e-6, "t = {t}: {}", check.worst);
+    }
+}
+
+#[test]
+fn copies_differentiated_in_pairs_are_each_copy_alone() {
+    // Expected: each copy's own `Component::jacobian` (with its own gust start), bit
+    // for bit: neighbouring copies are differentiated two at a time in SIMD lanes,
+    // which must change no bit. At t = 1.2 copy 0 is in its gust and copy 1 not (the
+    // pair takes both branches and falls back to one at a time); at 3.2 copies 0..4
+    // are in and 5, 6 not; at 0.5 none is.
+    let n = 8;
+    let mut model = b1::fleet(n).unwrap();
+    let x = perturbed(model.initial_state(), 1e-2);
+    let pattern = model.jacobian_pattern().unwrap();
+    let meta = &<B1Airframe as Component>::META;
+    assert!(meta.pairs, "B1Airframe has a pair Jacobian");
+    for t in [0.5, 1.2, 3.2] {
+        let mut fleet = vec![f64::NAN; pattern.row_idx.len()];
+        model.jacobian_values(t, &x, &mut fleet);
+        let mut entries = 0;
+        for i in 0..n {
+            let copy = B1Airframe {
+                tst: b1::gust_start(i),
+                ..B1Airframe::default()
+            };
+            let xi = &x[i * STATES..(i + 1) * STATES];
+            let [dfdx, ..] = check::jacobian_values(&copy, t, xi, &[], &[]);
+            for (&(row, col), value) in meta.dfdx.iter().zip(&dfdx) {
+                let (row, col) = (i * STATES + row as usize, i * STATES + col as usize);
+                let column = &pattern.row_idx[pattern.col_ptr[col]..pattern.col_ptr[col + 1]];
+                let k = pattern.col_ptr[col] + column.binary_search(&row).unwrap();
+                assert_eq!(
+                    fleet[k].to_bits(),
+                    value.to_bits(),
+                    "t = {t}, copy {i}, ({row}, {col})"
+                );
+                entries += 1;
+            }
+        }
+        assert_eq!(entries, pattern.row_idx.len(), "every entry compared");
     }
 }
 

@@ -30,6 +30,7 @@ mod lookup2;
 mod model;
 mod monte_carlo;
 mod noise;
+mod pairs;
 mod point_mass;
 mod rigid_body;
 mod sampled;

@@ -37,6 +37,30 @@ pub(super) fn split_blocks<'a>(
     })
 }
 
+/// An instance's continuous blocks at the start of `local` (its local Jacobian
+/// storage on), df/dx at the start of `in_place` when given (the instance then
+/// writes it straight into the pattern's values).
+#[inline]
+fn continuous_blocks<'a>(
+    local: &'a mut [f64],
+    starts: &[usize; 10],
+    in_place: Option<&'a mut [f64]>,
+) -> JacobianBlocks<'a> {
+    let (fx, rest) = local.split_at_mut(starts[1]);
+    let (fu, rest) = rest.split_at_mut(starts[2] - starts[1]);
+    let (yx, rest) = rest.split_at_mut(starts[3] - starts[2]);
+    let yu = &mut rest[..starts[4] - starts[3]];
+    JacobianBlocks {
+        dfdx: match in_place {
+            Some(out) => &mut out[..starts[1]],
+            None => fx,
+        },
+        dfdu: fu,
+        dydx: yx,
+        dydu: yu,
+    }
+}
+
 /// The chain rule along `tape`: `values[dst] += local[op.local] * (values[src] or 1)`.
 fn chain(tape: &[ChainOp], local: &[f64], values: &mut [f64]) {
     for op in tape {
@@ -92,6 +116,9 @@ pub(super) struct Assembly {
     needs_outputs: bool,
     /// Per instance, where its slices and Jacobian blocks lie, worked out once.
     slots: Vec<Slot>,
+    /// Per instance, whether it and the next are two instances of one type whose
+    /// Jacobians can be computed as a pair ([`crate::Component::jacobian_pair`]).
+    pairs_with_next: Vec<bool>,
 }
 
 #[derive(Debug, Clone)]
@@ -350,6 +377,7 @@ impl<C: Part> Model<C> {
                 None => true,
             }
         });
+        let pairs_with_next = self.pairs_with_next(&slots);
         Assembly {
             copies,
             chained,
@@ -357,7 +385,45 @@ impl<C: Part> Model<C> {
             written,
             needs_outputs: self.source.iter().any(Option::is_some),
             slots,
+            pairs_with_next,
         }
+    }
+
+    /// Whether neighbouring instances of one component type are differentiated two at
+    /// a time, in SIMD lanes ([`crate::Component::jacobian_pair`]; on by default). The
+    /// Jacobian is the same bit for bit either way: off is for measuring what the
+    /// pairs save.
+    pub fn set_paired_jacobians(&mut self, on: bool) {
+        self.assembly.pairs_with_next = if on {
+            self.pairs_with_next(&self.assembly.slots)
+        } else {
+            vec![false; self.assembly.slots.len()]
+        };
+    }
+
+    fn pairs_with_next(&self, slots: &[Slot]) -> Vec<bool> {
+        (0..slots.len())
+            .map(|k| k + 1 < slots.len() && self.pairable(slots, k))
+            .collect()
+    }
+
+    /// Whether instances `k` and `k + 1` can be differentiated as a pair: routes
+    /// through the same fields (so one type), of a type with a pair Jacobian, and
+    /// blocks (local and in place) in order one after the other.
+    fn pairable(&self, slots: &[Slot], k: usize) -> bool {
+        let (a, b) = (&self.instances[k], &self.instances[k + 1]);
+        let same_fields = a.route.len() == b.route.len()
+            && a.route
+                .iter()
+                .zip(&b.route)
+                .all(|(p, q)| p.field == q.field);
+        let (sa, sb) = (&slots[k], &slots[k + 1]);
+        let in_order = match (sa.in_place, sb.in_place) {
+            (None, None) => true,
+            (Some(pa), Some(pb)) => pa + sa.starts[1] <= pb,
+            _ => false,
+        };
+        a.meta.pairs && same_fields && in_order && sa.jac + sa.starts[9] <= sb.jac
     }
 
     /// Every instance's local Jacobian blocks at `(t, x)` (the inputs as they stand),
@@ -370,38 +436,69 @@ impl<C: Part> Model<C> {
         mut in_place: Option<&mut [f64]>,
         samples: bool,
     ) {
-        for (slot, instance) in self.assembly.slots.iter().zip(&self.instances) {
-            let b = &slot.starts;
-            let local = &mut self.local_jac[slot.jac..slot.jac + b[9]];
-            let [fx, fu, yx, yu, fd, yd, gx, gd, gu] = split_blocks(local, b);
-            let dfdx = match (slot.in_place, in_place.as_deref_mut()) {
-                (Some(start), Some(out)) => &mut out[start..start + b[1]],
-                _ => fx,
-            };
-            let (xk, s, u) = (
-                &x[slot.x.clone()],
-                &self.s[slot.s.clone()],
-                &self.u[slot.u.clone()],
-            );
-            let blocks = JacobianBlocks {
-                dfdx,
-                dfdu: fu,
-                dydx: yx,
-                dydu: yu,
-            };
-            self.components
-                .jacobian(&instance.route, t, xk, s, u, blocks);
-            if samples && instance.meta.nd() > 0 {
-                let blocks = SampleJacobianBlocks {
-                    dfdd: fd,
-                    dydd: yd,
-                    dgdx: gx,
-                    dgdd: gd,
-                    dgdu: gu,
+        let slots = &self.assembly.slots;
+        let mut k = 0;
+        while k < slots.len() {
+            let (a, instance) = (&slots[k], &self.instances[k]);
+            let paired = self.assembly.pairs_with_next[k] && {
+                let b = &slots[k + 1];
+                let (first, second) = self.local_jac.split_at_mut(b.jac);
+                let outs = match (in_place.as_deref_mut(), a.in_place, b.in_place) {
+                    (Some(out), Some(pa), Some(pb)) => {
+                        let (first, second) = out.split_at_mut(pb);
+                        [Some(&mut first[pa..]), Some(second)]
+                    }
+                    _ => [None, None],
                 };
+                let [out_a, out_b] = outs;
+                self.components.jacobian_pair(
+                    &self.components,
+                    [&instance.route, &self.instances[k + 1].route],
+                    t,
+                    [&x[a.x.clone()], &x[b.x.clone()]],
+                    [&self.s[a.s.clone()], &self.s[b.s.clone()]],
+                    [&self.u[a.u.clone()], &self.u[b.u.clone()]],
+                    [
+                        continuous_blocks(&mut first[a.jac..], &a.starts, out_a),
+                        continuous_blocks(second, &b.starts, out_b),
+                    ],
+                )
+            };
+            if !paired {
+                let out = match (a.in_place, in_place.as_deref_mut()) {
+                    (Some(start), Some(out)) => Some(&mut out[start..]),
+                    _ => None,
+                };
+                let blocks = continuous_blocks(&mut self.local_jac[a.jac..], &a.starts, out);
+                let (xk, s, u) = (&x[a.x.clone()], &self.s[a.s.clone()], &self.u[a.u.clone()]);
                 self.components
-                    .sample_jacobian(&instance.route, t, xk, s, u, blocks);
+                    .jacobian(&instance.route, t, xk, s, u, blocks);
             }
+            let count = if paired { 2 } else { 1 };
+            if samples {
+                for (slot, instance) in slots[k..k + count].iter().zip(&self.instances[k..]) {
+                    if instance.meta.nd() == 0 {
+                        continue;
+                    }
+                    let local = &mut self.local_jac[slot.jac..slot.jac + slot.starts[9]];
+                    let [_, _, _, _, fd, yd, gx, gd, gu] = split_blocks(local, &slot.starts);
+                    let blocks = SampleJacobianBlocks {
+                        dfdd: fd,
+                        dydd: yd,
+                        dgdx: gx,
+                        dgdd: gd,
+                        dgdu: gu,
+                    };
+                    let (xk, s, u) = (
+                        &x[slot.x.clone()],
+                        &self.s[slot.s.clone()],
+                        &self.u[slot.u.clone()],
+                    );
+                    self.components
+                        .sample_jacobian(&instance.route, t, xk, s, u, blocks);
+                }
+            }
+            k += count;
         }
     }
 

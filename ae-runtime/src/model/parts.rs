@@ -77,6 +77,21 @@ pub trait Part: Clone {
         u: &[f64],
         jac: JacobianBlocks<'_>,
     );
+    /// [`Component::jacobian_pair`] of the instances at `routes[0]` under `self` and
+    /// at `routes[1]` under `other`: `false`, having written nothing, unless the two
+    /// routes pass through the same fields (so reach one component type) and the
+    /// component computed both.
+    #[allow(clippy::too_many_arguments)]
+    fn jacobian_pair(
+        &self,
+        other: &Self,
+        routes: [&[Step]; 2],
+        t: f64,
+        x: [&[f64]; 2],
+        s: [&[f64]; 2],
+        u: [&[f64]; 2],
+        jac: [JacobianBlocks<'_>; 2],
+    ) -> bool;
     #[allow(clippy::too_many_arguments)]
     fn zero_crossings(
         &self,
@@ -182,6 +197,19 @@ impl<C: Component> Part for C {
         jac: JacobianBlocks<'_>,
     ) {
         Component::jacobian(self, t, x, s, u, jac)
+    }
+    #[inline]
+    fn jacobian_pair(
+        &self,
+        other: &Self,
+        _: [&[Step]; 2],
+        t: f64,
+        x: [&[f64]; 2],
+        s: [&[f64]; 2],
+        u: [&[f64]; 2],
+        jac: [JacobianBlocks<'_>; 2],
+    ) -> bool {
+        Component::jacobian_pair(self, other, t, x, s, u, jac)
     }
     fn zero_crossings(&self, _: &[Step], t: f64, x: &[f64], s: &[f64], u: &[f64], z: &mut [f64]) {
         Component::zero_crossings(self, t, x, s, u, z)
