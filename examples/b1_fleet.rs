@@ -2,8 +2,9 @@
 //! model, N chosen at run time, integrated 0-100 s by Gear with the exact sparse
 //! Jacobian. Prints one line per run and, with `--json FILE`, writes one object per run.
 //! Then prints the speed figures at the largest N, measured side by side: the fleet's
-//! derivative against the hand-written one, its exact Jacobian against one derivative,
-//! and the time to build the model (`--no-figures` skips them).
+//! derivative against the hand-written one, its exact Jacobian against one derivative
+//! (copies differentiated two at a time in SIMD lanes, and against one at a time), and
+//! the time to build the model (`--no-figures` skips them).
 //!
 //! `cargo run --release --example b1_fleet -- --n 1,10,100,1000 --rtol 1e-8 --json out/b1.json`
 //!

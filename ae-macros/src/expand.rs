@@ -1280,9 +1280,11 @@ fn cuts(graph: &Graph, emit: &Emit, all: &[Id]) -> TokenStream {
     quote!(#(#cuts)*)
 }
 
-/// Below this many operations a Jacobian is left to one instance at a time: the
-/// pair's gathers and scatters would cost what its lanes save.
-const PAIR_MIN_NODES: usize = 200;
+/// Below this many arithmetic operations a Jacobian is left to one instance at a
+/// time: the pair's gathers, scatters and per-lane library calls cost what its lanes
+/// save (measured: B1's airframe, 802 operations, takes 0.88 of the time alone; a
+/// 168-operation rigid body with a `solve`, 1.0).
+const PAIR_MIN_ARITHMETIC: usize = 400;
 
 /// `jacobian_pair` for a component whose Jacobian is large enough to pay for lanes:
 /// the four blocks' entries of two instances, computed in the two lanes of `L2`
@@ -1292,7 +1294,17 @@ const PAIR_MIN_NODES: usize = 200;
 /// every value).
 fn pair_jacobian(graph: &Graph, emit: &Emit, blocks: [&Vec<Id>; 4]) -> TokenStream {
     let all: Vec<Id> = blocks.iter().flat_map(|ids| ids.iter().copied()).collect();
-    if graph.cone(&all).len() < PAIR_MIN_NODES {
+    let arithmetic = graph
+        .cone(&all)
+        .into_iter()
+        .filter(|&id| {
+            matches!(
+                graph.nodes[id],
+                Node::Add(..) | Node::Sub(..) | Node::Mul(..) | Node::Div(..) | Node::Neg(..)
+            )
+        })
+        .count();
+    if arithmetic < PAIR_MIN_ARITHMETIC {
         return quote!();
     }
     let rt = runtime();

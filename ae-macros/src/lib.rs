@@ -75,7 +75,7 @@ use proc_macro::TokenStream;
 ///   atmosphere pays for one layer's formula per call, not for all seven; a `sqrt(x)`
 ///   behind `if x > 0.0` never sees a negative `x`). Values both branches use are
 ///   computed once, before the `if`.
-/// - **Pairs**: for a component whose Jacobian takes 200 operations or more,
+/// - **Pairs**: for a component whose Jacobian takes 400 arithmetic operations or more,
 ///   `jacobian_pair` computes the Jacobians of two instances at once, one in each lane
 ///   of SIMD registers, bit for bit what `jacobian` gives each; a model uses it for
 ///   neighbouring instances of one type (array elements), which costs about 0.88 of

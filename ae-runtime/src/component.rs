@@ -246,8 +246,8 @@ pub trait Component: Clone {
     /// The Jacobian blocks of two instances of this type at once, `self` at
     /// `(t, x[0], s[0], u[0])` into `jac[0]` and `other` at the second of each into
     /// `jac[1]`, each bit for bit what [`Component::jacobian`] writes. `component!`
-    /// generates it for components with large Jacobians (200 operations or more),
-    /// computing the two in the two lanes of SIMD registers ([`crate::lanes`]); where
+    /// generates it for components with large Jacobians (400 arithmetic operations or
+    /// more), computing the two in the two lanes of SIMD registers ([`crate::lanes`]); where
     /// the two take different branches of an `if`, both branches are computed and
     /// each lane keeps its own. It returns `false`, having written nothing, when the
     /// two differ at an `if` that holds another `if` (or, by default, when the type
