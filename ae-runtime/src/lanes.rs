@@ -169,12 +169,6 @@ impl L2 {
     }
 }
 
-impl PartialEq for L2 {
-    fn eq(&self, other: &L2) -> bool {
-        self.lanes() == other.lanes()
-    }
-}
-
 impl M2 {
     /// The common value of the two lanes, `None` when they differ (the two instances
     /// take different branches of an `if`).
@@ -259,5 +253,8 @@ mod tests {
         assert_eq!(L2::select(a.gt(b), a, b).lanes(), [1.7, 0.25]);
         assert_eq!((a.lt(b) & a.gt(L2::splat(0.0))).uniform(), None);
         assert_eq!(a.le(a).uniform(), Some(true));
+        // `eq` and `ne` are lane-wise comparisons (L2 has no `PartialEq` to shadow).
+        assert_eq!(a.eq(L2::new(0.3, 0.0)).0, [true, false]);
+        assert_eq!(a.ne(L2::new(0.3, 0.0)).0, [false, true]);
     }
 }
