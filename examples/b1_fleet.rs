@@ -113,6 +113,22 @@ fn time_call(batch: usize, repeats: usize, mut f: impl FnMut()) -> f64 {
     median(samples)
 }
 
+/// Median seconds of one call of `a` and of `b`, timed side by side: `repeats`
+/// batches of `batch` calls of each, interleaved, so that both see the same machine.
+fn side_by_side(
+    batch: usize,
+    repeats: usize,
+    mut a: impl FnMut(),
+    mut b: impl FnMut(),
+) -> (f64, f64) {
+    let (mut times_a, mut times_b) = (Vec::new(), Vec::new());
+    for _ in 0..repeats {
+        times_a.push(time_call(batch, 1, &mut a));
+        times_b.push(time_call(batch, 1, &mut b));
+    }
+    (median(times_a), median(times_b))
+}
+
 /// `runs` timed simulations of the fleet `build` makes; the median wall time and the
 /// last run.
 fn simulate<C: Part>(
@@ -204,47 +220,35 @@ fn figures(n: usize) -> Result<(), Box<dyn std::error::Error>> {
         .fold(0.0, f64::max);
     let repeats = 31;
     let batch = (20_000 / n).max(5);
-    let mut rhs_times = Vec::new();
-    let mut hand_times = Vec::new();
-    // Side by side, interleaved, so that both see the same machine.
-    for _ in 0..repeats {
-        rhs_times.push(time_call(batch, 1, || model.rhs(t, black_box(&x), &mut dx)));
-        hand_times.push(time_call(batch, 1, || {
-            hand.rhs(t, black_box(&x), &mut dx_hand)
-        }));
-    }
+    let (rhs, hand_rhs) = side_by_side(
+        batch,
+        repeats,
+        || model.rhs(t, black_box(&x), &mut dx),
+        || hand.rhs(t, black_box(&x), &mut dx_hand),
+    );
     let pattern = model.jacobian_pattern().ok_or("no pattern")?;
     let mut values = vec![0.0; pattern.row_idx.len()];
     let mut hand_values = vec![0.0; values.len()];
-    let (mut jacobian_times, mut hand_jacobian_times) = (Vec::new(), Vec::new());
-    for _ in 0..repeats {
-        jacobian_times.push(time_call(batch, 1, || {
-            model.jacobian_values(t, black_box(&x), &mut values)
-        }));
-        hand_jacobian_times.push(time_call(batch, 1, || {
-            hand.jacobian_values(t, black_box(&x), &pattern, &mut hand_values)
-        }));
-    }
+    let (jacobian, hand_jacobian) = side_by_side(
+        batch,
+        repeats,
+        || model.jacobian_values(t, black_box(&x), &mut values),
+        || hand.jacobian_values(t, black_box(&x), &pattern, &mut hand_values),
+    );
     // The same Jacobian with every copy differentiated alone, not two at a time in
     // SIMD lanes (bit for bit the same values).
     let mut alone = b1::fleet(n)?;
     alone.set_paired_jacobians(false);
     let mut alone_values = vec![0.0; values.len()];
-    let (mut alone_times, mut paired_times) = (Vec::new(), Vec::new());
-    for _ in 0..repeats {
-        alone_times.push(time_call(batch, 1, || {
-            alone.jacobian_values(t, black_box(&x), &mut alone_values)
-        }));
-        paired_times.push(time_call(batch, 1, || {
-            model.jacobian_values(t, black_box(&x), &mut values)
-        }));
-    }
+    let (alone, paired) = side_by_side(
+        batch,
+        repeats,
+        || alone.jacobian_values(t, black_box(&x), &mut alone_values),
+        || model.jacobian_values(t, black_box(&x), &mut values),
+    );
     if values != alone_values {
         return Err("the paired Jacobian differs from one copy at a time".into());
     }
-    let (jacobian, hand_jacobian) = (median(jacobian_times), median(hand_jacobian_times));
-    let (paired, alone) = (median(paired_times), median(alone_times));
-    let (rhs, hand_rhs) = (median(rhs_times), median(hand_times));
     println!(
         "speed at N = {n} ({} states), medians of {repeats} batches:",
         n * STATES

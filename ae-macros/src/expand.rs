@@ -71,6 +71,7 @@ pub fn component_impl(component: &Component, mut lowered: Lowered) -> TokenStrea
     // Random draws read the draws of the call (sample update) or take their means
     // (sample Jacobian); no other function has any.
     let emit = Emit {
+        rt: &rt,
         params: &params,
         ns,
         drawn: false,
@@ -943,6 +944,8 @@ fn node_name(id: Id) -> proc_macro2::Ident {
 /// What the emitted code of a node depends on besides the graph.
 #[derive(Clone, Copy)]
 struct Emit<'a> {
+    /// The runtime crate's path ([`runtime`]), found once per component.
+    rt: &'a TokenStream,
     params: &'a [&'a Item],
     /// Number of switch scalars: sample state `i` is `s[ns + i]`.
     ns: usize,
@@ -950,7 +953,7 @@ struct Emit<'a> {
     drawn: bool,
     /// Two instances at once (`jacobian_pair`): values are `lanes::L2` (truth values
     /// `M2`), reads take lane 0 from `self`, `x[0]`, ... and lane 1 from `other`,
-    /// `x[1]`, ..., and an `if` whose lanes differ returns `false`.
+    /// `x[1]`, ... (an `if` whose lanes differ: see [`pair_jacobian`]).
     lanes: bool,
 }
 
@@ -1164,7 +1167,7 @@ fn scope_lets(
                         let mut again = before;
                         let then_lets = scope_lets(graph, emit, scopes, then, &mut again);
                         let otherwise_lets = scope_lets(graph, emit, scopes, otherwise, &mut again);
-                        let rt = runtime();
+                        let rt = emit.rt;
                         quote!({ #then_lets #otherwise_lets #rt::lanes::L2::select(#c, #a, #b) })
                     };
                     quote! {
@@ -1180,32 +1183,40 @@ fn scope_lets(
             }
             _ => node_code(graph, emit, id),
         };
-        let segment = match graph.nodes[id] {
-            Node::Lookup { param, arg, .. } | Node::Slope { param, arg, .. }
-                if first_locate(scopes, located, scope, (param, arg, arg)) =>
-            {
-                let field = &params[param].name;
-                let (seg, arg) = (segment_name(param, arg, arg), node_name(arg));
-                if emit.lanes {
-                    quote!(let #seg = [self.#field.locate(#arg.lanes()[0]), other.#field.locate(#arg.lanes()[1])];)
-                } else {
-                    quote!(let #seg = self.#field.locate(#arg);)
-                }
+        // A table search: the table's parameter and the arguments searched for.
+        let search = match graph.nodes[id] {
+            Node::Lookup { param, arg, .. } | Node::Slope { param, arg, .. } => {
+                Some((param, vec![arg]))
             }
-            Node::Lookup2 { param, a1, a2, .. } | Node::Slope2 { param, a1, a2, .. }
-                if first_locate(scopes, located, scope, (param, a1, a2)) =>
+            Node::Lookup2 { param, a1, a2, .. } | Node::Slope2 { param, a1, a2, .. } => {
+                Some((param, vec![a1, a2]))
+            }
+            _ => None,
+        };
+        let segment = match search {
+            Some((param, args))
+                if first_locate(
+                    scopes,
+                    located,
+                    scope,
+                    (param, args[0], args[args.len() - 1]),
+                ) =>
             {
                 let field = &params[param].name;
-                let (seg, a1, a2) = (segment_name(param, a1, a2), node_name(a1), node_name(a2));
+                let seg = segment_name(param, args[0], args[args.len() - 1]);
+                let args: Vec<_> = args.into_iter().map(node_name).collect();
                 if emit.lanes {
-                    quote!(let #seg = [self.#field.locate(#a1.lanes()[0], #a2.lanes()[0]), other.#field.locate(#a1.lanes()[1], #a2.lanes()[1])];)
+                    quote!(let #seg = [
+                        self.#field.locate(#(#args.lanes()[0]),*),
+                        other.#field.locate(#(#args.lanes()[1]),*),
+                    ];)
                 } else {
-                    quote!(let #seg = self.#field.locate(#a1, #a2);)
+                    quote!(let #seg = self.#field.locate(#(#args),*);)
                 }
             }
             _ => quote!(),
         };
-        let rt = runtime();
+        let rt = emit.rt;
         statements.push(match (graph.nodes[id].is_bool(), emit.lanes) {
             (true, false) => quote!(#segment let #name: bool = #value;),
             (false, false) => quote!(#segment let #name: f64 = #value;),
@@ -1237,19 +1248,29 @@ fn assignments(
         .enumerate()
         .map(|(j, (target, ids, offset))| {
             let out = format_ident!("__ae_out{}", j);
-            let len = offset + ids.len();
-            let stores = ids.iter().enumerate().map(|(k, &id)| {
-                let name = node_name(id);
-                let k = offset + k;
-                quote!(#out[#k] = #name;)
-            });
-            if ids.is_empty() {
-                quote!()
-            } else {
-                quote!(let #out = &mut #target[..#len]; #(#stores)*)
-            }
+            stores(&out, target, ids, *offset, |name| quote!(#name))
         });
     quote!(#cuts #lets #(#stores)*)
+}
+
+/// `target[offset + k] = value(node k)` for each of `ids`, through `out`: `target`
+/// cut once to the length stored (one bounds check).
+fn stores(
+    out: &proc_macro2::Ident,
+    target: &TokenStream,
+    ids: &[Id],
+    offset: usize,
+    value: impl Fn(proc_macro2::Ident) -> TokenStream,
+) -> TokenStream {
+    if ids.is_empty() {
+        return quote!();
+    }
+    let len = offset + ids.len();
+    let stores = ids.iter().enumerate().map(|(k, &id)| {
+        let (k, value) = (offset + k, value(node_name(id)));
+        quote!(#out[#k] = #value;)
+    });
+    quote!(let #out = &mut #target[..#len]; #(#stores)*)
 }
 
 /// Every slice cut once to the length the code uses, so that the compiler drops the
@@ -1307,7 +1328,7 @@ fn pair_jacobian(graph: &Graph, emit: &Emit, blocks: [&Vec<Id>; 4]) -> TokenStre
     if arithmetic < PAIR_MIN_ARITHMETIC {
         return quote!();
     }
-    let rt = runtime();
+    let rt = emit.rt;
     let emit = Emit {
         lanes: true,
         ..*emit
@@ -1315,29 +1336,23 @@ fn pair_jacobian(graph: &Graph, emit: &Emit, blocks: [&Vec<Id>; 4]) -> TokenStre
     let cuts = cuts(graph, &emit, &all);
     let lets = lets(graph, &emit, &all);
     let names = [quote!(dfdx), quote!(dfdu), quote!(dydx), quote!(dydu)];
+    let (out0, out1) = (format_ident!("__ae_out0"), format_ident!("__ae_out1"));
     let stores = blocks.iter().zip(names).map(|(ids, block)| {
-        let len = ids.len();
-        let (lane0, lane1): (Vec<_>, Vec<_>) = ids
-            .iter()
-            .enumerate()
-            .map(|(k, &id)| {
-                let name = node_name(id);
-                (
-                    quote!(__ae_out0[#k] = #name.lanes()[0];),
-                    quote!(__ae_out1[#k] = #name.lanes()[1];),
-                )
-            })
-            .unzip();
-        if ids.is_empty() {
-            quote!()
-        } else {
-            quote! {
-                let __ae_out0 = &mut jac0.#block[..#len];
-                #(#lane0)*
-                let __ae_out1 = &mut jac1.#block[..#len];
-                #(#lane1)*
-            }
-        }
+        let lane0 = stores(
+            &out0,
+            &quote!(jac0.#block),
+            ids,
+            0,
+            |n| quote!(#n.lanes()[0]),
+        );
+        let lane1 = stores(
+            &out1,
+            &quote!(jac1.#block),
+            ids,
+            0,
+            |n| quote!(#n.lanes()[1]),
+        );
+        quote!(#lane0 #lane1)
     });
     quote! {
         fn jacobian_pair(&self, other: &Self, t: f64, x: [&[f64]; 2], s: [&[f64]; 2], u: [&[f64]; 2], jac: [#rt::JacobianBlocks<'_>; 2]) -> bool {
@@ -1549,7 +1564,7 @@ fn param_read(item: &Item, element: usize, receiver: TokenStream) -> TokenStream
 /// methods, table reads per lane (`None`: the scalar code, whose operators and
 /// methods `L2` has too).
 fn lane_code(graph: &Graph, emit: &Emit, id: Id) -> Option<TokenStream> {
-    let rt = runtime();
+    let rt = emit.rt;
     let l2 = quote!(#rt::lanes::L2);
     let n = node_name;
     let params = emit.params;

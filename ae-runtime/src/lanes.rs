@@ -176,14 +176,6 @@ impl M2 {
     pub fn uniform(self) -> Option<bool> {
         (self.0[0] == self.0[1]).then_some(self.0[0])
     }
-
-    #[inline(always)]
-    pub fn select(c: M2, a: M2, b: M2) -> M2 {
-        M2([
-            if c.0[0] { a.0[0] } else { b.0[0] },
-            if c.0[1] { a.0[1] } else { b.0[1] },
-        ])
-    }
 }
 
 macro_rules! arithmetic {

@@ -133,6 +133,18 @@ struct Slot {
     in_place: Option<usize>,
 }
 
+impl Slot {
+    /// The instance's states, switch and sample states, and inputs.
+    fn views<'a>(
+        &self,
+        x: &'a [f64],
+        s: &'a [f64],
+        u: &'a [f64],
+    ) -> (&'a [f64], &'a [f64], &'a [f64]) {
+        (&x[self.x.clone()], &s[self.s.clone()], &u[self.u.clone()])
+    }
+}
+
 #[derive(Debug, Clone, Copy)]
 struct Run {
     out: usize,
@@ -451,13 +463,15 @@ impl<C: Part> Model<C> {
                     _ => [None, None],
                 };
                 let [out_a, out_b] = outs;
+                let (xa, sa, ua) = a.views(x, &self.s, &self.u);
+                let (xb, sb, ub) = b.views(x, &self.s, &self.u);
                 self.components.jacobian_pair(
                     &self.components,
                     [&instance.route, &self.instances[k + 1].route],
                     t,
-                    [&x[a.x.clone()], &x[b.x.clone()]],
-                    [&self.s[a.s.clone()], &self.s[b.s.clone()]],
-                    [&self.u[a.u.clone()], &self.u[b.u.clone()]],
+                    [xa, xb],
+                    [sa, sb],
+                    [ua, ub],
                     [
                         continuous_blocks(&mut first[a.jac..], &a.starts, out_a),
                         continuous_blocks(second, &b.starts, out_b),
@@ -470,7 +484,7 @@ impl<C: Part> Model<C> {
                     _ => None,
                 };
                 let blocks = continuous_blocks(&mut self.local_jac[a.jac..], &a.starts, out);
-                let (xk, s, u) = (&x[a.x.clone()], &self.s[a.s.clone()], &self.u[a.u.clone()]);
+                let (xk, s, u) = a.views(x, &self.s, &self.u);
                 self.components
                     .jacobian(&instance.route, t, xk, s, u, blocks);
             }
@@ -489,11 +503,7 @@ impl<C: Part> Model<C> {
                         dgdd: gd,
                         dgdu: gu,
                     };
-                    let (xk, s, u) = (
-                        &x[slot.x.clone()],
-                        &self.s[slot.s.clone()],
-                        &self.u[slot.u.clone()],
-                    );
+                    let (xk, s, u) = slot.views(x, &self.s, &self.u);
                     self.components
                         .sample_jacobian(&instance.route, t, xk, s, u, blocks);
                 }
