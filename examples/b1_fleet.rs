@@ -113,20 +113,21 @@ fn time_call(batch: usize, repeats: usize, mut f: impl FnMut()) -> f64 {
     median(samples)
 }
 
-/// Median seconds of one call of `a` and of `b`, timed side by side: `repeats`
-/// batches of `batch` calls of each, interleaved, so that both see the same machine.
-fn side_by_side(
+/// Median seconds of one call of each of `CALLS` calls timed side by side: `repeats`
+/// rounds, each a timed batch of `batch` calls of `run(0)`, then of `run(1)`, and so
+/// on, so that every figure (and every ratio of two) sees the same machine.
+fn side_by_side<const CALLS: usize>(
     batch: usize,
     repeats: usize,
-    mut a: impl FnMut(),
-    mut b: impl FnMut(),
-) -> (f64, f64) {
-    let (mut times_a, mut times_b) = (Vec::new(), Vec::new());
+    mut run: impl FnMut(usize),
+) -> [f64; CALLS] {
+    let mut times: [Vec<f64>; CALLS] = std::array::from_fn(|_| Vec::new());
     for _ in 0..repeats {
-        times_a.push(time_call(batch, 1, &mut a));
-        times_b.push(time_call(batch, 1, &mut b));
+        for (call, samples) in times.iter_mut().enumerate() {
+            samples.push(time_call(batch, 1, || run(call)));
+        }
     }
-    (median(times_a), median(times_b))
+    times.map(median)
 }
 
 /// `runs` timed simulations of the fleet `build` makes; the median wall time and the
@@ -220,32 +221,22 @@ fn figures(n: usize) -> Result<(), Box<dyn std::error::Error>> {
         .fold(0.0, f64::max);
     let repeats = 31;
     let batch = (20_000 / n).max(5);
-    let (rhs, hand_rhs) = side_by_side(
-        batch,
-        repeats,
-        || model.rhs(t, black_box(&x), &mut dx),
-        || hand.rhs(t, black_box(&x), &mut dx_hand),
-    );
     let pattern = model.jacobian_pattern().ok_or("no pattern")?;
     let mut values = vec![0.0; pattern.row_idx.len()];
     let mut hand_values = vec![0.0; values.len()];
-    let (jacobian, hand_jacobian) = side_by_side(
-        batch,
-        repeats,
-        || model.jacobian_values(t, black_box(&x), &mut values),
-        || hand.jacobian_values(t, black_box(&x), &pattern, &mut hand_values),
-    );
     // The same Jacobian with every copy differentiated alone, not two at a time in
     // SIMD lanes (bit for bit the same values).
     let mut alone = b1::fleet(n)?;
     alone.set_paired_jacobians(false);
     let mut alone_values = vec![0.0; values.len()];
-    let (alone, paired) = side_by_side(
-        batch,
-        repeats,
-        || alone.jacobian_values(t, black_box(&x), &mut alone_values),
-        || model.jacobian_values(t, black_box(&x), &mut values),
-    );
+    let [rhs, hand_rhs, jacobian, hand_jacobian, alone] =
+        side_by_side(batch, repeats, |call| match call {
+            0 => model.rhs(t, black_box(&x), &mut dx),
+            1 => hand.rhs(t, black_box(&x), &mut dx_hand),
+            2 => model.jacobian_values(t, black_box(&x), &mut values),
+            3 => hand.jacobian_values(t, black_box(&x), &pattern, &mut hand_values),
+            _ => alone.jacobian_values(t, black_box(&x), &mut alone_values),
+        });
     if values != alone_values {
         return Err("the paired Jacobian differs from one copy at a time".into());
     }
@@ -266,10 +257,9 @@ fn figures(n: usize) -> Result<(), Box<dyn std::error::Error>> {
         values.len()
     );
     println!(
-        "  one copy at a time   {:>10.1} us   paired / alone = {:.2}  (paired {:.1} us beside it)",
+        "  one copy at a time   {:>10.1} us   paired / alone = {:.2}",
         alone * 1e6,
-        paired / alone,
-        paired * 1e6
+        jacobian / alone,
     );
     println!(
         "  hand-written         {:>10.1} us   fleet / hand = {:.2}, hand Jacobian / hand derivative = {:.2}",

@@ -77,8 +77,18 @@ pub fn component_impl(component: &Component, mut lowered: Lowered) -> TokenStrea
         drawn: false,
         lanes: false,
     };
-    let outputs_body = assignments(g, &emit, &[(quote!(y), &lowered.outputs, 0)]);
-    let derivatives_body = assignments(g, &emit, &[(quote!(dx), &lowered.derivatives, 0)]);
+    let outputs_body = assignments(
+        g,
+        &emit,
+        &[(quote!(y), &lowered.outputs, 0)],
+        Storing::AtEnd,
+    );
+    let derivatives_body = assignments(
+        g,
+        &emit,
+        &[(quote!(dx), &lowered.derivatives, 0)],
+        Storing::AtEnd,
+    );
     let fused_body = assignments(
         g,
         &emit,
@@ -86,8 +96,14 @@ pub fn component_impl(component: &Component, mut lowered: Lowered) -> TokenStrea
             (quote!(y), &lowered.outputs, 0),
             (quote!(dx), &lowered.derivatives, 0),
         ],
+        Storing::AtEnd,
     );
-    let crossings_body = assignments(g, &emit, &[(quote!(z), &lowered.crossings, 0)]);
+    let crossings_body = assignments(
+        g,
+        &emit,
+        &[(quote!(z), &lowered.crossings, 0)],
+        Storing::AtEnd,
+    );
     let values = |block: &[(u32, u32, Id)]| block.iter().map(|e| e.2).collect::<Vec<_>>();
     let (vfx, vfu, vyx, vyu) = (values(&dfdx), values(&dfdu), values(&dydx), values(&dydu));
     let jacobian_body = assignments(
@@ -99,6 +115,7 @@ pub fn component_impl(component: &Component, mut lowered: Lowered) -> TokenStrea
             (quote!(jac.dydx), &vyx, 0),
             (quote!(jac.dydu), &vyu, 0),
         ],
+        Storing::AsComputed,
     );
     let jacobian_pair = pair_jacobian(g, &emit, [&vfx, &vfu, &vyx, &vyu]);
     let pairs = !jacobian_pair.is_empty();
@@ -128,6 +145,7 @@ pub fn component_impl(component: &Component, mut lowered: Lowered) -> TokenStrea
             g,
             &drawn,
             &[(quote!(s_new), &lowered.sample_updates, ns)],
+            Storing::AtEnd,
         );
         let (vfd, vyd, vgx, vgd, vgu) = (
             values(&dfdd),
@@ -146,6 +164,7 @@ pub fn component_impl(component: &Component, mut lowered: Lowered) -> TokenStrea
                 (quote!(jac.dgdd), &vgd, 0),
                 (quote!(jac.dgdu), &vgu, 0),
             ],
+            Storing::AsComputed,
         );
         quote! {
             fn sample_clock(&self, t: f64, x: &[f64], s: &[f64], u: &[f64]) -> [f64; 2] {
@@ -237,7 +256,12 @@ pub fn component_impl(component: &Component, mut lowered: Lowered) -> TokenStrea
         .map(|initial| {
             let nx = lowered.nx;
             let (xs, ss) = (initial.ids[..nx].to_vec(), initial.ids[nx..].to_vec());
-            let body = assignments(g, &emit, &[(quote!(x), &xs, 0), (quote!(s), &ss, 0)]);
+            let body = assignments(
+                g,
+                &emit,
+                &[(quote!(x), &xs, 0), (quote!(s), &ss, 0)],
+                Storing::AtEnd,
+            );
             quote! {
                 fn initial_values(&self, x: &mut [f64], s: &mut [f64]) {
                     #body
@@ -1026,9 +1050,35 @@ fn switch_updates(graph: &Graph, emit: &Emit, lowered: &Lowered) -> TokenStream 
 /// not taken costs nothing. Lookups in one table at one argument share the search for
 /// the segment, emitted before the first in each block.
 fn lets(graph: &Graph, emit: &Emit, roots: &[Id]) -> TokenStream {
-    let scopes = Scopes::of(graph, roots);
+    let scopes = Scopes::of(graph, roots, false);
     let mut located = std::collections::HashSet::new();
-    scope_lets(graph, emit, &scopes, Scopes::TOP, &mut located)
+    scope_lets(
+        graph,
+        emit,
+        &scopes,
+        Scopes::TOP,
+        &mut located,
+        &Default::default(),
+    )
+}
+
+/// The lets of `stores`' values with the stores: [`Storing`] says where.
+fn storing_lets(graph: &Graph, emit: &Emit, stores: Stores, storing: Storing) -> TokenStream {
+    let roots: Vec<Id> = stores.stores.iter().map(|&(id, _)| id).collect();
+    let cuts = stores.cuts;
+    if storing == Storing::AtEnd {
+        let lets = lets(graph, emit, &roots);
+        let stores = stores.stores.into_iter().map(|(_, store)| store);
+        return quote!(#(#cuts)* #lets #(#stores)*);
+    }
+    let mut after: std::collections::HashMap<Id, Vec<TokenStream>> = Default::default();
+    for (id, store) in stores.stores {
+        after.entry(id).or_default().push(store);
+    }
+    let scopes = Scopes::of(graph, &roots, true);
+    let mut located = std::collections::HashSet::new();
+    let lets = scope_lets(graph, emit, &scopes, Scopes::TOP, &mut located, &after);
+    quote!(#(#cuts)* #lets)
 }
 
 /// Where each node of a cone is computed: at the top of the function, or inside the
@@ -1048,7 +1098,9 @@ struct Scopes {
 impl Scopes {
     const TOP: usize = 0;
 
-    fn of(graph: &Graph, roots: &[Id]) -> Scopes {
+    /// The blocks of `roots`' cone, the top block's nodes in id order or, with
+    /// `depth_first`, depth first from the roots (each root just after its cone).
+    fn of(graph: &Graph, roots: &[Id], depth_first: bool) -> Scopes {
         let cone = graph.cone(roots);
         let mut users: std::collections::HashMap<Id, Vec<Id>> = Default::default();
         for &id in &cone {
@@ -1095,7 +1147,50 @@ impl Scopes {
             }
         }
         for &id in &cone {
-            scopes.members[scope_of[&id]].push(id);
+            if !depth_first || scope_of[&id] != Self::TOP {
+                scopes.members[scope_of[&id]].push(id);
+            }
+        }
+        if !depth_first {
+            return scopes;
+        }
+        // The `if`s holding another first (where a pair may return `false`), so that
+        // a pair declines before it stores anything; then each root after its cone.
+        let holds_another = |block: usize| {
+            scopes.members[block]
+                .iter()
+                .any(|id| scopes.branches.contains_key(id))
+        };
+        let mut start: Vec<Id> = scopes
+            .branches
+            .iter()
+            .filter(|&(id, &[then, otherwise])| {
+                scope_of[id] == Self::TOP && (holds_another(then) || holds_another(otherwise))
+            })
+            .map(|(&id, _)| id)
+            .collect();
+        start.sort_unstable();
+        start.extend(roots);
+        let mut seen = std::collections::HashSet::new();
+        for &root in &start {
+            let mut stack = vec![(root, false)];
+            while let Some((id, expanded)) = stack.pop() {
+                if expanded {
+                    if scope_of[&id] == Self::TOP {
+                        scopes.members[Self::TOP].push(id);
+                    }
+                    continue;
+                }
+                if !seen.insert(id) {
+                    continue;
+                }
+                stack.push((id, true));
+                for child in graph.children(id).into_iter().rev() {
+                    if !seen.contains(&child) {
+                        stack.push((child, false));
+                    }
+                }
+            }
         }
         scopes
     }
@@ -1141,8 +1236,10 @@ fn scope_lets(
     scopes: &Scopes,
     scope: usize,
     located: &mut std::collections::HashSet<(usize, usize, Id, Id)>,
+    after: &std::collections::HashMap<Id, Vec<TokenStream>>,
 ) -> TokenStream {
     let params = emit.params;
+    let none = Default::default();
     let mut statements = Vec::new();
     for &id in &scopes.members[scope] {
         let name = node_name(id);
@@ -1150,8 +1247,8 @@ fn scope_lets(
             (Node::Select(c, a, b), Some(&[then, otherwise])) => {
                 let (c, a, b) = (node_name(c), node_name(a), node_name(b));
                 let before = located.clone();
-                let then_lets = scope_lets(graph, emit, scopes, then, located);
-                let otherwise_lets = scope_lets(graph, emit, scopes, otherwise, located);
+                let then_lets = scope_lets(graph, emit, scopes, then, located, &none);
+                let otherwise_lets = scope_lets(graph, emit, scopes, otherwise, located, &none);
                 if emit.lanes {
                     // Lanes that differ: both branches in both lanes, each lane's
                     // value kept, when the branches hold no `if` of their own (so
@@ -1165,8 +1262,9 @@ fn scope_lets(
                         quote!(return false)
                     } else {
                         let mut again = before;
-                        let then_lets = scope_lets(graph, emit, scopes, then, &mut again);
-                        let otherwise_lets = scope_lets(graph, emit, scopes, otherwise, &mut again);
+                        let then_lets = scope_lets(graph, emit, scopes, then, &mut again, &none);
+                        let otherwise_lets =
+                            scope_lets(graph, emit, scopes, otherwise, &mut again, &none);
                         let rt = emit.rt;
                         quote!({ #then_lets #otherwise_lets #rt::lanes::L2::select(#c, #a, #b) })
                     };
@@ -1223,6 +1321,7 @@ fn scope_lets(
             (true, true) => quote!(#segment let #name: #rt::lanes::M2 = #value;),
             (false, true) => quote!(#segment let #name: #rt::lanes::L2 = #value;),
         });
+        statements.extend(after.get(&id).into_iter().flatten().cloned());
     }
     quote!(#(#statements)*)
 }
@@ -1231,46 +1330,69 @@ fn segment_name(param: usize, a1: Id, a2: Id) -> proc_macro2::Ident {
     format_ident!("__ae_segment_{}_{}_{}", param, a1, a2)
 }
 
-/// The lets for all roots of all targets, then `target[offset + k] = node` for each.
+/// When generated code stores the values it computes.
+#[derive(Clone, Copy, PartialEq)]
+enum Storing {
+    /// Every store after every let, the lets in id order: what a derivative or its
+    /// outputs do (measured faster there).
+    AtEnd,
+    /// Each value stored right after its let, the lets depth first from the stored
+    /// values, so that few are live at once: what Jacobians do, whose many entries
+    /// would otherwise wait in spilled registers (B1's pairs: 8 % fewer
+    /// instructions and 2-3 % faster; its derivative: 6 % fewer instructions but
+    /// 5 % slower, so derivatives store at the end).
+    AsComputed,
+}
+
+/// The lets for all roots of all targets and `target[offset + k] = node` for each.
 fn assignments(
     graph: &Graph,
     emit: &Emit,
     targets: &[(TokenStream, &Vec<Id>, usize)],
+    storing: Storing,
 ) -> TokenStream {
     let all: Vec<Id> = targets
         .iter()
         .flat_map(|(_, ids, _)| ids.iter().copied())
         .collect();
     let cuts = cuts(graph, emit, &all);
-    let lets = lets(graph, emit, &all);
-    let stores = targets
-        .iter()
-        .enumerate()
-        .map(|(j, (target, ids, offset))| {
-            let out = format_ident!("__ae_out{}", j);
-            stores(&out, target, ids, *offset, |name| quote!(#name))
-        });
-    quote!(#cuts #lets #(#stores)*)
+    let mut stores = Stores::default();
+    for (j, (target, ids, offset)) in targets.iter().enumerate() {
+        let out = format_ident!("__ae_out{}", j);
+        stores.add(&out, target, ids, *offset, |name| quote!(#name));
+    }
+    let lets = storing_lets(graph, emit, stores, storing);
+    quote!(#cuts #lets)
 }
 
-/// `target[offset + k] = value(node k)` for each of `ids`, through `out`: `target`
-/// cut once to the length stored (one bounds check).
-fn stores(
-    out: &proc_macro2::Ident,
-    target: &TokenStream,
-    ids: &[Id],
-    offset: usize,
-    value: impl Fn(proc_macro2::Ident) -> TokenStream,
-) -> TokenStream {
-    if ids.is_empty() {
-        return quote!();
+/// Stores of node values into slices: each slice cut once to the length stored (one
+/// bounds check), then `out[k] = value`, by the node whose value it stores.
+#[derive(Default)]
+struct Stores {
+    cuts: Vec<TokenStream>,
+    stores: Vec<(Id, TokenStream)>,
+}
+
+impl Stores {
+    /// `target[offset + k] = value(node k)` for each of `ids`, through `out`.
+    fn add(
+        &mut self,
+        out: &proc_macro2::Ident,
+        target: &TokenStream,
+        ids: &[Id],
+        offset: usize,
+        value: impl Fn(proc_macro2::Ident) -> TokenStream,
+    ) {
+        if ids.is_empty() {
+            return;
+        }
+        let len = offset + ids.len();
+        self.cuts.push(quote!(let #out = &mut #target[..#len];));
+        for (k, &id) in ids.iter().enumerate() {
+            let (k, value) = (offset + k, value(node_name(id)));
+            self.stores.push((id, quote!(#out[#k] = #value;)));
+        }
     }
-    let len = offset + ids.len();
-    let stores = ids.iter().enumerate().map(|(k, &id)| {
-        let (k, value) = (offset + k, value(node_name(id)));
-        quote!(#out[#k] = #value;)
-    });
-    quote!(let #out = &mut #target[..#len]; #(#stores)*)
 }
 
 /// Every slice cut once to the length the code uses, so that the compiler drops the
@@ -1311,8 +1433,8 @@ const PAIR_MIN_ARITHMETIC: usize = 400;
 /// the four blocks' entries of two instances, computed in the two lanes of `L2`
 /// values and stored to `jac[0]` and `jac[1]`. An `if` the two take differently
 /// computes both branches and keeps each lane's own; one with an `if` inside a
-/// branch returns `false` instead, having stored nothing (every store comes after
-/// every value).
+/// branch returns `false` instead, having stored nothing (such `if`s are computed
+/// before the first store, [`Scopes::of`]).
 fn pair_jacobian(graph: &Graph, emit: &Emit, blocks: [&Vec<Id>; 4]) -> TokenStream {
     let all: Vec<Id> = blocks.iter().flat_map(|ids| ids.iter().copied()).collect();
     let arithmetic = graph
@@ -1334,32 +1456,26 @@ fn pair_jacobian(graph: &Graph, emit: &Emit, blocks: [&Vec<Id>; 4]) -> TokenStre
         ..*emit
     };
     let cuts = cuts(graph, &emit, &all);
-    let lets = lets(graph, &emit, &all);
     let names = [quote!(dfdx), quote!(dfdu), quote!(dydx), quote!(dydu)];
-    let (out0, out1) = (format_ident!("__ae_out0"), format_ident!("__ae_out1"));
-    let stores = blocks.iter().zip(names).map(|(ids, block)| {
-        let lane0 = stores(
-            &out0,
-            &quote!(jac0.#block),
-            ids,
-            0,
-            |n| quote!(#n.lanes()[0]),
-        );
-        let lane1 = stores(
-            &out1,
-            &quote!(jac1.#block),
-            ids,
-            0,
-            |n| quote!(#n.lanes()[1]),
-        );
-        quote!(#lane0 #lane1)
-    });
+    let mut stores = Stores::default();
+    for (ids, block) in blocks.iter().zip(names) {
+        for (lane, jac) in [quote!(jac0), quote!(jac1)].iter().enumerate() {
+            let out = format_ident!("__ae_out_{}{}", block.to_string(), lane);
+            stores.add(
+                &out,
+                &quote!(#jac.#block),
+                ids,
+                0,
+                |n| quote!(#n.lanes()[#lane]),
+            );
+        }
+    }
+    let lets = storing_lets(graph, &emit, stores, Storing::AsComputed);
     quote! {
         fn jacobian_pair(&self, other: &Self, t: f64, x: [&[f64]; 2], s: [&[f64]; 2], u: [&[f64]; 2], jac: [#rt::JacobianBlocks<'_>; 2]) -> bool {
+            let [jac0, jac1] = jac;
             #cuts
             #lets
-            let [jac0, jac1] = jac;
-            #(#stores)*
             true
         }
     }
@@ -1649,12 +1765,36 @@ mod tests {
         let otherwise = g.add(cosine, shared);
         let r = g.select(positive, then, otherwise);
         let q = g.mul(r, two);
-        let scopes = Scopes::of(&g, &[q]);
+        let scopes = Scopes::of(&g, &[q], false);
         let [first, second] = scopes.branches[&r];
         assert_eq!(scopes.members[first], vec![sine, product, then]);
         assert_eq!(scopes.members[second], vec![cosine, otherwise]);
         let mut top = vec![x0, x1, zero, two, positive, shared, r, q];
         top.sort();
         assert_eq!(scopes.members[Scopes::TOP], top);
+    }
+
+    #[test]
+    fn depth_first_computes_each_root_after_its_own_cone_and_nested_ifs_first() {
+        // Roots a = x0 x1, b = x0 + x1 and c = if x0 > 0 { if x1 > 0 { x1 } else
+        // { x0 } } else { x1 }: by hand, depth first from a, then b, then c would put c
+        // last, but c's `if` holds another (where a pair may decline), so it comes
+        // first with what it reads; then a and b, each just after what it alone needs.
+        let mut g = Graph::default();
+        let (x0, x1) = (g.leaf(Leaf::State(0)), g.leaf(Leaf::State(1)));
+        let zero = g.constant(0.0);
+        let a = g.mul(x0, x1);
+        let b = g.add(x0, x1);
+        let outer = g.cmp(Cmp::Gt, x0, zero);
+        let inner = g.cmp(Cmp::Gt, x1, zero);
+        let nested = g.select(inner, x1, x0);
+        let c = g.select(outer, nested, x1);
+        let scopes = Scopes::of(&g, &[a, b, c], true);
+        assert_eq!(
+            scopes.members[Scopes::TOP],
+            vec![x0, zero, outer, x1, c, a, b]
+        );
+        let [then, _] = scopes.branches[&c];
+        assert_eq!(scopes.members[then], vec![inner, nested]);
     }
 }
