@@ -12,7 +12,8 @@
 //! default: RB, EA flat, AP, AF, four EN/XF, two GU, `ae::demos::b1_components`, 21
 //! states a copy, B1's 19 and the gusts' two) or as one DSL component holding B1's
 //! equations (`--airframe dsl`); the final states are reported in B1's order. The speed
-//! figures compare the one-component fleet with the hand-written one.
+//! figures compare both fleets with the hand-written one, the one-component fleet
+//! first.
 
 use std::hint::black_box;
 use std::time::Instant;
@@ -190,16 +191,24 @@ fn run_one(n: usize, rtol: f64, args: &Args) -> Result<Run, Box<dyn std::error::
     })
 }
 
-/// The speed figures at fleet size `n`, at a state inside the gusts.
-fn figures(n: usize) -> Result<(), Box<dyn std::error::Error>> {
-    let builds = (0..5)
+/// The median seconds of five model builds by `build`.
+fn median_build<C: Part>(
+    build: impl Fn() -> Result<Model<C>, ModelError>,
+) -> Result<f64, ModelError> {
+    let walls = (0..5)
         .map(|_| {
             let started = Instant::now();
-            let model = b1::fleet(n);
+            let model = build();
             let wall = started.elapsed().as_secs_f64();
             black_box(model).map(|_| wall)
         })
         .collect::<Result<Vec<f64>, _>>()?;
+    Ok(median(walls))
+}
+
+/// The speed figures at fleet size `n`, at a state inside the gusts.
+fn figures(n: usize) -> Result<(), Box<dyn std::error::Error>> {
+    let build = median_build(|| b1::fleet(n))?;
     let mut model = b1::fleet(n)?;
     let hand = HandFleet { n };
     // A state off the trim: every copy perturbed differently.
@@ -267,7 +276,54 @@ fn figures(n: usize) -> Result<(), Box<dyn std::error::Error>> {
         jacobian / hand_jacobian,
         hand_jacobian / hand_rhs
     );
-    println!("  model build          {:>10.2} ms", median(builds) * 1e3);
+    println!("  model build          {:>10.2} ms", build * 1e3);
+    components_figures(n, &hand, t, batch, repeats)
+}
+
+/// The same figures for the fleet built from components (`--airframe components`),
+/// beside the hand-written fleet of the same airframe.
+fn components_figures(
+    n: usize,
+    hand: &HandFleet,
+    t: f64,
+    batch: usize,
+    repeats: usize,
+) -> Result<(), Box<dyn std::error::Error>> {
+    let build = median_build(|| b1_components::fleet(n))?;
+    let mut model = b1_components::fleet(n)?;
+    let x: Vec<f64> = model
+        .initial_state()
+        .iter()
+        .enumerate()
+        .map(|(i, v)| v + 1e-3 * (1.0 + (i % COPY_STATES) as f64) * (0.3 * i as f64).sin())
+        .collect();
+    let x_hand: Vec<f64> = (0..n)
+        .flat_map(|i| SPEC_TO_COPY.iter().map(move |&c| i * COPY_STATES + c))
+        .map(|c| x[c])
+        .collect();
+    let mut dx = vec![0.0; x.len()];
+    let mut dx_hand = vec![0.0; x_hand.len()];
+    let pattern = model.jacobian_pattern().ok_or("no pattern")?;
+    let mut values = vec![0.0; pattern.row_idx.len()];
+    let [rhs, hand_rhs, jacobian] = side_by_side(batch, repeats, |call| match call {
+        0 => model.rhs(t, black_box(&x), &mut dx),
+        1 => hand.rhs(t, black_box(&x_hand), &mut dx_hand),
+        _ => model.jacobian_values(t, black_box(&x), &mut values),
+    });
+    println!("built from components ({} states):", n * COPY_STATES);
+    println!(
+        "  fleet derivative     {:>10.1} us   fleet / hand = {:.2}  (hand-written {:.1} us beside it)",
+        rhs * 1e6,
+        rhs / hand_rhs,
+        hand_rhs * 1e6
+    );
+    println!(
+        "  exact Jacobian       {:>10.1} us   Jacobian / derivative = {:.2}  ({} entries)",
+        jacobian * 1e6,
+        jacobian / rhs,
+        values.len()
+    );
+    println!("  model build          {:>10.2} ms", build * 1e3);
     Ok(())
 }
 
