@@ -191,6 +191,15 @@ fn run_one(n: usize, rtol: f64, args: &Args) -> Result<Run, Box<dyn std::error::
     })
 }
 
+/// A state off the trim: every state of `x0` (copies of `stride` states) perturbed
+/// differently.
+fn off_trim(x0: &[f64], stride: usize) -> Vec<f64> {
+    x0.iter()
+        .enumerate()
+        .map(|(i, v)| v + 1e-3 * (1.0 + (i % stride) as f64) * (0.3 * i as f64).sin())
+        .collect()
+}
+
 /// The median seconds of five model builds by `build`.
 fn median_build<C: Part>(
     build: impl Fn() -> Result<Model<C>, ModelError>,
@@ -211,13 +220,7 @@ fn figures(n: usize) -> Result<(), Box<dyn std::error::Error>> {
     let build = median_build(|| b1::fleet(n))?;
     let mut model = b1::fleet(n)?;
     let hand = HandFleet { n };
-    // A state off the trim: every copy perturbed differently.
-    let x: Vec<f64> = model
-        .initial_state()
-        .iter()
-        .enumerate()
-        .map(|(i, v)| v + 1e-3 * (1.0 + (i % 19) as f64) * (0.3 * i as f64).sin())
-        .collect();
+    let x = off_trim(model.initial_state(), STATES);
     let t = 3.0;
     let mut dx = vec![0.0; x.len()];
     let mut dx_hand = vec![0.0; x.len()];
@@ -291,12 +294,7 @@ fn components_figures(
 ) -> Result<(), Box<dyn std::error::Error>> {
     let build = median_build(|| b1_components::fleet(n))?;
     let mut model = b1_components::fleet(n)?;
-    let x: Vec<f64> = model
-        .initial_state()
-        .iter()
-        .enumerate()
-        .map(|(i, v)| v + 1e-3 * (1.0 + (i % COPY_STATES) as f64) * (0.3 * i as f64).sin())
-        .collect();
+    let x = off_trim(model.initial_state(), COPY_STATES);
     let x_hand: Vec<f64> = (0..n)
         .flat_map(|i| SPEC_TO_COPY.iter().map(move |&c| i * COPY_STATES + c))
         .map(|c| x[c])

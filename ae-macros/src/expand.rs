@@ -1156,17 +1156,10 @@ impl Scopes {
         }
         // The `if`s holding another first (where a pair may return `false`), so that
         // a pair declines before it stores anything; then each root after its cone.
-        let holds_another = |block: usize| {
-            scopes.members[block]
-                .iter()
-                .any(|id| scopes.branches.contains_key(id))
-        };
         let mut start: Vec<Id> = scopes
             .branches
             .iter()
-            .filter(|&(id, &[then, otherwise])| {
-                scope_of[id] == Self::TOP && (holds_another(then) || holds_another(otherwise))
-            })
+            .filter(|&(id, _)| scope_of[id] == Self::TOP && scopes.holds_an_if(*id))
             .map(|(&id, _)| id)
             .collect();
         start.sort_unstable();
@@ -1193,6 +1186,15 @@ impl Scopes {
             }
         }
         scopes
+    }
+
+    /// Whether a branch of `select`'s `if` holds an `if` of its own.
+    fn holds_an_if(&self, select: Id) -> bool {
+        self.branches[&select].iter().any(|&block| {
+            self.members[block]
+                .iter()
+                .any(|id| self.branches.contains_key(id))
+        })
     }
 
     /// The innermost block enclosing blocks `a` and `b`.
@@ -1253,12 +1255,7 @@ fn scope_lets(
                     // Lanes that differ: both branches in both lanes, each lane's
                     // value kept, when the branches hold no `if` of their own (so
                     // the code stays linear in the nesting); otherwise one at a time.
-                    let nested = [then, otherwise].iter().any(|&block| {
-                        scopes.members[block]
-                            .iter()
-                            .any(|id| scopes.branches.contains_key(id))
-                    });
-                    let differ = if nested {
+                    let differ = if scopes.holds_an_if(id) {
                         quote!(return false)
                     } else {
                         let mut again = before;
