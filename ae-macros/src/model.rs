@@ -536,11 +536,19 @@ pub fn expand(model: &ModelDecl) -> TokenStream {
     let errors = errors.iter().map(syn::Error::to_compile_error);
 
     // For every part of every field (an array's every element): `body`, with `part`
-    // the part, `name` its path and `step` its route step in scope.
-    let each_part = |body: TokenStream| {
+    // the part, `name` its path and `step` its route step in scope; with
+    // `submodels_only`, for the fields holding models alone (a component has no
+    // links or exposed ports of its own, and a fleet's names cost time to make).
+    let each_part_of = |body: TokenStream, submodels_only: bool| {
         let per_field = fields.iter().enumerate().map(|(i, f)| {
             let (field, label, index) = (&f.name, key(&f.name), i as u32);
-            match f.holding {
+            let part_type = &f.part;
+            let guard = if submodels_only {
+                quote!(<#part_type as #rt::Part>::META.is_none())
+            } else {
+                quote!(true)
+            };
+            let each = match f.holding {
                 Holding::One => quote! {{
                     let (part, step) = (&self.#field, #rt::Step { field: #index, element: 0 });
                     let name = #rt::model::join_path(path, #label);
@@ -553,17 +561,19 @@ pub fn expand(model: &ModelDecl) -> TokenStream {
                         #body
                     }
                 },
-            }
+            };
+            quote!(if #guard { #each })
         });
         quote!(#(#per_field)*)
     };
+    let each_part = |body: TokenStream| each_part_of(body, false);
     let instances = each_part(quote! {
         route.push(step);
         #rt::Part::instances(part, &name, route, out);
         route.pop();
     });
-    let child_links = each_part(quote!(#rt::Part::links(part, &name, out);));
-    let child_exposed = each_part(quote!(#rt::Part::exposed(part, &name, out);));
+    let child_links = each_part_of(quote!(#rt::Part::links(part, &name, out);), true);
+    let child_exposed = each_part_of(quote!(#rt::Part::exposed(part, &name, out);), true);
     let own_links = links.iter().map(|link| {
         let (from, to) = (link.from.path_code(), link.to.path_code());
         let push = quote! {

@@ -94,13 +94,16 @@ impl<C: Part> Model<C> {
     pub(crate) fn reset_discrete_at(&mut self, t: f64, x: &[f64]) -> Result<(), SolveError> {
         self.reset_switches();
         for (stream, inst) in self.streams.iter_mut().zip(&self.instances) {
+            if inst.meta.nd() == 0 {
+                continue; // draws nothing
+            }
             // EASY5's SEE: an instance's own seed parameter, when it has one.
             let see = self
                 .components
                 .parameter(&inst.route, "see")
                 .and_then(|v| v.first().copied())
                 .map_or(0, |see| see as i64 as u64);
-            *stream = Stream::with_see(self.seed, &inst.name, see);
+            *stream = Some(Stream::with_see(self.seed, &inst.name, see));
         }
         self.evaluate_outputs(t, x);
         self.check_requirements(t, x)?;

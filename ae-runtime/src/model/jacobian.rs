@@ -83,6 +83,87 @@ pub(super) struct ChainOp {
 
 pub(super) const DIRECT: u32 = u32::MAX;
 
+const NONE: u32 = u32::MAX;
+
+/// Which columns the tape's rows carry (see [`Model::build_tape`]).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub(super) enum Columns {
+    #[default]
+    States,
+    All,
+}
+
+/// The rows of the tape one instance contributes: its outputs, its state
+/// derivatives or its sample updates.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+enum Pass {
+    Outputs,
+    States,
+    Samples,
+}
+
+/// One local Jacobian block of a component type grouped by row: row `r`'s entries
+/// are `(column, entry in the model's local buffer)`, counted from the instance
+/// whose local block starts at `jac`.
+struct ByRow {
+    jac: usize,
+    start: Vec<usize>,
+    items: Vec<(u32, u32)>,
+}
+
+impl ByRow {
+    /// A pattern (in `Component::jacobian`'s order, whose entry `e` lies at `base + e`
+    /// in the local buffer) grouped by its `rows` rows, each row's entries in pattern
+    /// order.
+    fn new(pattern: &[(u32, u32)], rows: usize, jac: usize, base: usize) -> ByRow {
+        let mut start = vec![0usize; rows + 1];
+        for &(r, _) in pattern {
+            start[r as usize + 1] += 1;
+        }
+        for r in 0..rows {
+            start[r + 1] += start[r];
+        }
+        let mut next = start.clone();
+        let mut items = vec![(0, 0); pattern.len()];
+        for (e, &(r, j)) in pattern.iter().enumerate() {
+            items[next[r as usize]] = (j, (jac + base + e) as u32);
+            next[r as usize] += 1;
+        }
+        ByRow { jac, start, items }
+    }
+
+    /// The x, u and sample-state blocks of `pass` for an instance of `meta` whose
+    /// local Jacobian starts at `jac`.
+    fn blocks(meta: &ComponentMeta, pass: Pass, jac: usize) -> [ByRow; 3] {
+        let b = block_starts(meta);
+        let (x, u, d, rows) = match pass {
+            Pass::Outputs => (
+                (meta.dydx, b[2]),
+                (meta.dydu, b[3]),
+                (meta.dydd, b[5]),
+                meta.ny(),
+            ),
+            Pass::States => (
+                (meta.dfdx, b[0]),
+                (meta.dfdu, b[1]),
+                (meta.dfdd, b[4]),
+                meta.nx(),
+            ),
+            Pass::Samples => (
+                (meta.dgdx, b[6]),
+                (meta.dgdu, b[8]),
+                (meta.dgdd, b[7]),
+                meta.nd(),
+            ),
+        };
+        [x, u, d].map(|(pattern, base)| ByRow::new(pattern, rows, jac, base))
+    }
+
+    fn row(&self, r: usize) -> &[(u32, u32)] {
+        &self.items[self.start[r]..self.start[r + 1]]
+    }
+}
+
 /// Sparse rows over the model's columns (states, then free inputs).
 #[derive(Debug, Clone, Default)]
 pub(super) struct SparseRows {
@@ -157,14 +238,17 @@ impl<C: Part> Model<C> {
     /// rows of every output (in evaluation order), then of every state derivative
     /// (state `i` is row `ny + i`), then of every sample update (sample state `j` is
     /// row `ny + nx + j`), over the columns: states, free inputs, sample states.
-    pub(super) fn build_tape(&mut self) {
-        #[derive(Clone, Copy, PartialEq)]
-        enum Pass {
-            Outputs,
-            States,
-            Samples,
-        }
+    ///
+    /// With [`Columns::States`] (how a model is built) the rows carry the state
+    /// columns alone and the sample rows are empty: all that integration needs, and
+    /// a fraction of the work. Linear analysis and trim ask for [`Columns::All`]
+    /// first ([`Model::full_tape`]).
+    pub(super) fn build_tape(&mut self, columns: Columns) {
         let instances = &self.instances;
+        let width = match columns {
+            Columns::States => self.nx,
+            Columns::All => self.first_sample_column + self.nd,
+        };
         let mut start = vec![0usize];
         let mut cols: Vec<u32> = Vec::new();
         let mut tape = Vec::new();
@@ -177,6 +261,15 @@ impl<C: Part> Model<C> {
             .chain((0..instances.len()).map(|k| (k, Pass::States)))
             .chain((0..instances.len()).map(|k| (k, Pass::Samples)));
         let mut output_rows = None;
+        // A component type's blocks by row, worked out once for all its instances.
+        let mut by_row: std::collections::HashMap<(*const ComponentMeta, Pass), [ByRow; 3]> =
+            std::collections::HashMap::new();
+        // (column, local jacobian entry, source entry or DIRECT) of the row at hand,
+        // its distinct columns, and each column's place among them (NONE if absent).
+        let mut contributions: Vec<(u32, u32, u32)> = Vec::new();
+        let mut row_cols: Vec<u32> = Vec::new();
+        let mut place = vec![NONE; width];
+        let needed = (columns == Columns::States).then(|| self.outputs_states_read(&mut by_row));
         for (k, pass) in passes {
             if pass != Pass::Outputs {
                 output_rows.get_or_insert(start.len() - 1);
@@ -185,49 +278,38 @@ impl<C: Part> Model<C> {
                 integration_tape_end.get_or_insert(tape.len());
             }
             let meta = instances[k].meta;
-            let off = self.offsets[k].clone();
-            let b = block_starts(meta);
-            // (pattern, start in the local buffer) over x, u and d, and the row count.
-            let (by_x, by_u, by_d, count) = match pass {
-                Pass::Outputs => (
-                    (meta.dydx, b[2]),
-                    (meta.dydu, b[3]),
-                    (meta.dydd, b[5]),
-                    meta.ny(),
-                ),
-                Pass::States => (
-                    (meta.dfdx, b[0]),
-                    (meta.dfdu, b[1]),
-                    (meta.dfdd, b[4]),
-                    meta.nx(),
-                ),
-                Pass::Samples => (
-                    (meta.dgdx, b[6]),
-                    (meta.dgdu, b[8]),
-                    (meta.dgdd, b[7]),
-                    meta.nd(),
-                ),
+            let off = &self.offsets[k];
+            let count = match pass {
+                Pass::Outputs => meta.ny(),
+                Pass::States => meta.nx(),
+                Pass::Samples => meta.nd(),
             };
-            let entries = |block: (&'static [(u32, u32)], usize), local_row: usize| {
-                let (pattern, base) = block;
-                pattern
-                    .iter()
-                    .enumerate()
-                    .filter(move |(_, p)| p.0 as usize == local_row)
-                    .map(move |(e, &(_, j))| (j as usize, (off.jac + base + e) as u32))
-            };
+            if pass == Pass::Samples && columns == Columns::States {
+                start.extend(std::iter::repeat_n(cols.len(), count));
+                continue;
+            }
+            let [by_x, by_u, by_d] = by_row
+                .entry((std::ptr::from_ref(meta), pass))
+                .or_insert_with(|| ByRow::blocks(meta, pass, off.jac));
+            // The cached entries count from the first instance's local block.
+            let shift = off.jac as i64 - by_x.jac as i64;
+            let local = |e: u32| (e as i64 + shift) as u32;
             for local_row in 0..count {
-                // (column, local jacobian entry, source entry or DIRECT)
-                let mut contributions: Vec<(u32, u32, u32)> = Vec::new();
-                for (j, local) in entries(by_x, local_row) {
-                    contributions.push(((off.x + j) as u32, local, DIRECT));
+                if pass == Pass::Outputs && needed.as_ref().is_some_and(|n| !n[off.y + local_row]) {
+                    row_of_output[off.y + local_row] = start.len() - 1;
+                    start.push(cols.len());
+                    continue;
                 }
-                for (j, local) in entries(by_d, local_row) {
-                    let column = self.first_sample_column + off.d + j;
-                    contributions.push((column as u32, local, DIRECT));
+                contributions.clear();
+                for &(j, e) in by_x.row(local_row) {
+                    contributions.push(((off.x + j as usize) as u32, local(e), DIRECT));
                 }
-                for (j, local) in entries(by_u, local_row) {
-                    let input = off.u + j;
+                for &(j, e) in by_d.row(local_row) {
+                    let column = self.first_sample_column + off.d + j as usize;
+                    contributions.push((column as u32, local(e), DIRECT));
+                }
+                for &(j, e) in by_u.row(local_row) {
+                    let input = off.u + j as usize;
                     match (self.source[input], self.free_column[input]) {
                         (Some(y), _) => {
                             // Evaluation order guarantees the source row exists when the
@@ -236,14 +318,13 @@ impl<C: Part> Model<C> {
                             if r == usize::MAX {
                                 continue;
                             }
-                            for (offset, &column) in cols[start[r]..start[r + 1]].iter().enumerate()
+                            for (entry, &column) in (start[r]..).zip(&cols[start[r]..start[r + 1]])
                             {
-                                let entry = (start[r] + offset) as u32;
-                                contributions.push((column, local, entry));
+                                contributions.push((column, local(e), entry as u32));
                             }
                         }
                         (None, Some(column)) => {
-                            contributions.push((column as u32, local, DIRECT));
+                            contributions.push((column as u32, local(e), DIRECT));
                         }
                         (None, None) => {}
                     }
@@ -253,71 +334,141 @@ impl<C: Part> Model<C> {
                     // ports) gets rows again; its consumers after it read these.
                     row_of_output[off.y + local_row] = start.len() - 1;
                 }
-                let mut row_cols: Vec<u32> = contributions.iter().map(|c| c.0).collect();
+                contributions.retain(|c| (c.0 as usize) < width);
+                row_cols.clear();
+                for &(column, _, _) in &contributions {
+                    let at = &mut place[column as usize];
+                    if *at == NONE {
+                        *at = 0;
+                        row_cols.push(column);
+                    }
+                }
                 row_cols.sort_unstable();
-                row_cols.dedup();
-                let base = cols.len();
+                for (i, &column) in row_cols.iter().enumerate() {
+                    place[column as usize] = i as u32;
+                }
+                let base = cols.len() as u32;
                 cols.extend(&row_cols);
                 start.push(cols.len());
-                for (column, local, src) in contributions {
-                    let pos = row_cols.binary_search(&column).unwrap_or(0);
-                    tape.push(ChainOp {
-                        dst: (base + pos) as u32,
-                        local,
-                        src,
-                    });
+                tape.extend(contributions.iter().map(|&(column, local, src)| ChainOp {
+                    dst: base + place[column as usize],
+                    local,
+                    src,
+                }));
+                for &column in &row_cols {
+                    place[column as usize] = NONE;
                 }
             }
         }
         let integration_tape_end = integration_tape_end.unwrap_or(tape.len());
         self.values = vec![0.0; cols.len()];
         // Integration needs only the state columns of the output and state rows.
-        self.state_tape = tape[..integration_tape_end]
-            .iter()
-            .copied()
-            .filter(|op| (cols[op.dst as usize] as usize) < self.nx)
-            .collect();
-        self.tape = tape;
+        // (With the state columns alone, that is the whole tape, and the full one
+        // waits for `full_tape`.)
+        let integration_tape = match columns {
+            Columns::States => tape,
+            Columns::All => {
+                let part = tape[..integration_tape_end]
+                    .iter()
+                    .copied()
+                    .filter(|op| (cols[op.dst as usize] as usize) < self.nx)
+                    .collect();
+                self.tape = tape;
+                part
+            }
+        };
+        self.tape_columns = columns;
         self.output_rows = output_rows.unwrap_or(start.len() - 1);
         self.rows = SparseRows { start, cols };
         self.row_of_output = row_of_output;
-        self.build_state_pattern();
+        self.build_state_pattern(integration_tape);
     }
 
-    /// The pattern of df/dx by column, from the state rows.
-    pub(super) fn build_state_pattern(&mut self) {
-        let mut entries: Vec<(usize, usize, usize)> = Vec::new(); // (column, row, entry)
-        for i in 0..self.nx {
-            for e in self.rows.row(self.state_row(i)) {
-                let column = self.rows.cols[e] as usize;
-                if column < self.nx {
-                    entries.push((column, i, e));
+    /// The outputs some state derivative reads through the connections, directly or
+    /// through other outputs: the only output rows integration needs.
+    fn outputs_states_read(
+        &self,
+        by_row: &mut std::collections::HashMap<(*const ComponentMeta, Pass), [ByRow; 3]>,
+    ) -> Vec<bool> {
+        let mut needed = vec![false; self.ny];
+        let mut reached = Vec::new();
+        let source = &self.source;
+        let reach = |input: usize, needed: &mut [bool], reached: &mut Vec<usize>| {
+            if let Some(y) = source[input] {
+                if !std::mem::replace(&mut needed[y], true) {
+                    reached.push(y);
                 }
             }
+        };
+        for (meta, off) in self.instances.iter().map(|i| i.meta).zip(&self.offsets) {
+            for &(_, j) in meta.dfdu {
+                reach(off.u + j as usize, &mut needed, &mut reached);
+            }
         }
-        entries.sort_unstable();
+        let owner_of_output = owners(&self.instances, |m| m.ny());
+        while let Some(y) = reached.pop() {
+            let k = owner_of_output[y];
+            let (meta, off) = (self.instances[k].meta, &self.offsets[k]);
+            let [_, by_u, _] = by_row
+                .entry((std::ptr::from_ref(meta), Pass::Outputs))
+                .or_insert_with(|| ByRow::blocks(meta, Pass::Outputs, off.jac));
+            for &(j, _) in by_u.row(y - off.y) {
+                reach(off.u + j as usize, &mut needed, &mut reached);
+            }
+        }
+        needed
+    }
+
+    /// The tape over every column, built now if the model's holds the state columns
+    /// alone (linear analysis and trim read the free-input and sample columns and the
+    /// sample rows). The integrators' pattern and values do not change.
+    pub(super) fn full_tape(&mut self) {
+        if self.tape_columns == Columns::States {
+            self.build_tape(Columns::All);
+        }
+    }
+
+    /// The pattern of df/dx by column, from the state rows (by column, then row: a
+    /// counting sort, for the rows come in order).
+    pub(super) fn build_state_pattern(&mut self, integration_tape: Vec<ChainOp>) {
+        let (rows, nx, first_state_row) = (&self.rows, self.nx, self.output_rows);
+        let state_entries = || {
+            (0..nx).flat_map(move |i| {
+                rows.row(first_state_row + i)
+                    .map(move |e| (rows.cols[e] as usize, i, e))
+                    .filter(move |&(column, _, _)| column < nx)
+            })
+        };
         let mut col_ptr = vec![0; self.nx + 1];
-        for &(column, _, _) in &entries {
+        for (column, _, _) in state_entries() {
             col_ptr[column + 1] += 1;
         }
         for j in 0..self.nx {
             col_ptr[j + 1] += col_ptr[j];
         }
+        let mut next = col_ptr.clone();
+        let mut row_idx = vec![0; col_ptr[self.nx]];
+        let mut entry = vec![0; col_ptr[self.nx]];
+        for (column, i, e) in state_entries() {
+            (row_idx[next[column]], entry[next[column]]) = (i, e);
+            next[column] += 1;
+        }
         self.state_pattern = crate::ode::SparsityPattern {
             n: self.nx,
             col_ptr,
-            row_idx: entries.iter().map(|e| e.1).collect(),
+            row_idx,
         };
-        let entry: Vec<usize> = entries.iter().map(|e| e.2).collect();
-        self.assembly = self.assembly_of(entry);
+        self.assembly = self.assembly_of(entry, integration_tape);
     }
 
     /// Which pattern entries are plain copies, and the tape the others need.
-    fn assembly_of(&self, entry: Vec<usize>) -> Assembly {
+    /// `integration_tape`: the steps into the state columns of the output and state
+    /// rows, cut here to those the chained entries need.
+    fn assembly_of(&self, entry: Vec<usize>, mut integration_tape: Vec<ChainOp>) -> Assembly {
         let mut ops_into = vec![0u32; self.values.len()];
         const CHAINED: u32 = u32::MAX;
         let mut only_op = vec![CHAINED; self.values.len()];
-        for op in &self.state_tape {
+        for op in &integration_tape {
             ops_into[op.dst as usize] += 1;
             if op.src == DIRECT {
                 only_op[op.dst as usize] = op.local;
@@ -342,20 +493,20 @@ impl<C: Part> Model<C> {
                 copies.push(Run { out, local, len: 1 });
             }
         }
-        for op in self.state_tape.iter().rev() {
+        for op in integration_tape.iter().rev() {
             if needed[op.dst as usize] && op.src != DIRECT {
                 needed[op.src as usize] = true;
             }
         }
-        let tape: Vec<ChainOp> = self
-            .state_tape
-            .iter()
-            .copied()
-            .filter(|op| needed[op.dst as usize])
+        integration_tape.retain(|op| needed[op.dst as usize]);
+        let tape = integration_tape;
+        let mut is_written = vec![false; self.values.len()];
+        for op in &tape {
+            is_written[op.dst as usize] = true;
+        }
+        let written: Vec<u32> = (0..self.values.len() as u32)
+            .filter(|&e| is_written[e as usize])
             .collect();
-        let mut written: Vec<u32> = tape.iter().map(|op| op.dst).collect();
-        written.sort_unstable();
-        written.dedup();
         let mut slots: Vec<Slot> = (0..self.instances.len())
             .map(|k| {
                 let (meta, o) = (self.instances[k].meta, &self.offsets[k]);
@@ -532,20 +683,14 @@ impl<C: Part> Model<C> {
         }
     }
 
-    /// The flattened Jacobian at `(t, x)`: with `states_only`, the state columns of
-    /// the output and state rows (what integration needs); otherwise every row
-    /// (outputs, states, sample updates) over every column (states, free inputs,
-    /// sample states).
-    pub(super) fn evaluate_jacobian(&mut self, t: f64, x: &[f64], states_only: bool) {
+    /// The flattened Jacobian at `(t, x)`: every row (outputs, states, sample
+    /// updates) over every column (states, free inputs, sample states).
+    pub(super) fn evaluate_jacobian(&mut self, t: f64, x: &[f64]) {
+        self.full_tape();
         self.evaluate_outputs(t, x);
-        self.local_jacobians(t, x, None, !states_only);
+        self.local_jacobians(t, x, None, true);
         self.values.fill(0.0);
-        let tape = if states_only {
-            &self.state_tape
-        } else {
-            &self.tape
-        };
-        chain(tape, &self.local_jac, &mut self.values);
+        chain(&self.tape, &self.local_jac, &mut self.values);
     }
 
     pub(super) fn state_row(&self, i: usize) -> usize {

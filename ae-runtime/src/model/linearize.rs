@@ -158,7 +158,7 @@ impl<C: Part> Model<C> {
             })
             .collect::<Result<Vec<_>, _>>()
             .map_err(|e| ModelError::Sampling(e.to_string()))?;
-        self.evaluate_jacobian(t, x, false);
+        self.evaluate_jacobian(t, x);
         let x_rows: Vec<usize> = states.iter().map(|&i| self.state_row(i)).collect();
         let d_rows: Vec<usize> = samples.iter().map(|&j| self.sample_row(j)).collect();
         let d_cols: Vec<usize> = samples

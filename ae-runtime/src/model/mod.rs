@@ -31,7 +31,7 @@ pub use trim::{
 };
 
 use discrete::Clock;
-use jacobian::{block_starts, Assembly, ChainOp, SparseRows};
+use jacobian::{block_starts, Assembly, ChainOp, Columns, SparseRows};
 use names::{did_you_mean, unknown_port, Kind, EMPTY_PORT};
 use wiring::{evaluation_order, owners, resolve_links};
 
@@ -47,6 +47,9 @@ use crate::component::{
 /// is kept.
 fn unalias(aliases: &std::collections::HashMap<String, String>, path: &str) -> String {
     let mut path = path.to_string();
+    if aliases.is_empty() {
+        return path;
+    }
     for _ in 0..16 {
         let cut = path
             .rfind(['[', '('])
@@ -250,7 +253,8 @@ pub struct Model<C: Part> {
     clocks: Vec<Option<Clock>>,
     next_sample: Option<f64>,
     seed: u64,
-    streams: Vec<Stream>,
+    /// Each instance's random stream, if it has sample states (which alone draw).
+    streams: Vec<Option<Stream>>,
     x_initial: Vec<f64>,
     /// Exposed port names of submodels, lower case, to the paths they stand for.
     aliases: std::collections::HashMap<String, String>,
@@ -267,9 +271,9 @@ pub struct Model<C: Part> {
     rows: SparseRows,
     values: Vec<f64>,
     tape: Vec<ChainOp>,
-    /// The part of `tape` whose entries lie in state columns: all that integration
-    /// needs (an entry's column never changes along the chain rule).
-    state_tape: Vec<ChainOp>,
+    /// The columns `rows` and `tape` carry: the state columns alone until linear
+    /// analysis or trim asks for them all.
+    tape_columns: Columns,
     row_of_output: Vec<usize>,
     /// Rows of outputs on the tape: one per output, more where an instance is
     /// evaluated twice (see `wiring::order_through_instance_loops`).
@@ -341,7 +345,14 @@ impl<C: Part> Model<C> {
         }
         // The totals last: instance k's slices end where instance k + 1's begin.
         offsets.push(total.clone());
-        let source = resolve_links(&instances, &offsets, total.u, &links)?;
+        let mut instance_by_path = std::collections::HashMap::new();
+        for (k, instance) in instances.iter().enumerate() {
+            // The first of equal paths, as a scan would find.
+            instance_by_path
+                .entry(instance.name.to_ascii_lowercase())
+                .or_insert(k);
+        }
+        let source = resolve_links(&instances, &instance_by_path, &offsets, total.u, &links)?;
         for (k, inst) in instances.iter().enumerate() {
             for port in inst.meta.inputs.iter().filter(|p| p.required) {
                 if source[offsets[k].u + port.offset].is_none() {
@@ -369,14 +380,8 @@ impl<C: Part> Model<C> {
             defaults(|m| m.state_initial),
         );
         let clocks = vec![None; instances.len()];
-        let streams = instances.iter().map(|i| Stream::new(0, &i.name)).collect();
-        let mut instance_by_path = std::collections::HashMap::new();
-        for (k, instance) in instances.iter().enumerate() {
-            // The first of equal paths, as a scan would find.
-            instance_by_path
-                .entry(instance.name.to_ascii_lowercase())
-                .or_insert(k);
-        }
+        // Streams for the instances with sample states, made when a run starts.
+        let streams = vec![None; instances.len()];
         let mut model = Model {
             components,
             instances,
@@ -412,7 +417,7 @@ impl<C: Part> Model<C> {
             rows: SparseRows::default(),
             values: Vec::new(),
             tape: Vec::new(),
-            state_tape: Vec::new(),
+            tape_columns: Columns::States,
             row_of_output: Vec::new(),
             output_rows: 0,
             state_pattern: crate::ode::SparsityPattern {

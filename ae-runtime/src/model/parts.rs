@@ -337,8 +337,12 @@ pub mod checks {
 /// `path.name`, or `name` at the top.
 pub fn join_path(path: &str, name: &str) -> String {
     if path.is_empty() {
-        name.to_string()
-    } else {
-        format!("{path}.{name}")
+        return name.to_string();
     }
+    // By hand, not `format!`: a fleet's build joins a path per instance and link.
+    let mut joined = String::with_capacity(path.len() + 1 + name.len());
+    joined.push_str(path);
+    joined.push('.');
+    joined.push_str(name);
+    joined
 }

@@ -74,14 +74,14 @@ impl<C: Part> crate::ode::OdeSystem for Model<C> {
     }
 
     fn jacobian(&mut self, t: f64, x: &[f64], mut jac: faer::MatMut<'_, f64>) {
-        self.evaluate_jacobian(t, x, true);
+        // The sparse values, scattered (dense Jacobians are for small models).
+        let mut values = vec![0.0; self.state_pattern.row_idx.len()];
+        self.assemble_state_jacobian(t, x, &mut values);
         jac.fill(0.0);
-        for i in 0..self.nx {
-            for e in self.rows.row(self.state_row(i)) {
-                let col = self.rows.cols[e] as usize;
-                if col < self.nx {
-                    jac[(i, col)] = self.values[e];
-                }
+        let pattern = &self.state_pattern;
+        for j in 0..self.nx {
+            for e in pattern.col_ptr[j]..pattern.col_ptr[j + 1] {
+                jac[(pattern.row_idx[e], j)] = values[e];
             }
         }
     }
@@ -169,7 +169,8 @@ impl<C: Part> crate::ode::OdeSystem for Model<C> {
                     xk,
                     &self.s[s.clone()],
                     &self.u[u],
-                    &mut self.streams[k],
+                    self.streams[k]
+                        .get_or_insert_with(|| Stream::new(self.seed, &self.instances[k].name)),
                     &mut self.s_new[s],
                 );
                 // The interval in force at this sample sets the next one.

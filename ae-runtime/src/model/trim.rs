@@ -769,7 +769,7 @@ impl<C: Part> Model<C> {
         unknowns: &[Unknown],
         conditions: &[Condition],
     ) -> DMatrix<f64> {
-        self.evaluate_jacobian(t, x, false);
+        self.evaluate_jacobian(t, x);
         let columns: Vec<usize> = unknowns.iter().map(|u| u.column).collect();
         let rows: Vec<usize> = conditions
             .iter()

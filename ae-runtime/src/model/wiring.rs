@@ -54,24 +54,22 @@ pub(super) fn endpoint<'a>(
     })
 }
 
+/// Each input's source output, from the links; `by_name` maps lower-case instance
+/// paths to instances.
 pub(super) fn resolve_links(
     instances: &[Instance],
+    by_name: &std::collections::HashMap<String, usize>,
     offsets: &[Offsets],
     nu: usize,
     links: &[Link],
 ) -> Result<Vec<Option<usize>>, ModelError> {
-    let by_name: std::collections::HashMap<String, usize> = instances
-        .iter()
-        .enumerate()
-        .map(|(k, i)| (i.name.to_ascii_lowercase(), k))
-        .collect();
     let mut source: Vec<Option<usize>> = vec![None; nu];
     let mut resolved = Vec::with_capacity(links.len());
     for link in links {
         resolved.push((
             link,
-            endpoint(&link.from, &by_name)?,
-            endpoint(&link.to, &by_name)?,
+            endpoint(&link.from, by_name)?,
+            endpoint(&link.to, by_name)?,
         ));
     }
     // Explicit port links first, so that a same-name link into an input one of them
@@ -129,8 +127,9 @@ pub(super) fn resolve_links(
                 Some(e) => format!("{}.{}[{e}]", instances[k].name, port.name),
                 None => port_name(&instances[k].name, port, None),
             };
-            let from_name = side_name(a, out, out_element);
-            let to_name = side_name(b, input, in_element);
+            // Named only for an error: a fleet's links are many.
+            let from_name = || side_name(a, out, out_element);
+            let to_name = || side_name(b, input, in_element);
             let range = |port: &Port, element: Option<usize>, k: usize, name: &str| match element {
                 Some(e) if e < port.len() => Ok((port.offset + e, 1)),
                 Some(e) => Err(ModelError::UnknownName {
@@ -148,9 +147,9 @@ pub(super) fn resolve_links(
             let (u_start, u_len) = range(input, in_element, b, &link.to)?;
             if y_len != u_len {
                 return Err(ModelError::SizeMismatch {
-                    from: from_name,
+                    from: from_name(),
                     from_len: y_len,
-                    to: to_name,
+                    to: to_name(),
                     to_len: u_len,
                 });
             }
@@ -165,9 +164,9 @@ pub(super) fn resolve_links(
                 .map(|(p, _)| port_name(&instances[first_k].name, p, None))
                 .unwrap_or_default();
                 return Err(ModelError::TwoSources {
-                    input: to_name,
+                    input: to_name(),
                     first: first_port,
-                    second: from_name,
+                    second: from_name(),
                 });
             }
             for e in 0..u_len {
@@ -193,13 +192,19 @@ pub(super) fn evaluation_order(
     let mut needs = vec![0usize; n];
     // The last instance b for which instance a was counted (linear, not n^2, memory).
     let mut counted_for = vec![usize::MAX; n];
+    let mut feeds_through = Vec::new();
     for b in 0..n {
         let meta = instances[b].meta;
+        feeds_through.clear();
+        feeds_through.resize(meta.nu(), false);
+        for &(_, j) in meta.dydu {
+            feeds_through[j as usize] = true;
+        }
         for j in 0..meta.nu() {
             let Some(y) = source[offsets[b].u + j] else {
                 continue;
             };
-            if !meta.dydu.iter().any(|&(_, jj)| jj as usize == j) {
+            if !feeds_through[j] {
                 continue; // no direct feedthrough: no ordering constraint
             }
             let a = owner_of_output[y];
@@ -286,18 +291,31 @@ fn order_through_instance_loops(
 ) -> Option<Vec<usize>> {
     let n = instances.len();
     let ny = owner_of_output.len();
-    // pending[y]: the outputs y reads that are not final yet; readers[y]: who reads y.
+    // pending[y]: the outputs y reads that are not final yet; readers(y): who reads
+    // y, as one list cut by `first_reader` (one allocation, not one per output).
     let mut pending = vec![0usize; ny];
-    let mut readers: Vec<Vec<usize>> = vec![Vec::new(); ny];
-    for (b, instance) in instances.iter().enumerate() {
-        for &(r, j) in instance.meta.dydu {
-            if let Some(y) = source[offsets[b].u + j as usize] {
-                let reader = offsets[b].y + r as usize;
-                pending[reader] += 1;
-                readers[y].push(reader);
-            }
-        }
+    let feedthrough = || {
+        instances.iter().enumerate().flat_map(|(b, instance)| {
+            instance.meta.dydu.iter().filter_map(move |&(r, j)| {
+                source[offsets[b].u + j as usize].map(|y| (y, offsets[b].y + r as usize))
+            })
+        })
+    };
+    let mut first_reader = vec![0usize; ny + 1];
+    for (y, reader) in feedthrough() {
+        pending[reader] += 1;
+        first_reader[y + 1] += 1;
     }
+    for y in 0..ny {
+        first_reader[y + 1] += first_reader[y];
+    }
+    let mut next = first_reader.clone();
+    let mut reader_list = vec![0usize; first_reader[ny]];
+    for (y, reader) in feedthrough() {
+        reader_list[next[y]] = reader;
+        next[y] += 1;
+    }
+    let readers = |y: usize| &reader_list[first_reader[y]..first_reader[y + 1]];
     let outputs = |k: usize| offsets[k].y..offsets[k].y + instances[k].meta.ny();
     let mut left: Vec<usize> = (0..n).map(|k| instances[k].meta.ny()).collect();
     let mut ready: Vec<usize> = (0..n)
@@ -311,6 +329,7 @@ fn order_through_instance_loops(
         .filter(|&k| ready[k] > 0 && ready[k] < left[k])
         .collect();
     let mut order = Vec::new();
+    let mut now = Vec::new();
     let mut finished = 0;
     while finished < n {
         let k = loop {
@@ -327,18 +346,17 @@ fn order_through_instance_loops(
             }
         };
         order.push(k);
-        let now: Vec<usize> = outputs(k)
-            .filter(|&y| !done[y] && pending[y] == 0)
-            .collect();
+        now.clear();
+        now.extend(outputs(k).filter(|&y| !done[y] && pending[y] == 0));
         left[k] -= now.len();
         ready[k] -= now.len();
         if left[k] == 0 {
             complete[k] = true;
             finished += 1;
         }
-        for y in now {
+        for &y in &now {
             done[y] = true;
-            for &z in &readers[y] {
+            for &z in readers(y) {
                 pending[z] -= 1;
                 if pending[z] == 0 {
                     let owner = owner_of_output[z];
@@ -411,7 +429,7 @@ impl<C: Part> Model<C> {
             }
         }
         self.first_sample_column = self.nx + self.free_inputs.len();
-        self.build_tape();
+        self.build_tape(Columns::States);
     }
 
     /// Opens the links into input `name` (a port, or one element `name(k)`) for
