@@ -33,7 +33,7 @@ pub use trim::{
 use discrete::Clock;
 use jacobian::{block_starts, Assembly, ChainOp, Columns, SparseRows};
 use names::{did_you_mean, unknown_port, Kind, EMPTY_PORT};
-use wiring::{evaluation_order, owners, resolve_links};
+use wiring::{evaluation_order, owners, resolve_links, Schedule};
 
 use crate::random::Stream;
 use crate::solve::SolveError;
@@ -188,6 +188,14 @@ pub enum ModelError {
     },
 }
 
+/// The lists of [`Schedule`] that [`Model::visit`] walks.
+#[derive(Debug, Clone, Copy)]
+pub(super) enum Visits {
+    Order,
+    Late,
+    Events,
+}
+
 /// Where each instance's slices start in the model's flat vectors.
 #[derive(Debug, Clone, Default)]
 struct Offsets {
@@ -225,21 +233,8 @@ pub struct Model<C: Part> {
     source: Vec<Option<usize>>,
     /// Inputs cut open for analysis ([`Model::cut`]), with the sources they had.
     cuts: Vec<(usize, usize)>,
-    /// Per instance: (global input, global output) copies.
-    gathers: Vec<Vec<(usize, usize)>>,
-    /// Per instance: every connected input comes from an instance earlier in `order`,
-    /// so its derivatives can be evaluated with its outputs, sharing the work.
-    inputs_ready: Vec<bool>,
-    /// Per place in `order`: the instance's derivatives are computed there, with its
-    /// outputs (its inputs are ready and this is its last place; an instance evaluated
-    /// twice, in a loop of instances, gets them at the second).
-    derive_at: Vec<bool>,
-    /// The instances whose outputs the zero-crossing functions need (the sources of
-    /// the inputs of instances with switches, and theirs in turn), in evaluation order:
-    /// all that an `events` call evaluates.
-    event_order: Vec<usize>,
-    /// The instances with switches.
-    switched: Vec<usize>,
+    /// The evaluations of `rhs`, the outputs and the events, in the order they run.
+    schedule: Schedule,
     /// Model column of each free (unconnected) input, by global input index.
     free_column: Vec<Option<usize>>,
     free_inputs: Vec<usize>,
@@ -390,11 +385,7 @@ impl<C: Part> Model<C> {
             order,
             source,
             cuts: Vec::new(),
-            gathers: Vec::new(),
-            inputs_ready: Vec::new(),
-            derive_at: Vec::new(),
-            event_order: Vec::new(),
-            switched: Vec::new(),
+            schedule: Schedule::default(),
             free_column: Vec::new(),
             free_inputs: Vec::new(),
             u: input_defaults,
@@ -485,12 +476,6 @@ impl<C: Part> Model<C> {
         (o.s..end.s, &x[o.x..end.x], o.u..end.u, o.y..end.y)
     }
 
-    fn gather(&mut self, k: usize) {
-        for &(i, y) in &self.gathers[k] {
-            self.u[i] = self.y[y];
-        }
-    }
-
     /// `t` and `x` fit the model and are finite; `call` names the caller in the error.
     pub(crate) fn check_state(
         &self,
@@ -532,27 +517,59 @@ impl<C: Part> Model<C> {
 
     /// [`Model::outputs_at`] for a state the caller has checked (the integrators').
     pub(crate) fn evaluate_outputs(&mut self, t: f64, x: &[f64]) {
-        for idx in 0..self.order.len() {
-            self.evaluate_outputs_of(self.order[idx], t, x);
+        for idx in 0..self.schedule.visits.len() {
+            self.visit(Visits::Order, idx, t, x, None);
         }
         // Inputs without feedthrough may come from instances evaluated later.
-        for k in 0..self.instances.len() {
-            self.gather(k);
-        }
+        self.schedule.gather_all(&mut self.u, &self.y);
     }
 
-    /// Instance `k`'s outputs, its inputs gathered first.
-    fn evaluate_outputs_of(&mut self, k: usize, t: f64, x: &[f64]) {
-        self.gather(k);
-        let (s, xk, u, y) = self.slices(k, x);
-        self.components.outputs(
-            &self.instances[k].route,
-            t,
-            xk,
-            &self.s[s],
-            &self.u[u],
-            &mut self.y[y],
+    /// Visit `idx` of `list`: its inputs gathered, then its outputs, or (given `dx`)
+    /// its outputs and derivatives, or (`Visits::Late`) its derivatives alone.
+    #[inline]
+    pub(super) fn visit(
+        &mut self,
+        list: Visits,
+        idx: usize,
+        t: f64,
+        x: &[f64],
+        dx: Option<&mut [f64]>,
+    ) {
+        let Model {
+            components,
+            schedule,
+            s,
+            u,
+            y,
+            ..
+        } = self;
+        let v = match list {
+            Visits::Order => &schedule.visits[idx],
+            Visits::Late => &schedule.late[idx],
+            Visits::Events => &schedule.events[idx],
+        };
+        schedule.gather(v, u, y);
+        let (route, xk, sk, uk) = (
+            schedule.route(v),
+            &x[v.x.clone()],
+            &s[v.s.clone()],
+            &u[v.u.clone()],
         );
+        match (list, dx) {
+            (Visits::Late, Some(dx)) => {
+                components.derivatives(route, t, xk, sk, uk, &mut dx[v.x.clone()])
+            }
+            (_, Some(dx)) => components.outputs_and_derivatives(
+                route,
+                t,
+                xk,
+                sk,
+                uk,
+                &mut y[v.y.clone()],
+                &mut dx[v.x.clone()],
+            ),
+            (_, None) => components.outputs(route, t, xk, sk, uk, &mut y[v.y.clone()]),
+        }
     }
 
     /// Values of all outputs after the last evaluation.

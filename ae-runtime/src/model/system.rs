@@ -35,41 +35,12 @@ impl<C: Part> crate::ode::OdeSystem for Model<C> {
     fn rhs(&mut self, t: f64, x: &[f64], dx: &mut [f64]) {
         // Outputs in evaluation order; an instance whose inputs are all known by then
         // gets its derivatives in the same call, the others once every input is in.
-        for idx in 0..self.order.len() {
-            let k = self.order[idx];
-            if !self.derive_at[idx] {
-                self.evaluate_outputs_of(k, t, x);
-                continue;
-            }
-            self.gather(k);
-            let (s, xk, u, y) = self.slices(k, x);
-            let o = self.offsets[k].x;
-            self.components.outputs_and_derivatives(
-                &self.instances[k].route,
-                t,
-                xk,
-                &self.s[s],
-                &self.u[u],
-                &mut self.y[y],
-                &mut dx[o..o + xk.len()],
-            );
+        for idx in 0..self.schedule.visits.len() {
+            let derive = self.schedule.visits[idx].derive;
+            self.visit(Visits::Order, idx, t, x, derive.then_some(&mut *dx));
         }
-        for k in 0..self.instances.len() {
-            if self.inputs_ready[k] {
-                continue;
-            }
-            self.gather(k);
-            let (s, xk, u, _) = self.slices(k, x);
-            let o = self.offsets[k].x;
-            let n = xk.len();
-            self.components.derivatives(
-                &self.instances[k].route,
-                t,
-                xk,
-                &self.s[s],
-                &self.u[u],
-                &mut dx[o..o + n],
-            );
+        for idx in 0..self.schedule.late.len() {
+            self.visit(Visits::Late, idx, t, x, Some(&mut *dx));
         }
     }
 
@@ -108,20 +79,19 @@ impl<C: Part> crate::ode::OdeSystem for Model<C> {
     /// Evaluates only the outputs the crossing functions read (through the inputs of
     /// the instances with switches), as `evaluate_outputs` would compute them.
     fn events(&mut self, t: f64, x: &[f64], g: &mut [f64]) {
-        for idx in 0..self.event_order.len() {
-            self.evaluate_outputs_of(self.event_order[idx], t, x);
+        for idx in 0..self.schedule.events.len() {
+            self.visit(Visits::Events, idx, t, x, None);
         }
-        for idx in 0..self.switched.len() {
-            let k = self.switched[idx];
-            self.gather(k);
-            let (s, xk, u, _) = self.slices(k, x);
-            let range = self.offsets[k].z..self.offsets[k + 1].z;
+        let schedule = &self.schedule;
+        for v in &schedule.switched {
+            schedule.gather(v, &mut self.u, &self.y);
+            let range = self.offsets[v.k].z..self.offsets[v.k + 1].z;
             self.components.zero_crossings(
-                &self.instances[k].route,
+                schedule.route(v),
                 t,
-                xk,
-                &self.s[s],
-                &self.u[u],
+                &x[v.x.clone()],
+                &self.s[v.s.clone()],
+                &self.u[v.u.clone()],
                 &mut g[range],
             );
         }

@@ -12,6 +12,67 @@ pub(super) fn owners(instances: &[Instance], size: fn(&ComponentMeta) -> usize) 
         .collect()
 }
 
+/// One place in the evaluation order, with the slices of the model's vectors the
+/// instance reads and writes there: `rhs` walks these front to back and reads no
+/// table per instance on the way (a fleet has tens of thousands of instances).
+#[derive(Debug, Clone)]
+pub(super) struct Visit {
+    pub(super) k: usize,
+    /// The instance's derivatives are computed here, with its outputs: its inputs
+    /// are ready and this is its last place (an instance evaluated twice, in a loop
+    /// of instances, gets them at the second).
+    pub(super) derive: bool,
+    pub(super) x: std::ops::Range<usize>,
+    pub(super) s: std::ops::Range<usize>,
+    pub(super) u: std::ops::Range<usize>,
+    pub(super) y: std::ops::Range<usize>,
+    /// The instance's connected inputs, in [`Schedule::links`].
+    links: std::ops::Range<usize>,
+    /// The instance's route, in [`Schedule::routes`].
+    route: std::ops::Range<usize>,
+}
+
+/// The model's evaluations, laid out in the order they run.
+#[derive(Debug, Clone, Default)]
+pub(super) struct Schedule {
+    /// The evaluation order, one visit per place.
+    pub(super) visits: Vec<Visit>,
+    /// The instances whose inputs are not all ready with their outputs: their
+    /// derivatives come once every output is in, in declaration order.
+    pub(super) late: Vec<Visit>,
+    /// What an `events` call evaluates: the instances whose outputs the
+    /// zero-crossing functions need (the sources of the inputs of instances with
+    /// switches, and theirs in turn), in evaluation order.
+    pub(super) events: Vec<Visit>,
+    /// The instances with switches.
+    pub(super) switched: Vec<Visit>,
+    /// (input, source output) of every connected input, instance after instance.
+    links: Vec<(u32, u32)>,
+    routes: Vec<Step>,
+}
+
+impl Schedule {
+    /// Copies `v`'s connected inputs from their sources.
+    #[inline]
+    pub(super) fn gather(&self, v: &Visit, u: &mut [f64], y: &[f64]) {
+        for &(i, from) in &self.links[v.links.clone()] {
+            u[i as usize] = y[from as usize];
+        }
+    }
+
+    /// Copies every connected input from its source.
+    pub(super) fn gather_all(&self, u: &mut [f64], y: &[f64]) {
+        for &(i, from) in &self.links {
+            u[i as usize] = y[from as usize];
+        }
+    }
+
+    #[inline]
+    pub(super) fn route(&self, v: &Visit) -> &[Step] {
+        &self.routes[v.route.clone()]
+    }
+}
+
 /// One end of a link, resolved: the instance, and the port (with one element of it)
 /// or `None` for all same-named ports.
 pub(super) struct Endpoint<'a> {
@@ -233,10 +294,10 @@ pub(super) fn evaluation_order(
         }
     }
     if order.len() == n {
-        return Ok(order);
+        return Ok(unconnected_apart(order, offsets, source, owner_of_output));
     }
     if let Some(order) = order_through_instance_loops(instances, offsets, source, owner_of_output) {
-        return Ok(order);
+        return Ok(unconnected_apart(order, offsets, source, owner_of_output));
     }
     // Walk the loop among the instances left, naming the ports on the way.
     let left: Vec<usize> = (0..n).filter(|k| !order.contains(k)).collect();
@@ -283,6 +344,44 @@ pub(super) fn evaluation_order(
 /// Work is linear in the ports and links: a worklist of outputs whose reads are all
 /// final, an instance taken first when all its outputs can be final at once, else one
 /// where some can.
+/// `order` with the instances no link joins apart, group after group (each group in
+/// declaration order of its first instance; within a group, `order`'s order). Links
+/// run within a group, so the order stays valid; a fleet is then evaluated copy
+/// after copy, and the Jacobian's tape works on one copy's values at a time.
+fn unconnected_apart(
+    order: Vec<usize>,
+    offsets: &[Offsets],
+    source: &[Option<usize>],
+    owner_of_output: &[usize],
+) -> Vec<usize> {
+    let n = offsets.len() - 1;
+    // Union-find over the links, each group named by its smallest instance.
+    let mut group: Vec<usize> = (0..n).collect();
+    fn root(group: &mut [usize], mut k: usize) -> usize {
+        while group[k] != k {
+            group[k] = group[group[k]];
+            k = group[k];
+        }
+        k
+    }
+    let mut reader = 0;
+    for (input, from) in source.iter().enumerate() {
+        let Some(y) = *from else { continue };
+        while offsets[reader + 1].u <= input {
+            reader += 1;
+        }
+        let (a, b) = (
+            root(&mut group, reader),
+            root(&mut group, owner_of_output[y]),
+        );
+        group[a.max(b)] = a.min(b);
+    }
+    let keys: Vec<usize> = (0..n).map(|k| root(&mut group, k)).collect();
+    let mut order = order;
+    order.sort_by_key(|&k| keys[k]); // stable: each group keeps its order
+    order
+}
+
 fn order_through_instance_loops(
     instances: &[Instance],
     offsets: &[Offsets],
@@ -382,44 +481,73 @@ impl<C: Part> Model<C> {
         let instances = &self.instances;
         let source = &self.source;
         let inputs_of = |k: usize| self.offsets[k].u..self.offsets[k].u + instances[k].meta.nu();
-        self.gathers = (0..instances.len())
-            .map(|k| {
-                inputs_of(k)
-                    .filter_map(|i| source[i].map(|y| (i, y)))
-                    .collect()
-            })
-            .collect();
+        let mut links = Vec::new();
+        let mut first_link = vec![0];
+        for k in 0..instances.len() {
+            links.extend(inputs_of(k).filter_map(|i| source[i].map(|y| (i as u32, y as u32))));
+            first_link.push(links.len());
+        }
+        let mut routes = Vec::new();
+        let mut first_step = vec![0];
+        for instance in instances {
+            routes.extend_from_slice(&instance.route);
+            first_step.push(routes.len());
+        }
         let mut position = vec![0; instances.len()];
         for (at, &k) in self.order.iter().enumerate() {
             position[k] = at;
         }
         let owner_of_output = owners(instances, |m| m.ny());
-        self.inputs_ready = (0..instances.len())
+        let inputs_ready: Vec<bool> = (0..instances.len())
             .map(|k| {
                 inputs_of(k)
                     .filter_map(|i| source[i])
                     .all(|y| position[owner_of_output[y]] < position[k])
             })
             .collect();
-        self.derive_at = (self.order.iter().enumerate())
-            .map(|(at, &k)| self.inputs_ready[k] && position[k] == at)
-            .collect();
-        self.switched = (0..instances.len())
+        let switched: Vec<usize> = (0..instances.len())
             .filter(|&k| instances[k].meta.ns() > 0)
             .collect();
         let mut feeds_events = vec![false; instances.len()];
-        let mut reached = self.switched.clone();
+        let mut reached = switched.clone();
         while let Some(k) = reached.pop() {
-            for &(_, y) in &self.gathers[k] {
-                let from = owner_of_output[y];
+            for &(_, y) in &links[first_link[k]..first_link[k + 1]] {
+                let from = owner_of_output[y as usize];
                 if !std::mem::replace(&mut feeds_events[from], true) {
                     reached.push(from);
                 }
             }
         }
-        self.event_order = (self.order.iter().copied())
-            .filter(|&k| feeds_events[k])
-            .collect();
+        let (offsets, order) = (&self.offsets, &self.order);
+        let visit = |k: usize, derive: bool| {
+            let (o, end) = (&offsets[k], &offsets[k + 1]);
+            Visit {
+                k,
+                derive,
+                x: o.x..end.x,
+                s: o.s..end.s,
+                u: o.u..end.u,
+                y: o.y..end.y,
+                links: first_link[k]..first_link[k + 1],
+                route: first_step[k]..first_step[k + 1],
+            }
+        };
+        self.schedule = Schedule {
+            visits: (order.iter().enumerate())
+                .map(|(at, &k)| visit(k, inputs_ready[k] && position[k] == at))
+                .collect(),
+            late: (0..instances.len())
+                .filter(|&k| !inputs_ready[k])
+                .map(|k| visit(k, false))
+                .collect(),
+            events: (order.iter().copied())
+                .filter(|&k| feeds_events[k])
+                .map(|k| visit(k, false))
+                .collect(),
+            switched: switched.into_iter().map(|k| visit(k, false)).collect(),
+            links,
+            routes,
+        };
         self.free_column = vec![None; source.len()];
         self.free_inputs.clear();
         for (i, from) in source.iter().enumerate() {
@@ -480,5 +608,39 @@ impl<C: Part> Model<C> {
         }
         self.wire();
         Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// `n` instances of one input and one output each: instance `k`'s input is
+    /// input `k`, its output output `k`.
+    fn one_port_each(n: usize) -> Vec<Offsets> {
+        (0..=n)
+            .map(|k| Offsets {
+                u: k,
+                y: k,
+                ..Offsets::default()
+            })
+            .collect()
+    }
+
+    #[test]
+    fn instances_no_link_joins_are_evaluated_group_after_group() {
+        // Two copies of a chain of two (0 -> 1 and 2 -> 3), ordered level by level
+        // as Kahn's algorithm finds them: [0, 2, 1, 3]. Copy after copy instead.
+        let offsets = one_port_each(4);
+        let source = [None, Some(0), None, Some(2)];
+        let owner_of_output = [0, 1, 2, 3];
+        let order = unconnected_apart(vec![0, 2, 1, 3], &offsets, &source, &owner_of_output);
+        assert_eq!(order, [0, 1, 2, 3]);
+        // Copies declared interleaved (0 -> 2 and 1 -> 3), one instance visited
+        // twice (as in a loop of instances): groups {0, 2} then {1, 3}, each in the
+        // order given.
+        let source = [None, None, Some(0), Some(1)];
+        let order = unconnected_apart(vec![0, 1, 2, 3, 2], &offsets, &source, &owner_of_output);
+        assert_eq!(order, [0, 2, 2, 1, 3]);
     }
 }
