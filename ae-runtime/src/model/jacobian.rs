@@ -306,7 +306,9 @@ impl<C: Part> Model<C> {
                 }
                 for &(j, e) in by_d.row(local_row) {
                     let column = self.first_sample_column + off.d + j as usize;
-                    contributions.push((column as u32, local(e), DIRECT));
+                    if column < width {
+                        contributions.push((column as u32, local(e), DIRECT));
+                    }
                 }
                 for &(j, e) in by_u.row(local_row) {
                     let input = off.u + j as usize;
@@ -323,10 +325,10 @@ impl<C: Part> Model<C> {
                                 contributions.push((column, local(e), entry as u32));
                             }
                         }
-                        (None, Some(column)) => {
+                        (None, Some(column)) if column < width => {
                             contributions.push((column as u32, local(e), DIRECT));
                         }
-                        (None, None) => {}
+                        (None, _) => {}
                     }
                 }
                 if pass == Pass::Outputs {
@@ -334,18 +336,15 @@ impl<C: Part> Model<C> {
                     // ports) gets rows again; its consumers after it read these.
                     row_of_output[off.y + local_row] = start.len() - 1;
                 }
-                contributions.retain(|c| (c.0 as usize) < width);
+                // The row's columns in the order first met (the state pattern is
+                // sorted by its own counting sort; nothing else needs them sorted).
                 row_cols.clear();
                 for &(column, _, _) in &contributions {
                     let at = &mut place[column as usize];
                     if *at == NONE {
-                        *at = 0;
+                        *at = row_cols.len() as u32;
                         row_cols.push(column);
                     }
-                }
-                row_cols.sort_unstable();
-                for (i, &column) in row_cols.iter().enumerate() {
-                    place[column as usize] = i as u32;
                 }
                 let base = cols.len() as u32;
                 cols.extend(&row_cols);

@@ -65,6 +65,16 @@ fn unalias(aliases: &std::collections::HashMap<String, String>, path: &str) -> S
     path
 }
 
+/// `name`'s entry in a map keyed by lower-case paths, matched case-insensitively
+/// (lower-casing a copy only when `name` has capitals: a fleet looks up many).
+fn get_lowercase(map: &std::collections::HashMap<String, usize>, name: &str) -> Option<usize> {
+    if name.bytes().any(|b| b.is_ascii_uppercase()) {
+        map.get(&name.to_ascii_lowercase()).copied()
+    } else {
+        map.get(name).copied()
+    }
+}
+
 /// Why a model could not be built or addressed.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum ModelError {

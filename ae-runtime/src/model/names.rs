@@ -263,7 +263,7 @@ impl<C: Part> Model<C> {
     /// The instance named by its path (`lon.ll`, `en[2]`), or by the last segment of
     /// its path (`ll`) when no other instance ends the same way.
     pub(super) fn instance_index(&self, name: &str) -> Result<usize, ModelError> {
-        if let Some(&k) = self.instance_by_path.get(&name.to_ascii_lowercase()) {
+        if let Some(k) = super::get_lowercase(&self.instance_by_path, name) {
             return Ok(k);
         }
         let ending: Vec<usize> = (0..self.instances.len())

@@ -86,8 +86,7 @@ pub(super) fn endpoint<'a>(
     path: &'a str,
     by_name: &std::collections::HashMap<String, usize>,
 ) -> Result<Endpoint<'a>, ModelError> {
-    let key = |name: &str| name.to_ascii_lowercase();
-    if let Some(&instance) = by_name.get(&key(path)) {
+    if let Some(instance) = get_lowercase(by_name, path) {
         return Ok(Endpoint {
             instance,
             port: None,
@@ -98,7 +97,7 @@ pub(super) fn endpoint<'a>(
         hint: did_you_mean(path, by_name.keys().map(String::as_str)),
     };
     let (owner, port) = path.rsplit_once('.').ok_or_else(unknown)?;
-    let &instance = by_name.get(&key(owner)).ok_or_else(unknown)?;
+    let instance = get_lowercase(by_name, owner).ok_or_else(unknown)?;
     let port = match port.split_once('[') {
         Some((name, rest)) => {
             let element = rest
@@ -253,27 +252,16 @@ pub(super) fn evaluation_order(
     let mut needs = vec![0usize; n];
     // The last instance b for which instance a was counted (linear, not n^2, memory).
     let mut counted_for = vec![usize::MAX; n];
-    let mut feeds_through = Vec::new();
-    for b in 0..n {
-        let meta = instances[b].meta;
-        feeds_through.clear();
-        feeds_through.resize(meta.nu(), false);
-        for &(_, j) in meta.dydu {
-            feeds_through[j as usize] = true;
+    let feeds = feeds(instances, offsets, source);
+    for feed in &feeds {
+        let (a, b) = (owner_of_output[feed.y], owner_of_output[feed.reader]);
+        if counted_for[a] != b {
+            counted_for[a] = b;
+            needs[b] += 1;
         }
-        for j in 0..meta.nu() {
-            let Some(y) = source[offsets[b].u + j] else {
-                continue;
-            };
-            if !feeds_through[j] {
-                continue; // no direct feedthrough: no ordering constraint
-            }
-            let a = owner_of_output[y];
-            if counted_for[a] != b {
-                counted_for[a] = b;
-                needs[b] += 1;
-            }
-            edges[a].push((b, y, offsets[b].u + j));
+        // One edge per input (an input feeds several outputs: consecutive feeds).
+        if edges[a].last().map(|edge| edge.2) != Some(feed.input) {
+            edges[a].push((b, feed.y, feed.input));
         }
     }
     // Kahn's algorithm, first come first served (declaration order among equals).
@@ -296,7 +284,7 @@ pub(super) fn evaluation_order(
     if order.len() == n {
         return Ok(unconnected_apart(order, offsets, source, owner_of_output));
     }
-    if let Some(order) = order_through_instance_loops(instances, offsets, source, owner_of_output) {
+    if let Some(order) = order_through_instance_loops(instances, offsets, &feeds, owner_of_output) {
         return Ok(unconnected_apart(order, offsets, source, owner_of_output));
     }
     // Walk the loop among the instances left, naming the ports on the way.
@@ -344,6 +332,54 @@ pub(super) fn evaluation_order(
 /// Work is linear in the ports and links: a worklist of outputs whose reads are all
 /// final, an instance taken first when all its outputs can be final at once, else one
 /// where some can.
+/// One direct feedthrough across a link: `input`, fed by output `y`, feeds output
+/// `reader` of its own instance (an entry of that instance's dy/du).
+#[derive(Debug, Clone, Copy)]
+struct Feed {
+    y: usize,
+    input: usize,
+    reader: usize,
+}
+
+/// Every direct feedthrough across a link, instance by instance and input by input
+/// (each type's dy/du grouped by input once, so that a free input costs nothing).
+fn feeds(instances: &[Instance], offsets: &[Offsets], source: &[Option<usize>]) -> Vec<Feed> {
+    type ByInput = (Vec<usize>, Vec<u32>);
+    let mut by_input: std::collections::HashMap<*const ComponentMeta, ByInput> =
+        std::collections::HashMap::new();
+    let mut feeds = Vec::new();
+    for (instance, o) in instances.iter().zip(offsets) {
+        let meta = instance.meta;
+        let (start, rows) = by_input.entry(std::ptr::from_ref(meta)).or_insert_with(|| {
+            let mut start = vec![0; meta.nu() + 1];
+            for &(_, j) in meta.dydu {
+                start[j as usize + 1] += 1;
+            }
+            for j in 0..meta.nu() {
+                start[j + 1] += start[j];
+            }
+            let mut next = start.clone();
+            let mut rows = vec![0; meta.dydu.len()];
+            for &(r, j) in meta.dydu {
+                rows[next[j as usize]] = r;
+                next[j as usize] += 1;
+            }
+            (start, rows)
+        });
+        for j in 0..meta.nu() {
+            let Some(y) = source[o.u + j] else { continue };
+            for &r in &rows[start[j]..start[j + 1]] {
+                feeds.push(Feed {
+                    y,
+                    input: o.u + j,
+                    reader: o.y + r as usize,
+                });
+            }
+        }
+    }
+    feeds
+}
+
 /// `order` with the instances no link joins apart, group after group (each group in
 /// declaration order of its first instance; within a group, `order`'s order). Links
 /// run within a group, so the order stays valid; a fleet is then evaluated copy
@@ -385,7 +421,7 @@ fn unconnected_apart(
 fn order_through_instance_loops(
     instances: &[Instance],
     offsets: &[Offsets],
-    source: &[Option<usize>],
+    feeds: &[Feed],
     owner_of_output: &[usize],
 ) -> Option<Vec<usize>> {
     let n = instances.len();
@@ -393,13 +429,7 @@ fn order_through_instance_loops(
     // pending[y]: the outputs y reads that are not final yet; readers(y): who reads
     // y, as one list cut by `first_reader` (one allocation, not one per output).
     let mut pending = vec![0usize; ny];
-    let feedthrough = || {
-        instances.iter().enumerate().flat_map(|(b, instance)| {
-            instance.meta.dydu.iter().filter_map(move |&(r, j)| {
-                source[offsets[b].u + j as usize].map(|y| (y, offsets[b].y + r as usize))
-            })
-        })
-    };
+    let feedthrough = || feeds.iter().map(|feed| (feed.y, feed.reader));
     let mut first_reader = vec![0usize; ny + 1];
     for (y, reader) in feedthrough() {
         pending[reader] += 1;
