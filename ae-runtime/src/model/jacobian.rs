@@ -61,19 +61,25 @@ fn continuous_blocks<'a>(
     }
 }
 
-/// The chain rule along `tape`: `values[dst] += local[op.local] * (values[src] or 1)`.
+/// The chain rule along `tape`: `values[dst] += local[op.local] * values[op.src]`, a
+/// direct step's `src` being the last entry of `values`, which holds 1 (no branch
+/// per step).
 fn chain(tape: &[ChainOp], local: &[f64], values: &mut [f64]) {
     for op in tape {
-        let factor = if op.src == DIRECT {
-            1.0
-        } else {
-            values[op.src as usize]
-        };
-        values[op.dst as usize] += local[op.local as usize] * factor;
+        values[op.dst as usize] += local[op.local as usize] * values[op.src as usize];
     }
 }
 
-/// One step of the chain rule: `values[dst] += jac[local] * (src ? values[src] : 1)`.
+/// A tape recorded with [`DIRECT`] steps made to read `one`, the entry of `values`
+/// that holds 1.
+fn direct_reads(tape: &mut [ChainOp], one: usize) {
+    for op in tape.iter_mut().filter(|op| op.src == DIRECT) {
+        op.src = one as u32;
+    }
+}
+
+/// One step of the chain rule: `values[dst] += jac[local] * (src ? values[src] : 1)`
+/// as recorded ([`DIRECT`] for 1); the tapes that run read 1 from `values` instead.
 #[derive(Debug, Clone, Copy)]
 pub(super) struct ChainOp {
     pub(super) dst: u32,
@@ -360,7 +366,9 @@ impl<C: Part> Model<C> {
             }
         }
         let integration_tape_end = integration_tape_end.unwrap_or(tape.len());
-        self.values = vec![0.0; cols.len()];
+        // One more entry, holding 1: what direct steps read once the tape runs.
+        self.values = vec![0.0; cols.len() + 1];
+        self.values[cols.len()] = 1.0;
         // Integration needs only the state columns of the output and state rows.
         // (With the state columns alone, that is the whole tape, and the full one
         // waits for `full_tape`.)
@@ -373,6 +381,7 @@ impl<C: Part> Model<C> {
                     .filter(|op| (cols[op.dst as usize] as usize) < self.nx)
                     .collect();
                 self.tape = tape;
+                direct_reads(&mut self.tape, cols.len());
                 part
             }
         };
@@ -498,7 +507,8 @@ impl<C: Part> Model<C> {
             }
         }
         integration_tape.retain(|op| needed[op.dst as usize]);
-        let tape = integration_tape;
+        let mut tape = integration_tape;
+        direct_reads(&mut tape, self.values.len() - 1);
         let mut is_written = vec![false; self.values.len()];
         for op in &tape {
             is_written[op.dst as usize] = true;
@@ -688,7 +698,8 @@ impl<C: Part> Model<C> {
         self.full_tape();
         self.evaluate_outputs(t, x);
         self.local_jacobians(t, x, None, true);
-        self.values.fill(0.0);
+        let one = self.values.len() - 1;
+        self.values[..one].fill(0.0);
         chain(&self.tape, &self.local_jac, &mut self.values);
     }
 
