@@ -8,8 +8,8 @@
 //! function with no trait objects, no allocation per call and O(1) work per instance
 //! to reach it. Wiring is checked once, in [`Model::new`].
 //!
-//! One job per file: `parts` (what a model is made of), `wiring` (links and the
-//! evaluation order), `jacobian` (the chain-rule tape), `names` (paths, labels,
+//! One job per file: `parts` (what a model is made of), `wiring` (links, the
+//! evaluation order and the schedule of visits that evaluation walks), `jacobian` (the chain-rule tape), `names` (paths, labels,
 //! setters), `discrete` (switches, samples, clocks, random streams), `linearize`,
 //! `aux` (EASY5 files), `system` (the integrators' view), `trim` (steady states).
 
