@@ -306,3 +306,25 @@ fn a_model_without_states_still_simulates_and_linearises() {
     // kg = 3.986012e14 m^3/s^2 in SI whatever the selector's small change: D = 0.
     assert_eq!(lin.d[(0, 0)], 0.0);
 }
+
+ae::model! {
+    /// Demo 1's LO and LL, where the elevator `de` is an input of LL alone.
+    struct LoLl { lo: ae::components::LongitudinalDerivatives, ll: LinearLongitudinal }
+    connect { lo => ll; }
+}
+
+#[test]
+fn an_unknown_port_names_the_instance_beside_it_that_has_one() {
+    // A new user's slip (stop 23): `lo.de` for `ll.de`. No name of LO's is close to
+    // `de`, so the hint is the instance under the same parent that has the input.
+    let mut model = LoLl::default().build().unwrap();
+    let e = model.set_input("lo.de", &[0.1]).unwrap_err();
+    assert_eq!(
+        e.to_string(),
+        "component `lo` (LongitudinalDerivatives) has no input named `de`; `de` is an input \
+         of ll"
+    );
+    // A close name of the instance's own still comes first.
+    let e = model.set_input("ll.dee", &[0.1]).unwrap_err();
+    assert!(e.to_string().ends_with("did you mean `de`?"), "{e}");
+}

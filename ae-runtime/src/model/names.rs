@@ -21,6 +21,38 @@ pub(super) fn did_you_mean<'c>(name: &str, candidates: impl Iterator<Item = &'c 
         .unwrap_or_default()
 }
 
+/// `; `port` is an input of lon.ll`: the first instance under the same parent as
+/// instance `k` with a `kind` port named `port`, if any.
+fn beside(instances: &[Instance], k: usize, kind: &str, port: &str) -> Option<String> {
+    let parent = |name: &str| {
+        name.rsplit_once('.')
+            .map_or("", |(head, _)| head)
+            .to_string()
+    };
+    let home = parent(&instances[k].name);
+    let of_kind = |meta: &ComponentMeta| match kind {
+        "parameter" => meta.parameters,
+        "input" => meta.inputs,
+        "output" => meta.outputs,
+        "state" => meta.states,
+        "switch state" => meta.switches,
+        "sample state" => meta.samples,
+        _ => &[],
+    };
+    let other = instances.iter().enumerate().find(|&(j, other)| {
+        j != k && parent(&other.name) == home && find_port(of_kind(other.meta), port).is_some()
+    })?;
+    let article = if kind.starts_with(['a', 'e', 'i', 'o', 'u']) {
+        "an"
+    } else {
+        "a"
+    };
+    Some(format!(
+        "; `{port}` is {article} {kind} of {}",
+        other.1.name
+    ))
+}
+
 /// No instance `name` among `instances`.
 pub(super) fn unknown_instance(name: &str, instances: &[Instance]) -> ModelError {
     ModelError::UnknownInstance {
@@ -57,12 +89,18 @@ pub(super) fn some_of(names: &[&str]) -> String {
 }
 
 /// Instance `inst` has no `kind` named `port` among `ports`.
+/// Instance `k` (of `instances`) has no `kind` port `port` among `ports`. The hint
+/// names, in this order of preference: the same name as another kind of item of the
+/// instance, a close name of this kind, or an instance beside it (under the same
+/// parent) that has a `kind` port of this name (`lo.de` when `ll` has `de`).
 pub(super) fn unknown_port(
-    inst: &Instance,
+    instances: &[Instance],
+    k: usize,
     kind: &'static str,
     port: &str,
     ports: &'static [Port],
 ) -> ModelError {
+    let inst = &instances[k];
     let m = inst.meta;
     let kinds = [
         ("a parameter", m.parameters, "set_parameter"),
@@ -83,7 +121,13 @@ pub(super) fn unknown_port(
                 inst.name
             )
         }
-        None => did_you_mean(port, ports.iter().map(|p| p.name)),
+        None => {
+            let close = did_you_mean(port, ports.iter().map(|p| p.name));
+            match close.is_empty() {
+                true => beside(instances, k, kind, port).unwrap_or_default(),
+                false => close,
+            }
+        }
     };
     ModelError::UnknownPort {
         instance: inst.name.clone(),
@@ -339,7 +383,7 @@ impl<C: Part> Model<C> {
             Kind::Switch => self.offsets[k].z,
         };
         let port = find_port(ports, port_name)
-            .ok_or_else(|| unknown_port(inst, kind_name, port_name, ports))?;
+            .ok_or_else(|| unknown_port(&self.instances, k, kind_name, port_name, ports))?;
         let indices: Vec<usize> = (0..port.len()).map(|e| base + port.offset + e).collect();
         match element {
             None => Ok(indices),
@@ -418,7 +462,7 @@ impl<C: Part> Model<C> {
             .set_parameter(&inst.route, name, values)
             .map_err(|source| match source {
                 ParameterError::Unknown { .. } => {
-                    unknown_port(inst, "parameter", name, inst.meta.parameters)
+                    unknown_port(&self.instances, k, "parameter", name, inst.meta.parameters)
                 }
                 source => ModelError::Parameter {
                     instance: inst.name.to_string(),
@@ -435,8 +479,8 @@ impl<C: Part> Model<C> {
         self.components
             .parameter(&self.instances[k].route, name)
             .ok_or_else(|| {
-                let inst = &self.instances[k];
-                unknown_port(inst, "parameter", name, inst.meta.parameters)
+                let meta = self.instances[k].meta;
+                unknown_port(&self.instances, k, "parameter", name, meta.parameters)
             })
     }
 

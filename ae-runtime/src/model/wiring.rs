@@ -165,7 +165,7 @@ pub(super) fn resolve_links(
                     } else {
                         meta.inputs
                     };
-                    unknown_port(&instances[k], kind, port, ports)
+                    unknown_port(instances, k, kind, port, ports)
                 };
                 // A port on one side only: the same-named port on the other.
                 let (out_name, out_element) = from_port.or(to_port).unwrap_or(("", None));
