@@ -122,19 +122,11 @@ impl ByRow {
     /// in the local buffer) grouped by its `rows` rows, each row's entries in pattern
     /// order.
     fn new(pattern: &[(u32, u32)], rows: usize, jac: usize, base: usize) -> ByRow {
-        let mut start = vec![0usize; rows + 1];
-        for &(r, _) in pattern {
-            start[r as usize + 1] += 1;
-        }
-        for r in 0..rows {
-            start[r + 1] += start[r];
-        }
-        let mut next = start.clone();
-        let mut items = vec![(0, 0); pattern.len()];
-        for (e, &(r, j)) in pattern.iter().enumerate() {
-            items[next[r as usize]] = (j, (jac + base + e) as u32);
-            next[r as usize] += 1;
-        }
+        let entries = pattern.iter().enumerate();
+        let (start, items) = group_by(
+            rows,
+            entries.map(|(e, &(r, j))| (r as usize, (j, (jac + base + e) as u32))),
+        );
         ByRow { jac, start, items }
     }
 
@@ -447,20 +439,8 @@ impl<C: Part> Model<C> {
                     .filter(move |&(column, _, _)| column < nx)
             })
         };
-        let mut col_ptr = vec![0; self.nx + 1];
-        for (column, _, _) in state_entries() {
-            col_ptr[column + 1] += 1;
-        }
-        for j in 0..self.nx {
-            col_ptr[j + 1] += col_ptr[j];
-        }
-        let mut next = col_ptr.clone();
-        let mut row_idx = vec![0; col_ptr[self.nx]];
-        let mut entry = vec![0; col_ptr[self.nx]];
-        for (column, i, e) in state_entries() {
-            (row_idx[next[column]], entry[next[column]]) = (i, e);
-            next[column] += 1;
-        }
+        let (col_ptr, by_column) = group_by(self.nx, state_entries().map(|(c, i, e)| (c, (i, e))));
+        let (row_idx, entry) = by_column.into_iter().unzip();
         self.state_pattern = crate::ode::SparsityPattern {
             n: self.nx,
             col_ptr,

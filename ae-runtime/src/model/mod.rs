@@ -65,6 +65,28 @@ fn unalias(aliases: &std::collections::HashMap<String, String>, path: &str) -> S
     path
 }
 
+/// `items` grouped by their key (each below `groups`), each group in the order given
+/// (a counting sort): group `g` is `values[start[g]..start[g + 1]]`.
+fn group_by<T: Copy + Default>(
+    groups: usize,
+    items: impl Iterator<Item = (usize, T)> + Clone,
+) -> (Vec<usize>, Vec<T>) {
+    let mut start = vec![0; groups + 1];
+    for (key, _) in items.clone() {
+        start[key + 1] += 1;
+    }
+    for g in 0..groups {
+        start[g + 1] += start[g];
+    }
+    let mut next = start.clone();
+    let mut values = vec![T::default(); start[groups]];
+    for (key, value) in items {
+        values[next[key]] = value;
+        next[key] += 1;
+    }
+    (start, values)
+}
+
 /// `name`'s entry in a map keyed by lower-case paths, matched case-insensitively
 /// (lower-casing a copy only when `name` has capitals: a fleet looks up many).
 fn get_lowercase(map: &std::collections::HashMap<String, usize>, name: &str) -> Option<usize> {

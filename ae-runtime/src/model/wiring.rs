@@ -351,20 +351,7 @@ fn feeds(instances: &[Instance], offsets: &[Offsets], source: &[Option<usize>]) 
     for (instance, o) in instances.iter().zip(offsets) {
         let meta = instance.meta;
         let (start, rows) = by_input.entry(std::ptr::from_ref(meta)).or_insert_with(|| {
-            let mut start = vec![0; meta.nu() + 1];
-            for &(_, j) in meta.dydu {
-                start[j as usize + 1] += 1;
-            }
-            for j in 0..meta.nu() {
-                start[j + 1] += start[j];
-            }
-            let mut next = start.clone();
-            let mut rows = vec![0; meta.dydu.len()];
-            for &(r, j) in meta.dydu {
-                rows[next[j as usize]] = r;
-                next[j as usize] += 1;
-            }
-            (start, rows)
+            group_by(meta.nu(), meta.dydu.iter().map(|&(r, j)| (j as usize, r)))
         });
         for j in 0..meta.nu() {
             let Some(y) = source[o.u + j] else { continue };
@@ -429,21 +416,10 @@ fn order_through_instance_loops(
     // pending[y]: the outputs y reads that are not final yet; readers(y): who reads
     // y, as one list cut by `first_reader` (one allocation, not one per output).
     let mut pending = vec![0usize; ny];
-    let feedthrough = || feeds.iter().map(|feed| (feed.y, feed.reader));
-    let mut first_reader = vec![0usize; ny + 1];
-    for (y, reader) in feedthrough() {
-        pending[reader] += 1;
-        first_reader[y + 1] += 1;
+    for feed in feeds {
+        pending[feed.reader] += 1;
     }
-    for y in 0..ny {
-        first_reader[y + 1] += first_reader[y];
-    }
-    let mut next = first_reader.clone();
-    let mut reader_list = vec![0usize; first_reader[ny]];
-    for (y, reader) in feedthrough() {
-        reader_list[next[y]] = reader;
-        next[y] += 1;
-    }
+    let (first_reader, reader_list) = group_by(ny, feeds.iter().map(|f| (f.y, f.reader)));
     let readers = |y: usize| &reader_list[first_reader[y]..first_reader[y + 1]];
     let outputs = |k: usize| offsets[k].y..offsets[k].y + instances[k].meta.ny();
     let mut left: Vec<usize> = (0..n).map(|k| instances[k].meta.ny()).collect();
