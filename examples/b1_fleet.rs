@@ -77,6 +77,8 @@ enum Airframe {
     Dsl,
     /// RB, EA, AP, AF, four EN/XF and two GU (21 states a copy)
     Components,
+    /// The same components, flattened at compile time into one component a copy
+    Flat,
 }
 
 #[derive(serde::Serialize)]
@@ -169,6 +171,10 @@ fn run_one(n: usize, rtol: f64, args: &Args) -> Result<Run, Box<dyn std::error::
         }
         Airframe::Components => {
             let (wall, run) = simulate(|| b1_components::fleet(n), &options, runs)?;
+            (wall, run, COPY_STATES, SPEC_TO_COPY.to_vec())
+        }
+        Airframe::Flat => {
+            let (wall, run) = simulate(|| b1_components::flat_fleet(n), &options, runs)?;
             (wall, run, COPY_STATES, SPEC_TO_COPY.to_vec())
         }
     };
@@ -280,20 +286,25 @@ fn figures(n: usize) -> Result<(), Box<dyn std::error::Error>> {
         hand_jacobian / hand_rhs
     );
     println!("  model build          {:>10.2} ms", build * 1e3);
-    components_figures(n, &hand, t, batch, repeats)
+    let title = format!("built from components ({} states):", n * COPY_STATES);
+    components_figures(&title, || b1_components::fleet(n), &hand, t, batch, repeats)?;
+    let title = "the same components flattened (`#[flatten]`, one component a copy):";
+    components_figures(title, || b1_components::flat_fleet(n), &hand, t, batch, repeats)
 }
 
-/// The same figures for the fleet built from components (`--airframe components`),
-/// beside the hand-written fleet of the same airframe.
-fn components_figures(
-    n: usize,
+/// The same figures for a fleet built from components (`--airframe components`, or
+/// flattened, `flat`), beside the hand-written fleet of the same airframe.
+fn components_figures<C: Part>(
+    title: &str,
+    fleet: impl Fn() -> Result<Model<C>, ModelError>,
     hand: &HandFleet,
     t: f64,
     batch: usize,
     repeats: usize,
 ) -> Result<(), Box<dyn std::error::Error>> {
-    let build = median_build(|| b1_components::fleet(n))?;
-    let mut model = b1_components::fleet(n)?;
+    let n = hand.n;
+    let build = median_build(&fleet)?;
+    let mut model = fleet()?;
     let x = off_trim(model.initial_state(), COPY_STATES);
     let x_hand: Vec<f64> = (0..n)
         .flat_map(|i| SPEC_TO_COPY.iter().map(move |&c| i * COPY_STATES + c))
@@ -308,7 +319,7 @@ fn components_figures(
         1 => hand.rhs(t, black_box(&x_hand), &mut dx_hand),
         _ => model.jacobian_values(t, black_box(&x), &mut values),
     });
-    println!("built from components ({} states):", n * COPY_STATES);
+    println!("{title}");
     println!(
         "  fleet derivative     {:>10.1} us   fleet / hand = {:.2}  (hand-written {:.1} us beside it)",
         rhs * 1e6,

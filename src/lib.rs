@@ -20,6 +20,8 @@
 
 pub use ae_components as components;
 pub use ae_macros::{component, library, model};
+#[doc(hidden)]
+pub use ae_macros::__flatten;
 pub use ae_runtime as runtime;
 
 pub mod demos;

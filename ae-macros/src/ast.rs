@@ -107,6 +107,11 @@ pub struct Item {
     pub integer: bool,
     /// `where ...` after the default: the values `set_parameter` accepts.
     pub range: Option<Range>,
+    /// In a flattened model (`crate::flatten`): the item's name as ports show it
+    /// (`rb.mass`, `en[2].tmx`), and for a parameter the field of the part holding it
+    /// (`rb`, `en[2]`), so that it is read as `self.rb.mass`.
+    pub label: Option<String>,
+    pub owner: Option<TokenStream>,
 }
 
 /// A length in a declared type: a number, or an expression of the sizes (`N`,
@@ -512,6 +517,9 @@ pub struct Component {
     /// The functions of the `library!` the component is declared in (none for a
     /// standalone `component!`), inlined where the equations call them.
     pub library: std::rc::Rc<crate::library::Library>,
+    /// A flattened model (`crate::flatten`): the labels and fields of its parts, to
+    /// which `set_parameter` and `parameter` hand the names under them.
+    pub parts: Vec<(String, TokenStream)>,
 }
 
 /// `samples(tau)` or `samples(tau, offset)`.
@@ -646,6 +654,7 @@ impl Parse for Component {
             sizes_wrong,
             assignment: Vec::new(),
             library: Default::default(),
+            parts: Vec::new(),
         };
         while !body.is_empty() {
             let keyword: Ident = body.parse()?;
@@ -1035,6 +1044,8 @@ fn parse_item(
         frozen,
         integer,
         range,
+        label: None,
+        owner: None,
     })
 }
 

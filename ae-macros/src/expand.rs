@@ -118,6 +118,10 @@ pub fn component_impl(component: &Component, mut lowered: Lowered) -> TokenStrea
         Storing::AsComputed,
     );
     let jacobian_pair = pair_jacobian(g, &emit, [&vfx, &vfu, &vyx, &vyu]);
+    // df/dx alone: all a model's integration needs of an instance with no input
+    // connected and no output read by a state derivative (a flattened copy).
+    let state_jacobian_body = assignments(g, &emit, &[(quote!(dfdx), &vfx, 0)], Storing::AsComputed);
+    let state_jacobian_pair = pair_state_jacobian(g, &emit, &vfx);
     let pairs = !jacobian_pair.is_empty();
     let switch_updates_body = switch_updates(g, &emit, &lowered);
     let sample_functions = lowered.clock.map(|[tau, offset]| {
@@ -286,8 +290,30 @@ pub fn component_impl(component: &Component, mut lowered: Lowered) -> TokenStrea
         .as_ref()
         .map(|c| c.value())
         .unwrap_or_default();
-    let set_arms = params.iter().map(|item| set_arm(item, &type_name));
-    let get_arms = params.iter().map(|item| get_arm(item));
+    let parameter_functions = if component.parts.is_empty() {
+        let set_arms = params.iter().map(|item| set_arm(item, &type_name));
+        let get_arms = params.iter().map(|item| get_arm(item));
+        quote! {
+            fn set_parameter(&mut self, name: &str, values: &[f64]) -> ::core::result::Result<(), #rt::ParameterError> {
+                match name.to_ascii_lowercase().as_str() {
+                    #(#set_arms)*
+                    _ => ::core::result::Result::Err(#rt::ParameterError::Unknown {
+                        component: #type_name,
+                        name: name.to_string(),
+                    }),
+                }
+            }
+
+            fn parameter(&self, name: &str) -> ::core::option::Option<::std::vec::Vec<f64>> {
+                match name.to_ascii_lowercase().as_str() {
+                    #(#get_arms)*
+                    _ => ::core::option::Option::None,
+                }
+            }
+        }
+    } else {
+        delegated_parameters(&component.parts, &type_name)
+    };
 
     quote! {
         #[automatically_derived]
@@ -342,6 +368,14 @@ pub fn component_impl(component: &Component, mut lowered: Lowered) -> TokenStrea
 
             #jacobian_pair
 
+            #[inline]
+            fn state_jacobian(&self, t: f64, x: &[f64], s: &[f64], u: &[f64], dfdx: &mut [f64]) -> bool {
+                #state_jacobian_body
+                true
+            }
+
+            #state_jacobian_pair
+
             fn zero_crossings(&self, t: f64, x: &[f64], s: &[f64], u: &[f64], z: &mut [f64]) {
                 #crossings_body
             }
@@ -356,21 +390,38 @@ pub fn component_impl(component: &Component, mut lowered: Lowered) -> TokenStrea
 
             #requirement_function
 
-            fn set_parameter(&mut self, name: &str, values: &[f64]) -> ::core::result::Result<(), #rt::ParameterError> {
-                match name.to_ascii_lowercase().as_str() {
-                    #(#set_arms)*
-                    _ => ::core::result::Result::Err(#rt::ParameterError::Unknown {
-                        component: #type_name,
-                        name: name.to_string(),
-                    }),
+            #parameter_functions
+        }
+    }
+}
+
+/// `set_parameter` and `parameter` of a flattened model: `rb.mass` is the part `rb`'s
+/// parameter `mass` (the part's own functions check it).
+fn delegated_parameters(parts: &[(String, TokenStream)], type_name: &str) -> TokenStream {
+    let rt = runtime();
+    let labels: Vec<String> = parts.iter().map(|(l, _)| l.to_ascii_lowercase()).collect();
+    let fields: Vec<&TokenStream> = parts.iter().map(|(_, f)| f).collect();
+    quote! {
+        fn set_parameter(&mut self, name: &str, values: &[f64]) -> ::core::result::Result<(), #rt::ParameterError> {
+            let lower = name.to_ascii_lowercase();
+            if let ::core::option::Option::Some((part, rest)) = lower.split_once('.') {
+                match part {
+                    #(#labels => return #rt::Component::set_parameter(&mut self.#fields, rest, values),)*
+                    _ => {}
                 }
             }
+            ::core::result::Result::Err(#rt::ParameterError::Unknown {
+                component: #type_name,
+                name: name.to_string(),
+            })
+        }
 
-            fn parameter(&self, name: &str) -> ::core::option::Option<::std::vec::Vec<f64>> {
-                match name.to_ascii_lowercase().as_str() {
-                    #(#get_arms)*
-                    _ => ::core::option::Option::None,
-                }
+        fn parameter(&self, name: &str) -> ::core::option::Option<::std::vec::Vec<f64>> {
+            let lower = name.to_ascii_lowercase();
+            let (part, rest) = lower.split_once('.')?;
+            match part {
+                #(#labels => #rt::Component::parameter(&self.#fields, rest),)*
+                _ => ::core::option::Option::None,
             }
         }
     }
@@ -587,7 +638,7 @@ fn ports(component: &Component, section: Section) -> TokenStream {
     let ports: Vec<TokenStream> = component
         .items(section)
         .map(|item| {
-            let name = key(&item.name);
+            let name = item.label.clone().unwrap_or_else(|| key(&item.name));
             let (rows, cols) = match item.shape {
                 Shape::Real { rows, cols } => (rows, cols),
                 Shape::Table { cols } => (0, cols),
@@ -1297,7 +1348,7 @@ fn scope_lets(
                     (param, args[0], args[args.len() - 1]),
                 ) =>
             {
-                let field = &params[param].name;
+                let field = field_path(params[param]);
                 let seg = segment_name(param, args[0], args[args.len() - 1]);
                 let args: Vec<_> = args.into_iter().map(node_name).collect();
                 if emit.lanes {
@@ -1433,7 +1484,48 @@ const PAIR_MIN_ARITHMETIC: usize = 400;
 /// branch returns `false` instead, having stored nothing (such `if`s are computed
 /// before the first store, [`Scopes::of`]).
 fn pair_jacobian(graph: &Graph, emit: &Emit, blocks: [&Vec<Id>; 4]) -> TokenStream {
-    let all: Vec<Id> = blocks.iter().flat_map(|ids| ids.iter().copied()).collect();
+    let rt = emit.rt;
+    let names = [quote!(dfdx), quote!(dfdu), quote!(dydx), quote!(dydu)];
+    let targets: Vec<(&Vec<Id>, [TokenStream; 2])> = blocks
+        .iter()
+        .zip(&names)
+        .map(|(&ids, block)| (ids, [quote!(jac0.#block), quote!(jac1.#block)]))
+        .collect();
+    let Some(body) = pair_body(graph, emit, &targets) else {
+        return quote!();
+    };
+    quote! {
+        fn jacobian_pair(&self, other: &Self, t: f64, x: [&[f64]; 2], s: [&[f64]; 2], u: [&[f64]; 2], jac: [#rt::JacobianBlocks<'_>; 2]) -> bool {
+            let [jac0, jac1] = jac;
+            #body
+            true
+        }
+    }
+}
+
+/// `state_jacobian_pair`: df/dx of two instances in SIMD lanes (see `pair_jacobian`).
+fn pair_state_jacobian(graph: &Graph, emit: &Emit, dfdx: &Vec<Id>) -> TokenStream {
+    let targets = [(dfdx, [quote!(dfdx0), quote!(dfdx1)])];
+    let Some(body) = pair_body(graph, emit, &targets) else {
+        return quote!();
+    };
+    quote! {
+        fn state_jacobian_pair(&self, other: &Self, t: f64, x: [&[f64]; 2], s: [&[f64]; 2], u: [&[f64]; 2], dfdx: [&mut [f64]; 2]) -> bool {
+            let [dfdx0, dfdx1] = dfdx;
+            #body
+            true
+        }
+    }
+}
+
+/// The code computing `blocks` of two instances in the two lanes, each block stored
+/// into its two targets; `None` below [`PAIR_MIN_ARITHMETIC`].
+fn pair_body(
+    graph: &Graph,
+    emit: &Emit,
+    blocks: &[(&Vec<Id>, [TokenStream; 2])],
+) -> Option<TokenStream> {
+    let all: Vec<Id> = blocks.iter().flat_map(|(ids, _)| ids.iter().copied()).collect();
     let arithmetic = graph
         .cone(&all)
         .into_iter()
@@ -1445,37 +1537,25 @@ fn pair_jacobian(graph: &Graph, emit: &Emit, blocks: [&Vec<Id>; 4]) -> TokenStre
         })
         .count();
     if arithmetic < PAIR_MIN_ARITHMETIC {
-        return quote!();
+        return None;
     }
-    let rt = emit.rt;
     let emit = Emit {
         lanes: true,
         ..*emit
     };
     let cuts = cuts(graph, &emit, &all);
-    let names = [quote!(dfdx), quote!(dfdu), quote!(dydx), quote!(dydu)];
     let mut stores = Stores::default();
-    for (ids, block) in blocks.iter().zip(names) {
-        for (lane, jac) in [quote!(jac0), quote!(jac1)].iter().enumerate() {
-            let out = format_ident!("__ae_out_{}{}", block.to_string(), lane);
-            stores.add(
-                &out,
-                &quote!(#jac.#block),
-                ids,
-                0,
-                |n| quote!(#n.lanes()[#lane]),
-            );
+    for (b, (ids, targets)) in blocks.iter().enumerate() {
+        for (lane, target) in targets.iter().enumerate() {
+            let out = format_ident!("__ae_out_{}_{}", b, lane);
+            stores.add(&out, target, ids, 0, |n| quote!(#n.lanes()[#lane]));
         }
     }
     let lets = storing_lets(graph, &emit, stores, Storing::AsComputed);
-    quote! {
-        fn jacobian_pair(&self, other: &Self, t: f64, x: [&[f64]; 2], s: [&[f64]; 2], u: [&[f64]; 2], jac: [#rt::JacobianBlocks<'_>; 2]) -> bool {
-            let [jac0, jac1] = jac;
-            #cuts
-            #lets
-            true
-        }
-    }
+    Some(quote! {
+        #cuts
+        #lets
+    })
 }
 
 fn node_code(graph: &Graph, emit: &Emit, id: Id) -> TokenStream {
@@ -1602,7 +1682,7 @@ fn table_read(
     params: &[&Item],
     node: Node,
 ) -> (
-    proc_macro2::Ident,
+    TokenStream,
     proc_macro2::Ident,
     proc_macro2::Ident,
     usize,
@@ -1626,7 +1706,7 @@ fn table_read(
         _ => unreachable!("table_read of a node that reads no table"),
     };
     (
-        params[param].name.clone(),
+        field_path(params[param]),
         segment,
         format_ident!("{}", method),
         col,
@@ -1647,9 +1727,19 @@ fn comparison(op: Cmp) -> (TokenStream, proc_macro2::Ident) {
     (operator, format_ident!("{}", method))
 }
 
+/// The field holding parameter `item` under `self`: its name, or in a flattened
+/// model the part's field, then the name (`rb.mass`, `en[2].tmx`).
+fn field_path(item: &Item) -> TokenStream {
+    let field = &item.name;
+    match &item.owner {
+        Some(owner) => quote!(#owner.#field),
+        None => quote!(#field),
+    }
+}
+
 /// Element `element` (flat) of parameter `item` of `receiver` (`self` or `other`).
 fn param_read(item: &Item, element: usize, receiver: TokenStream) -> TokenStream {
-    let field = &item.name;
+    let field = field_path(item);
     if item.integer {
         return quote!(#receiver.#field as f64);
     }

@@ -16,6 +16,7 @@
 mod ast;
 mod eliminate;
 mod expand;
+mod flatten;
 mod graph;
 mod lower;
 mod model;
@@ -279,22 +280,27 @@ use proc_macro::TokenStream;
 /// `ae_runtime::random`), so results do not depend on the order of evaluation.
 #[proc_macro]
 pub fn component(input: TokenStream) -> TokenStream {
+    let source: proc_macro2::TokenStream = input.clone().into();
     let component = syn::parse_macro_input!(input as ast::Component);
-    if !component.sizes.is_empty() || component.sizes_wrong {
-        return sized::expand(&component).into();
-    }
-    match lower::lower(&component) {
-        Ok(lowered) => expand::expand(&component, lowered).into(),
-        Err(errors) => {
-            // Report every error at once, and keep the struct so uses of it do not
-            // turn one mistake into many.
-            let mut tokens = expand::parameter_struct(&component);
-            for error in errors {
-                tokens.extend(error.to_compile_error());
+    let carrier = flatten::carrier(&component.name, false, &source);
+    let mut tokens = if !component.sizes.is_empty() || component.sizes_wrong {
+        sized::expand(&component)
+    } else {
+        match lower::lower(&component) {
+            Ok(lowered) => expand::expand(&component, lowered),
+            Err(errors) => {
+                // Report every error at once, and keep the struct so uses of it do not
+                // turn one mistake into many.
+                let mut tokens = expand::parameter_struct(&component);
+                for error in errors {
+                    tokens.extend(error.to_compile_error());
+                }
+                tokens
             }
-            tokens.into()
         }
-    }
+    };
+    tokens.extend(carrier);
+    tokens.into()
 }
 
 /// Declare a model: a struct of parts (components, submodels, arrays of them) and the
@@ -326,8 +332,19 @@ pub fn component(input: TokenStream) -> TokenStream {
 /// the model is built.
 #[proc_macro]
 pub fn model(input: TokenStream) -> TokenStream {
+    let source: proc_macro2::TokenStream = input.clone().into();
     let model = syn::parse_macro_input!(input as model::ModelDecl);
+    if model.flatten {
+        return flatten::start(&model, source).into();
+    }
     model::expand(&model).into()
+}
+
+/// The steps of a `#[flatten]` model (see `flatten.rs`): not for direct use.
+#[doc(hidden)]
+#[proc_macro]
+pub fn __flatten(input: TokenStream) -> TokenStream {
+    flatten::step(input.into()).into()
 }
 
 mod library;

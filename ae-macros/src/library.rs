@@ -505,9 +505,37 @@ impl Walk<'_> {
     }
 }
 
+/// The component `name` of a `library!`, with the library's functions (for a
+/// flattened model, `crate::flatten`).
+pub fn component_in(input: TokenStream, name: &str) -> syn::Result<Component> {
+    let decl = syn::parse2::<LibraryDecl>(input)?;
+    let mut functions = Vec::new();
+    let mut found = None;
+    for entry in decl.entries {
+        match entry {
+            Entry::Function(f) => functions.push(*f),
+            Entry::Component(tokens) => {
+                let component = syn::parse2::<Component>(tokens)?;
+                if key(&component.name) == name {
+                    found = Some(component);
+                }
+            }
+        }
+    }
+    let mut component = found.ok_or_else(|| {
+        syn::Error::new(Span::call_site(), format!("the library holds no `{name}`"))
+    })?;
+    component.library = Rc::new(Library {
+        functions: check(functions).0,
+    });
+    Ok(component)
+}
+
 /// The expansion of a `library!`: the errors of its functions, then every component as
-/// a standalone `component!` expands, with the functions.
+/// a standalone `component!` expands, with the functions, each with the macro that
+/// hands its declaration to a flattened model (`crate::flatten::carrier`).
 pub fn expand(input: TokenStream) -> TokenStream {
+    let source = input.clone();
     let decl = match syn::parse2::<LibraryDecl>(input) {
         Ok(decl) => decl,
         Err(e) => return e.to_compile_error(),
@@ -531,6 +559,7 @@ pub fn expand(input: TokenStream) -> TokenStream {
             Ok(mut component) => {
                 component.library = Rc::clone(&library);
                 tokens.extend(standalone(&component));
+                tokens.extend(crate::flatten::carrier(&component.name, true, &source));
             }
             Err(e) => tokens.extend(e.to_compile_error()),
         }

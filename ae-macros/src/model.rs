@@ -26,54 +26,56 @@ use syn::{braced, bracketed, Attribute, Ident, Token, Type, Visibility};
 use crate::expand::runtime;
 
 /// How a field holds its parts.
-enum Holding {
+pub(crate) enum Holding {
     One,
     /// `[T; N]` or `Vec<T>`: indexed, iterated.
     Many,
 }
 
-struct Field {
-    attrs: Vec<Attribute>,
-    name: Ident,
-    ty: Type,
+pub(crate) struct Field {
+    pub attrs: Vec<Attribute>,
+    pub name: Ident,
+    pub ty: Type,
     /// The part type (the element type of an array).
-    part: Type,
-    holding: Holding,
+    pub part: Type,
+    pub holding: Holding,
 }
 
 /// An index in an endpoint: a number, or a loop variable meaning "every k".
-enum Index {
+pub(crate) enum Index {
     Fixed(syn::LitInt),
     Each(Ident),
 }
 
-struct Segment {
-    name: Ident,
-    index: Option<Index>,
+pub(crate) struct Segment {
+    pub name: Ident,
+    pub index: Option<Index>,
 }
 
-struct Endpoint {
-    segments: Vec<Segment>,
+pub(crate) struct Endpoint {
+    pub segments: Vec<Segment>,
 }
 
-struct LinkDecl {
-    from: Endpoint,
-    to: Endpoint,
+pub(crate) struct LinkDecl {
+    pub from: Endpoint,
+    pub to: Endpoint,
 }
 
 /// `alias = path;` in `expose { .. }`: a port of a part, under a name of the model's.
-struct Exposed {
-    alias: Ident,
-    target: Endpoint,
+pub(crate) struct Exposed {
+    pub alias: Ident,
+    pub target: Endpoint,
 }
 
 pub struct ModelDecl {
-    attrs: Vec<Attribute>,
-    vis: Visibility,
-    name: Ident,
-    fields: Vec<Field>,
-    links: Vec<LinkDecl>,
-    exposed: Vec<Exposed>,
+    pub attrs: Vec<Attribute>,
+    pub vis: Visibility,
+    pub name: Ident,
+    pub fields: Vec<Field>,
+    pub links: Vec<LinkDecl>,
+    pub exposed: Vec<Exposed>,
+    /// `#[flatten]`: compiled into one component (`crate::flatten`).
+    pub flatten: bool,
 }
 
 fn key(ident: &Ident) -> String {
@@ -145,7 +147,10 @@ impl Parse for Endpoint {
 
 impl Parse for ModelDecl {
     fn parse(input: ParseStream) -> syn::Result<Self> {
-        let attrs = input.call(Attribute::parse_outer)?;
+        let mut attrs = input.call(Attribute::parse_outer)?;
+        let before = attrs.len();
+        attrs.retain(|a| !a.path().is_ident("flatten"));
+        let flatten = attrs.len() < before;
         let vis: Visibility = input.parse()?;
         input.parse::<Token![struct]>()?;
         let name: Ident = input.parse()?;
@@ -204,6 +209,7 @@ impl Parse for ModelDecl {
             fields,
             links,
             exposed,
+            flatten,
         })
     }
 }
@@ -243,7 +249,7 @@ impl Endpoint {
 }
 
 impl ModelDecl {
-    fn field(&self, name: &Ident) -> Option<(usize, &Field)> {
+    pub(crate) fn field(&self, name: &Ident) -> Option<(usize, &Field)> {
         self.fields
             .iter()
             .enumerate()
@@ -252,7 +258,7 @@ impl ModelDecl {
 
     /// Errors found before any code is generated: unknown fields, loop variables that
     /// do not index a field array, two links into one port.
-    fn check(&self) -> Vec<syn::Error> {
+    pub(crate) fn check(&self) -> Vec<syn::Error> {
         let mut errors = Vec::new();
         for exposed in &self.exposed {
             let first = &exposed.target.segments[0];
@@ -379,7 +385,7 @@ impl ModelDecl {
     /// Const assertions, spanned on the user's tokens, for the ports of links between
     /// two fields that are components (`Part::META` is `None` for a submodel, whose
     /// links are checked when the model is built).
-    fn port_checks(&self, rt: &TokenStream) -> TokenStream {
+    pub(crate) fn port_checks(&self, rt: &TokenStream) -> TokenStream {
         let mut checks = Vec::new();
         for link in &self.links {
             let side = |end: &Endpoint| -> Option<(Type, Option<PortRef>)> {
@@ -509,26 +515,47 @@ fn endpoint_text(end: &Endpoint) -> String {
         .join(".")
 }
 
-pub fn expand(model: &ModelDecl) -> TokenStream {
+/// The model's struct, with `build`.
+pub(crate) fn declaration(model: &ModelDecl) -> TokenStream {
     let rt = runtime();
-    let errors = model.check();
     let ModelDecl {
         attrs,
         vis,
         name,
         fields,
-        links,
-        exposed,
+        ..
     } = model;
     let field_defs = fields.iter().map(|f| {
         let (attrs, name, ty) = (&f.attrs, &f.name, &f.ty);
         quote!(#(#attrs)* pub #name: #ty)
     });
-    let structure = quote! {
+    let part_span = name.span();
+    quote_spanned! {part_span=>
         #(#attrs)*
         #[derive(Debug, Clone, Default)]
         #vis struct #name { #(#field_defs),* }
-    };
+
+        #[allow(dead_code)]
+        impl #name {
+            /// Wire and flatten the model, checking every connection.
+            pub fn build(self) -> ::core::result::Result<#rt::Model<#name>, #rt::ModelError> {
+                #rt::Model::new(self)
+            }
+        }
+    }
+}
+
+pub fn expand(model: &ModelDecl) -> TokenStream {
+    let rt = runtime();
+    let errors = model.check();
+    let ModelDecl {
+        name,
+        fields,
+        links,
+        exposed,
+        ..
+    } = model;
+    let structure = declaration(model);
     // On an error the links are left out and everything else is emitted, so that the
     // uses of the model do not add errors of their own.
     let valid = errors.is_empty();
@@ -655,36 +682,44 @@ pub fn expand(model: &ModelDecl) -> TokenStream {
         nothing.clone(),
         false,
     );
+    let state_jacobian = dispatch(
+        quote!(#rt::Part::state_jacobian(part, rest, t, x, s, u, dfdx)),
+        quote!(false),
+        false,
+    );
     // Two routes at once: both must take the same field, then each its own element.
-    let pair_arms = fields.iter().enumerate().map(|(i, f)| {
-        let (field, index) = (&f.name, i as u32);
-        let targets = match f.holding {
-            Holding::One => quote!((::core::option::Option::Some(&self.#field), ::core::option::Option::Some(&other.#field))),
-            Holding::Many => quote!((self.#field.get(a.element as usize), other.#field.get(b.element as usize))),
-        };
+    let pair = |call: TokenStream| {
+        let arms = fields.iter().enumerate().map(|(i, f)| {
+            let (field, index) = (&f.name, i as u32);
+            let targets = match f.holding {
+                Holding::One => quote!((::core::option::Option::Some(&self.#field), ::core::option::Option::Some(&other.#field))),
+                Holding::Many => quote!((self.#field.get(a.element as usize), other.#field.get(b.element as usize))),
+            };
+            quote! {
+                #index => match #targets {
+                    (::core::option::Option::Some(p), ::core::option::Option::Some(q)) => #call,
+                    _ => false,
+                },
+            }
+        });
         quote! {
-            #index => match #targets {
-                (::core::option::Option::Some(p), ::core::option::Option::Some(q)) => {
-                    #rt::Part::jacobian_pair(p, q, [ra, rb], t, x, s, u, jac)
-                }
+            let (::core::option::Option::Some((a, ra)), ::core::option::Option::Some((b, rb))) =
+                (routes[0].split_first(), routes[1].split_first())
+            else {
+                return false;
+            };
+            if a.field != b.field {
+                return false;
+            }
+            match a.field {
+                #(#arms)*
                 _ => false,
-            },
-        }
-    });
-    let jacobian_pair = quote! {
-        let (::core::option::Option::Some((a, ra)), ::core::option::Option::Some((b, rb))) =
-            (routes[0].split_first(), routes[1].split_first())
-        else {
-            return false;
-        };
-        if a.field != b.field {
-            return false;
-        }
-        match a.field {
-            #(#pair_arms)*
-            _ => false,
+            }
         }
     };
+    let state_jacobian_pair =
+        pair(quote!(#rt::Part::state_jacobian_pair(p, q, [ra, rb], t, x, s, u, dfdx)));
+    let jacobian_pair = pair(quote!(#rt::Part::jacobian_pair(p, q, [ra, rb], t, x, s, u, jac)));
     let crossings = dispatch(
         quote!(#rt::Part::zero_crossings(part, rest, t, x, s, u, z)),
         nothing.clone(),
@@ -739,19 +774,8 @@ pub fn expand(model: &ModelDecl) -> TokenStream {
     } else {
         model.port_checks(&rt)
     };
-    let part_span = name.span();
-    let build = quote_spanned! {part_span=>
-        #[allow(dead_code)]
-        impl #name {
-            /// Wire and flatten the model, checking every connection.
-            pub fn build(self) -> ::core::result::Result<#rt::Model<#name>, #rt::ModelError> {
-                #rt::Model::new(self)
-            }
-        }
-    };
     quote! {
         #structure
-        #build
         #(#errors)*
 
         #[allow(clippy::all, unused_variables)]
@@ -782,6 +806,9 @@ pub fn expand(model: &ModelDecl) -> TokenStream {
             #[inline]
             fn jacobian(&self, route: &[#rt::Step], t: f64, x: &[f64], s: &[f64], u: &[f64], jac: #rt::JacobianBlocks<'_>) { #jacobian }
             fn jacobian_pair(&self, other: &Self, routes: [&[#rt::Step]; 2], t: f64, x: [&[f64]; 2], s: [&[f64]; 2], u: [&[f64]; 2], jac: [#rt::JacobianBlocks<'_>; 2]) -> bool { #jacobian_pair }
+            #[inline]
+            fn state_jacobian(&self, route: &[#rt::Step], t: f64, x: &[f64], s: &[f64], u: &[f64], dfdx: &mut [f64]) -> bool { #state_jacobian }
+            fn state_jacobian_pair(&self, other: &Self, routes: [&[#rt::Step]; 2], t: f64, x: [&[f64]; 2], s: [&[f64]; 2], u: [&[f64]; 2], dfdx: [&mut [f64]; 2]) -> bool { #state_jacobian_pair }
             fn zero_crossings(&self, route: &[#rt::Step], t: f64, x: &[f64], s: &[f64], u: &[f64], z: &mut [f64]) { #crossings }
             fn switch_updates(&self, route: &[#rt::Step], fired: &[bool], t: f64, x: &[f64], s: &[f64], u: &[f64], s_new: &mut [f64], x_new: &mut [f64]) { #switch_updates }
             fn initial_values(&self, route: &[#rt::Step], x: &mut [f64], s: &mut [f64]) { #initial_values }

@@ -265,6 +265,30 @@ pub trait Component: Clone {
         let _ = (other, t, x, s, u, jac);
         false
     }
+    /// The block df/dx alone, in the order of `META.dfdx`: all a model's integration
+    /// needs of an instance none of whose inputs is connected and none of whose
+    /// outputs a state derivative reads (a flattened copy in a fleet). `component!`
+    /// generates it; by default it returns `false`, having written nothing, and the
+    /// model calls [`Component::jacobian`].
+    fn state_jacobian(&self, t: f64, x: &[f64], s: &[f64], u: &[f64], dfdx: &mut [f64]) -> bool {
+        let _ = (t, x, s, u, dfdx);
+        false
+    }
+    /// [`Component::state_jacobian`] of two instances at once, in SIMD lanes, as
+    /// [`Component::jacobian_pair`] does for all the blocks.
+    #[allow(clippy::too_many_arguments)]
+    fn state_jacobian_pair(
+        &self,
+        other: &Self,
+        t: f64,
+        x: [&[f64]; 2],
+        s: [&[f64]; 2],
+        u: [&[f64]; 2],
+        dfdx: [&mut [f64]; 2],
+    ) -> bool {
+        let _ = (other, t, x, s, u, dfdx);
+        false
+    }
     /// One zero-crossing function per switch scalar (`z.len() == META.ns()`); the
     /// switch fires when its function crosses zero in its [`Direction`].
     fn zero_crossings(&self, t: f64, x: &[f64], s: &[f64], u: &[f64], z: &mut [f64]);

@@ -11,59 +11,82 @@ use crate::runtime::{Model, ModelError, Part};
 use super::b1::gust_start;
 use super::demo5::ENGINE_Y;
 
-crate::model! {
-    /// One B1 airframe from components.
-    pub struct B1Copy {
-        rb: RigidBody,
-        ea: Earth,
-        ap: AeroParameters,
-        af: AeroForces,
-        en: [Engine; 4],
-        xf: [ForceTransform; 4],
-        gu: Gust,
-        gu11: Gust,
-        wind: VectorSummer,
-        fs: VectorSummer,
-        fsum: VectorSummer,
-        ms: VectorSummer,
-        msum: VectorSummer,
-        ftot: VectorSummer,
-        mtot: VectorSummer,
-    }
-    connect {
-        rb => ea;
-        ea => rb;
-        rb.uvw => ap.uvw;
-        rb.tnb => ap.tnb;
-        rb.uvw => af.uvw;
-        rb.pqr => af.pqr;
-        ap => af;
-        gu.wm => wind.u1;
-        gu11.wm => wind.u2;
-        wind.y => ap.uw;
-        en[k] => xf[k];
-        xf[0].fcg => fs.u1;
-        xf[1].fcg => fs.u2;
-        xf[2].fcg => fs.u3;
-        fs.y => fsum.u1;
-        xf[3].fcg => fsum.u2;
-        xf[0].mcg => ms.u1;
-        xf[1].mcg => ms.u2;
-        xf[2].mcg => ms.u3;
-        ms.y => msum.u1;
-        xf[3].mcg => msum.u2;
-        af.fab => ftot.u1;
-        fsum.y => ftot.u2;
-        ftot.y => rb.fb;
-        af.mab => mtot.u1;
-        msum.y => mtot.u2;
-        mtot.y => rb.mb;
-    }
+/// One B1 airframe's parts and wiring, declared once for both forms of the copy.
+macro_rules! b1_copy {
+    ($(#[$attr:meta])* $name:ident) => {
+        crate::model! {
+            $(#[$attr])*
+            pub struct $name {
+                rb: RigidBody,
+                ea: Earth,
+                ap: AeroParameters,
+                af: AeroForces,
+                en: [Engine; 4],
+                xf: [ForceTransform; 4],
+                gu: Gust,
+                gu11: Gust,
+                wind: VectorSummer,
+                fs: VectorSummer,
+                fsum: VectorSummer,
+                ms: VectorSummer,
+                msum: VectorSummer,
+                ftot: VectorSummer,
+                mtot: VectorSummer,
+            }
+            connect {
+                rb => ea;
+                ea => rb;
+                rb.uvw => ap.uvw;
+                rb.tnb => ap.tnb;
+                rb.uvw => af.uvw;
+                rb.pqr => af.pqr;
+                ap => af;
+                gu.wm => wind.u1;
+                gu11.wm => wind.u2;
+                wind.y => ap.uw;
+                en[k] => xf[k];
+                xf[0].fcg => fs.u1;
+                xf[1].fcg => fs.u2;
+                xf[2].fcg => fs.u3;
+                fs.y => fsum.u1;
+                xf[3].fcg => fsum.u2;
+                xf[0].mcg => ms.u1;
+                xf[1].mcg => ms.u2;
+                xf[2].mcg => ms.u3;
+                ms.y => msum.u1;
+                xf[3].mcg => msum.u2;
+                af.fab => ftot.u1;
+                fsum.y => ftot.u2;
+                ftot.y => rb.fb;
+                af.mab => mtot.u1;
+                msum.y => mtot.u2;
+                mtot.y => rb.mb;
+            }
+        }
+    };
 }
+
+b1_copy!(
+    /// One B1 airframe from components: 21 instances, wired by the model at run time.
+    B1Copy
+);
+
+b1_copy!(
+    /// The same airframe flattened at compile time into one component (`#[flatten]`):
+    /// one expression graph for the 21 parts, one symbolic Jacobian.
+    #[flatten]
+    B1CopyFlat
+);
 
 crate::model! {
     /// The fleet from components.
     pub struct ComponentFleet { copies: Vec<B1Copy> }
+    connect {}
+}
+
+crate::model! {
+    /// The fleet of flattened copies.
+    pub struct FlatFleet { copies: Vec<B1CopyFlat> }
     connect {}
 }
 
@@ -94,10 +117,17 @@ pub const DERIVATIVES: [(&str, f64); 20] = [
 
 /// The fleet of `n` component-built copies, each with B1's data and its gust start.
 pub fn fleet(n: usize) -> Result<Model<ComponentFleet>, ModelError> {
-    let mut model = ComponentFleet {
-        copies: vec![B1Copy::default(); n],
-    }
-    .build()?;
+    let copies = vec![B1Copy::default(); n];
+    configured(ComponentFleet { copies }.build()?, n)
+}
+
+/// The fleet of `n` flattened copies, each with B1's data and its gust start.
+pub fn flat_fleet(n: usize) -> Result<Model<FlatFleet>, ModelError> {
+    let copies = vec![B1CopyFlat::default(); n];
+    configured(FlatFleet { copies }.build()?, n)
+}
+
+fn configured<C: Part>(mut model: Model<C>, n: usize) -> Result<Model<C>, ModelError> {
     for i in 0..n {
         configure(&mut model, &format!("copies[{i}]."), gust_start(i))?;
     }

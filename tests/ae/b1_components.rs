@@ -3,7 +3,8 @@
 //! derivative and the Jacobian agree to 1e-12 at seeded random states.
 
 use ae::demos::b1::{HandFleet, STATES};
-use ae::demos::b1_components::{fleet, COPY_STATES, SPEC_TO_COPY};
+use ae::demos::b1_components::{flat_fleet, fleet, COPY_STATES, SPEC_TO_COPY};
+use ae::runtime::{Model, Part};
 use ae::runtime::ode::OdeSystem;
 use rand::{Rng, SeedableRng};
 
@@ -43,8 +44,17 @@ fn random_spec_state(rng: &mut rand::rngs::StdRng) -> [f64; STATES] {
 
 #[test]
 fn b1_from_components_has_the_hand_written_derivative_and_jacobian() {
-    let n = 3;
-    let mut model = fleet(n).unwrap();
+    agrees_with_the_hand_written_copy(fleet(3).unwrap(), 3);
+}
+
+/// The same parts flattened at compile time into one component a copy (`#[flatten]`):
+/// one graph, one symbolic Jacobian, the same numbers.
+#[test]
+fn b1_flattened_has_the_hand_written_derivative_and_jacobian() {
+    agrees_with_the_hand_written_copy(flat_fleet(3).unwrap(), 3);
+}
+
+fn agrees_with_the_hand_written_copy<C: Part>(mut model: Model<C>, n: usize) {
     assert_eq!(model.n_states(), n * COPY_STATES);
     let mut rng = rand::rngs::StdRng::seed_from_u64(1919);
     for trial in 0..20 {

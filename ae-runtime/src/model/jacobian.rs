@@ -61,6 +61,16 @@ fn continuous_blocks<'a>(
     }
 }
 
+/// Where an instance writes df/dx alone: in place when given, else at the start of
+/// its local blocks.
+fn dfdx_of<'a>(slot: &Slot, local: &'a mut [f64], out: Option<&'a mut [f64]>) -> &'a mut [f64] {
+    let len = slot.starts[1];
+    match out {
+        Some(out) => &mut out[..len],
+        None => &mut local[..len],
+    }
+}
+
 /// The chain rule along `tape`: `values[dst] += local[op.local] * values[op.src]`, a
 /// direct step's `src` being the last entry of `values`, which holds 1 (no branch
 /// per step).
@@ -210,6 +220,9 @@ struct Slot {
     /// Where in the pattern's values the instance's df/dx lies, when it is one run
     /// of copies there: the instance then writes it in place.
     in_place: Option<usize>,
+    /// Integration reads none of the instance's blocks but df/dx: it computes that
+    /// alone ([`crate::Component::state_jacobian`]).
+    states_only: bool,
 }
 
 impl Slot {
@@ -506,6 +519,7 @@ impl<C: Part> Model<C> {
                     jac: o.jac,
                     starts: block_starts(meta),
                     in_place: None,
+                    states_only: false,
                 }
             })
             .collect();
@@ -529,6 +543,17 @@ impl<C: Part> Model<C> {
                 None => true,
             }
         });
+        let mut local_read = vec![false; self.local_jac.len()];
+        for op in &tape {
+            local_read[op.local as usize] = true;
+        }
+        for run in &copies {
+            local_read[run.local..run.local + run.len].fill(true);
+        }
+        for slot in &mut slots {
+            let others = slot.jac + slot.starts[1]..slot.jac + slot.starts[4];
+            slot.states_only = !local_read[others].contains(&true);
+        }
         let pairs_with_next = self.pairs_with_next(&slots);
         Assembly {
             copies,
@@ -588,9 +613,18 @@ impl<C: Part> Model<C> {
         mut in_place: Option<&mut [f64]>,
         samples: bool,
     ) {
-        let slots = &self.assembly.slots;
+        // Integration (given `in_place`) needs no block but df/dx of some instances.
+        let integrating = in_place.is_some();
         let mut k = 0;
-        while k < slots.len() {
+        while k < self.assembly.slots.len() {
+            if integrating && self.assembly.slots[k].states_only {
+                let pair = self.assembly.pairs_with_next[k] && self.assembly.slots[k + 1].states_only;
+                if self.state_jacobian(k, pair, t, x, in_place.as_deref_mut()) {
+                    k += 1 + usize::from(pair);
+                    continue;
+                }
+            }
+            let slots = &self.assembly.slots;
             let (a, instance) = (&slots[k], &self.instances[k]);
             let paired = self.assembly.pairs_with_next[k] && {
                 let b = &slots[k + 1];
@@ -650,6 +684,54 @@ impl<C: Part> Model<C> {
             }
             k += count;
         }
+    }
+
+    /// df/dx alone of instance `k`, and of `k + 1` with it (`pair`: the two pair and
+    /// need df/dx alone too), each in place or in its local blocks; `false`, having
+    /// written nothing, when the component does not provide it.
+    fn state_jacobian(
+        &mut self,
+        k: usize,
+        pair: bool,
+        t: f64,
+        x: &[f64],
+        in_place: Option<&mut [f64]>,
+    ) -> bool {
+        let slots = &self.assembly.slots;
+        let a = &slots[k];
+        if pair {
+            let b = &slots[k + 1];
+            let (first, second) = self.local_jac.split_at_mut(b.jac);
+            let [out_a, out_b] = match (in_place, a.in_place, b.in_place) {
+                (Some(out), Some(pa), Some(pb)) => {
+                    let (first, second) = out.split_at_mut(pb);
+                    [Some(&mut first[pa..]), Some(second)]
+                }
+                _ => [None, None],
+            };
+            let (xa, sa, ua) = a.views(x, &self.s, &self.u);
+            let (xb, sb, ub) = b.views(x, &self.s, &self.u);
+            return self.components.state_jacobian_pair(
+                &self.components,
+                [&self.instances[k].route, &self.instances[k + 1].route],
+                t,
+                [xa, xb],
+                [sa, sb],
+                [ua, ub],
+                [
+                    dfdx_of(a, &mut first[a.jac..], out_a),
+                    dfdx_of(b, second, out_b),
+                ],
+            );
+        }
+        let out = match (a.in_place, in_place) {
+            (Some(start), Some(out)) => Some(&mut out[start..]),
+            _ => None,
+        };
+        let (xk, s, u) = a.views(x, &self.s, &self.u);
+        let dfdx = dfdx_of(a, &mut self.local_jac[a.jac..], out);
+        self.components
+            .state_jacobian(&self.instances[k].route, t, xk, s, u, dfdx)
     }
 
     /// The integrator's df/dx values at `(t, x)`, in the order of the state pattern.

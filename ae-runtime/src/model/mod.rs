@@ -557,7 +557,8 @@ impl<C: Part> Model<C> {
     }
 
     /// Visit `idx` of `list`: its inputs gathered, then its outputs, or (given `dx`)
-    /// its outputs and derivatives, or (`Visits::Late`) its derivatives alone.
+    /// its outputs and derivatives, or (`Visits::Late`, or given `dx` for an instance
+    /// whose outputs no input reads) its derivatives alone.
     #[inline]
     pub(super) fn visit(
         &mut self,
@@ -589,6 +590,9 @@ impl<C: Part> Model<C> {
         );
         match (list, dx) {
             (Visits::Late, Some(dx)) => {
+                components.derivatives(route, t, xk, sk, uk, &mut dx[v.x.clone()])
+            }
+            (Visits::Order, Some(dx)) if !v.read => {
                 components.derivatives(route, t, xk, sk, uk, &mut dx[v.x.clone()])
             }
             (_, Some(dx)) => components.outputs_and_derivatives(

@@ -331,6 +331,33 @@ impl<C: Part> Model<C> {
         }
     }
 
+    /// `instance.port` split where the instance's path ends: at the last dot, or, for
+    /// a port of a flattened model, whose names are paths themselves
+    /// (`copies[3].rb.quat`: instance `copies[3]`, port `rb.quat`), at an earlier one;
+    /// then by the instance's last segment (`ll.q` for `lon.ll.q`).
+    pub(super) fn split_instance<'p>(&self, path: &'p str) -> Result<(usize, &'p str), ModelError> {
+        if let Some(split) = self.split_exact(path) {
+            return Ok(split);
+        }
+        match path.rsplit_once('.') {
+            Some((instance, port)) => Ok((self.instance_index(instance)?, port)),
+            None => Err(unknown_instance(path, &self.instances)),
+        }
+    }
+
+    /// [`Self::split_instance`] by full paths alone, the longest instance first (map
+    /// look-ups, no error made: a fleet's set-up resolves tens of thousands of
+    /// names). A lone flattened model is one instance named `""`, all of `path` its
+    /// port.
+    fn split_exact<'p>(&self, path: &'p str) -> Option<(usize, &'p str)> {
+        for (i, _) in path.rmatch_indices('.') {
+            if let Some(k) = super::get_lowercase(&self.instance_by_path, &path[..i]) {
+                return Some((k, &path[i + 1..]));
+            }
+        }
+        self.instance_by_path.get("").map(|&k| (k, path))
+    }
+
     /// The last segment of instance `k`'s path.
     pub(super) fn short_name(&self, k: usize) -> &str {
         let name = &self.instances[k].name;
@@ -349,7 +376,10 @@ impl<C: Part> Model<C> {
             Kind::Switch => meta.switches,
         };
         let (k, port_name) = match path.rsplit_once('.') {
-            Some((instance, port)) => (self.instance_index(instance)?, port.to_string()),
+            Some(_) => {
+                let (k, port) = self.split_instance(path)?;
+                (k, port.to_string())
+            }
             // EASY5's names: the port followed by the instance, `QLL` or `Q LL`.
             None => {
                 let joined: String = path.split_whitespace().collect();
@@ -449,6 +479,21 @@ impl<C: Part> Model<C> {
         Ok(())
     }
 
+    /// The instance holding parameter `name` of `instance`, and the parameter's name
+    /// there: `instance` itself, or, inside a flattened model, the flattened model's
+    /// instance with the rest of the path before the name (`copies[3].xf[2]`, `loc`:
+    /// `copies[3]`, `xf[2].loc`).
+    fn parameter_owner(&self, instance: &str, name: &str) -> Result<(usize, String), ModelError> {
+        if let Some(k) = super::get_lowercase(&self.instance_by_path, instance) {
+            return Ok((k, name.to_string()));
+        }
+        let path = join_path(instance, name);
+        match self.split_exact(&path) {
+            Some((k, rest)) if rest.len() > name.len() => Ok((k, rest.to_string())),
+            _ => Ok((self.instance_index(instance)?, name.to_string())),
+        }
+    }
+
     /// Set a parameter of an instance: `set_parameter("ll", "qbr", &[8474.0])`.
     pub fn set_parameter(
         &mut self,
@@ -456,7 +501,8 @@ impl<C: Part> Model<C> {
         name: &str,
         values: &[f64],
     ) -> Result<(), ModelError> {
-        let k = self.instance_index(instance)?;
+        let (k, name) = self.parameter_owner(instance, name)?;
+        let name = name.as_str();
         let inst = &self.instances[k];
         self.components
             .set_parameter(&inst.route, name, values)
@@ -475,7 +521,8 @@ impl<C: Part> Model<C> {
 
     /// A parameter's flat values.
     pub fn parameter(&self, instance: &str, name: &str) -> Result<Vec<f64>, ModelError> {
-        let k = self.instance_index(instance)?;
+        let (k, name) = self.parameter_owner(instance, name)?;
+        let name = name.as_str();
         self.components
             .parameter(&self.instances[k].route, name)
             .ok_or_else(|| {

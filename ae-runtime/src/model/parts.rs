@@ -92,6 +92,30 @@ pub trait Part: Clone {
         u: [&[f64]; 2],
         jac: [JacobianBlocks<'_>; 2],
     ) -> bool;
+    /// [`Component::state_jacobian`] of the instance at `route`.
+    #[allow(clippy::too_many_arguments)]
+    fn state_jacobian(
+        &self,
+        route: &[Step],
+        t: f64,
+        x: &[f64],
+        s: &[f64],
+        u: &[f64],
+        dfdx: &mut [f64],
+    ) -> bool;
+    /// [`Component::state_jacobian_pair`] of the instances at `routes`, as
+    /// [`Part::jacobian_pair`].
+    #[allow(clippy::too_many_arguments)]
+    fn state_jacobian_pair(
+        &self,
+        other: &Self,
+        routes: [&[Step]; 2],
+        t: f64,
+        x: [&[f64]; 2],
+        s: [&[f64]; 2],
+        u: [&[f64]; 2],
+        dfdx: [&mut [f64]; 2],
+    ) -> bool;
     #[allow(clippy::too_many_arguments)]
     fn zero_crossings(
         &self,
@@ -210,6 +234,31 @@ impl<C: Component> Part for C {
         jac: [JacobianBlocks<'_>; 2],
     ) -> bool {
         Component::jacobian_pair(self, other, t, x, s, u, jac)
+    }
+    #[inline]
+    fn state_jacobian(
+        &self,
+        _: &[Step],
+        t: f64,
+        x: &[f64],
+        s: &[f64],
+        u: &[f64],
+        dfdx: &mut [f64],
+    ) -> bool {
+        Component::state_jacobian(self, t, x, s, u, dfdx)
+    }
+    #[inline]
+    fn state_jacobian_pair(
+        &self,
+        other: &Self,
+        _: [&[Step]; 2],
+        t: f64,
+        x: [&[f64]; 2],
+        s: [&[f64]; 2],
+        u: [&[f64]; 2],
+        dfdx: [&mut [f64]; 2],
+    ) -> bool {
+        Component::state_jacobian_pair(self, other, t, x, s, u, dfdx)
     }
     fn zero_crossings(&self, _: &[Step], t: f64, x: &[f64], s: &[f64], u: &[f64], z: &mut [f64]) {
         Component::zero_crossings(self, t, x, s, u, z)

@@ -186,9 +186,12 @@ impl<C: Part> crate::ode::OdeSystem for Model<C> {
     /// state then names it).
     fn diagnose_non_finite(&self, values: &[f64]) -> Option<NonFiniteOrigin> {
         let mut first = None;
-        for &k in &self.order {
-            let (o, meta) = (&self.offsets[k], self.instances[k].meta);
-            first = (o.y..o.y + meta.ny()).find(|&i| !self.y[i].is_finite());
+        for v in &self.schedule.visits {
+            let (o, meta) = (&self.offsets[v.k], self.instances[v.k].meta);
+            // Outputs no input reads were not evaluated (and feed no one).
+            if v.read {
+                first = (o.y..o.y + meta.ny()).find(|&i| !self.y[i].is_finite());
+            }
             let own = values.get(o.x..o.x + meta.nx()).unwrap_or(&[]);
             if first.is_some() || own.iter().any(|v| !v.is_finite()) {
                 break;

@@ -746,8 +746,14 @@ impl<C: Part> Model<C> {
         dx: &mut [f64],
         r: &mut [f64],
     ) {
-        // `rhs` evaluates every output on its way.
         self.rhs(t, x, dx);
+        // `rhs` leaves the outputs no input reads as they were.
+        if conditions
+            .iter()
+            .any(|c| matches!(c.quantity, Quantity::Output(_)))
+        {
+            self.evaluate_outputs(t, x);
+        }
         for (residual, c) in r.iter_mut().zip(conditions) {
             let value = match c.quantity {
                 Quantity::Derivative(i) => dx[i],

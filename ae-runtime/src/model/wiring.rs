@@ -22,6 +22,10 @@ pub(super) struct Visit {
     /// are ready and this is its last place (an instance evaluated twice, in a loop
     /// of instances, gets them at the second).
     pub(super) derive: bool,
+    /// Some connected input reads one of the instance's outputs. When none does and
+    /// its derivatives are computed here, `rhs` computes them alone: no one needs
+    /// its outputs there (a fleet of flattened copies computes no output in `rhs`).
+    pub(super) read: bool,
     pub(super) x: std::ops::Range<usize>,
     pub(super) s: std::ops::Range<usize>,
     pub(super) u: std::ops::Range<usize>,
@@ -524,12 +528,17 @@ impl<C: Part> Model<C> {
                 }
             }
         }
+        let mut read = vec![false; instances.len()];
+        for &(_, y) in &links {
+            read[owner_of_output[y as usize]] = true;
+        }
         let (offsets, order) = (&self.offsets, &self.order);
         let visit = |k: usize, derive: bool| {
             let (o, end) = (&offsets[k], &offsets[k + 1]);
             Visit {
                 k,
                 derive,
+                read: read[k],
                 x: o.x..end.x,
                 s: o.s..end.s,
                 u: o.u..end.u,
