@@ -289,7 +289,14 @@ fn figures(n: usize) -> Result<(), Box<dyn std::error::Error>> {
     let title = format!("built from components ({} states):", n * COPY_STATES);
     components_figures(&title, || b1_components::fleet(n), &hand, t, batch, repeats)?;
     let title = "the same components flattened (`#[flatten]`, one component a copy):";
-    components_figures(title, || b1_components::flat_fleet(n), &hand, t, batch, repeats)
+    components_figures(
+        title,
+        || b1_components::flat_fleet(n),
+        &hand,
+        t,
+        batch,
+        repeats,
+    )
 }
 
 /// The same figures for a fleet built from components (`--airframe components`, or

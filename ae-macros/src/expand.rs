@@ -117,12 +117,19 @@ pub fn component_impl(component: &Component, mut lowered: Lowered) -> TokenStrea
         ],
         Storing::AsComputed,
     );
-    let jacobian_pair = pair_jacobian(g, &emit, [&vfx, &vfu, &vyx, &vyu]);
+    // A flattened model pairs df/dx alone: its full blocks (every part's outputs)
+    // serve linear analysis, one instance at a time.
+    let jacobian_pair = if component.parts.is_empty() {
+        pair_jacobian(g, &emit, [&vfx, &vfu, &vyx, &vyu])
+    } else {
+        quote!()
+    };
     // df/dx alone: all a model's integration needs of an instance with no input
     // connected and no output read by a state derivative (a flattened copy).
-    let state_jacobian_body = assignments(g, &emit, &[(quote!(dfdx), &vfx, 0)], Storing::AsComputed);
+    let state_jacobian_body =
+        assignments(g, &emit, &[(quote!(dfdx), &vfx, 0)], Storing::AsComputed);
     let state_jacobian_pair = pair_state_jacobian(g, &emit, &vfx);
-    let pairs = !jacobian_pair.is_empty();
+    let pairs = !jacobian_pair.is_empty() || !state_jacobian_pair.is_empty();
     let switch_updates_body = switch_updates(g, &emit, &lowered);
     let sample_functions = lowered.clock.map(|[tau, offset]| {
         let clock_lets = lets(g, &emit, &[tau, offset]);
@@ -1410,7 +1417,7 @@ fn assignments(
         stores.add(&out, target, ids, *offset, |name| quote!(#name));
     }
     let lets = storing_lets(graph, emit, stores, storing);
-    quote!(#cuts #lets)
+    crate::shallow::shallow(quote!(#cuts #lets))
 }
 
 /// Stores of node values into slices: each slice cut once to the length stored (one
@@ -1525,7 +1532,10 @@ fn pair_body(
     emit: &Emit,
     blocks: &[(&Vec<Id>, [TokenStream; 2])],
 ) -> Option<TokenStream> {
-    let all: Vec<Id> = blocks.iter().flat_map(|(ids, _)| ids.iter().copied()).collect();
+    let all: Vec<Id> = blocks
+        .iter()
+        .flat_map(|(ids, _)| ids.iter().copied())
+        .collect();
     let arithmetic = graph
         .cone(&all)
         .into_iter()
@@ -1552,10 +1562,10 @@ fn pair_body(
         }
     }
     let lets = storing_lets(graph, &emit, stores, Storing::AsComputed);
-    Some(quote! {
+    Some(crate::shallow::shallow(quote! {
         #cuts
         #lets
-    })
+    }))
 }
 
 fn node_code(graph: &Graph, emit: &Emit, id: Id) -> TokenStream {
@@ -1681,12 +1691,7 @@ fn node_code(graph: &Graph, emit: &Emit, id: Id) -> TokenStream {
 fn table_read(
     params: &[&Item],
     node: Node,
-) -> (
-    TokenStream,
-    proc_macro2::Ident,
-    proc_macro2::Ident,
-    usize,
-) {
+) -> (TokenStream, proc_macro2::Ident, proc_macro2::Ident, usize) {
     let (param, col, segment, method) = match node {
         Node::Lookup { param, col, arg } => (param, col, segment_name(param, arg, arg), "value_at"),
         Node::Slope { param, col, arg } => (param, col, segment_name(param, arg, arg), "slope_at"),

@@ -29,7 +29,9 @@ use crate::model::{Holding, Index, ModelDecl, Segment};
 fn callback() -> TokenStream {
     use proc_macro_crate::{crate_name, FoundCrate};
     match crate_name("ae") {
-        Ok(FoundCrate::Itself) => quote!(crate::__flatten),
+        // `ae` names itself `ae` too (`extern crate self as ae`), for its doctests
+        // are other crates with its manifest.
+        Ok(FoundCrate::Itself) => quote!(::ae::__flatten),
         Ok(FoundCrate::Name(name)) => {
             let root = format_ident!("{}", name.replace('-', "_"));
             quote!(::#root::__flatten)
@@ -143,6 +145,10 @@ pub fn start(model: &ModelDecl, source: TokenStream) -> TokenStream {
     }
     if !errors.is_empty() {
         tokens.extend(errors.iter().map(syn::Error::to_compile_error));
+        tokens.extend(crate::expand::component_impl(
+            &empty(model),
+            Lowered::default(),
+        ));
         return tokens;
     }
     let callback = callback();
@@ -228,7 +234,16 @@ pub fn step(input: TokenStream) -> TokenStream {
     };
     match fuse(&model, &request.declarations) {
         Ok(tokens) => tokens,
-        Err(errors) => errors.iter().map(syn::Error::to_compile_error).collect(),
+        Err(errors) => {
+            // With an empty `impl Component`, so that the uses of the model add no
+            // errors of their own.
+            let mut tokens: TokenStream = errors.iter().map(syn::Error::to_compile_error).collect();
+            tokens.extend(crate::expand::component_impl(
+                &empty(&model),
+                Lowered::default(),
+            ));
+            tokens
+        }
     }
 }
 
@@ -293,14 +308,20 @@ impl Wiring {
             (Holding::Many, None) => {
                 return Err(syn::Error::new(
                     span,
-                    format!("`{}` is an array: name one element, `{0}[0]`", key(&segment.name)),
+                    format!(
+                        "`{}` is an array: name one element, `{0}[0]`",
+                        key(&segment.name)
+                    ),
                 ))
             }
         };
         if element >= count {
             return Err(syn::Error::new(
                 span,
-                format!("`{}` has {count} elements (counted from 0)", key(&segment.name)),
+                format!(
+                    "`{}` has {count} elements (counted from 0)",
+                    key(&segment.name)
+                ),
             ));
         }
         Ok(first + element)
@@ -324,24 +345,28 @@ impl Wiring {
         let from = self.part(model, &link.from.segments[0], k)?;
         let to = self.part(model, &link.to.segments[0], k)?;
         let (from_type, to_type) = (self.parts[from].ty, self.parts[to].ty);
-        let port = |end: &crate::model::Endpoint| -> syn::Result<Option<(String, Span, Option<usize>)>> {
-            let Some(segment) = end.segments.get(1) else {
-                return Ok(None);
+        let port =
+            |end: &crate::model::Endpoint| -> syn::Result<Option<(String, Span, Option<usize>)>> {
+                let Some(segment) = end.segments.get(1) else {
+                    return Ok(None);
+                };
+                let element = match &segment.index {
+                    Some(Index::Fixed(n)) => Some(n.base10_parse()?),
+                    Some(Index::Each(k)) => {
+                        return Err(syn::Error::new(k.span(), "a port's element is a number"))
+                    }
+                    None => None,
+                };
+                Ok(Some((key(&segment.name), segment.name.span(), element)))
             };
-            let element = match &segment.index {
-                Some(Index::Fixed(n)) => Some(n.base10_parse()?),
-                Some(Index::Each(k)) => {
-                    return Err(syn::Error::new(k.span(), "a port's element is a number"))
-                }
-                None => None,
-            };
-            Ok(Some((key(&segment.name), segment.name.span(), element)))
-        };
         let (from_port, to_port) = (port(&link.from)?, port(&link.to)?);
         let span = link.to.segments[0].name.span();
         let pairs = match (from_port, to_port) {
             (None, None) => {
-                let (source, sink) = (&self.types[from_type].component, &self.types[to_type].component);
+                let (source, sink) = (
+                    &self.types[from_type].component,
+                    &self.types[to_type].component,
+                );
                 let shared: Vec<_> = source
                     .items(Section::Outputs)
                     .map(|i| key(&i.name))
@@ -364,31 +389,40 @@ impl Wiring {
             (Some(p), Some(q)) => vec![(p, q)],
         };
         for ((out_name, out_span, out_element), (in_name, in_span, in_element)) in pairs {
-            let lookup = |part: usize, section: Section, name: &str, span: Span, element: Option<usize>| {
-                let part_ref = &self.parts[part];
-                let component = &self.types[part_ref.ty].component;
-                let kind = if section == Section::Outputs { "output" } else { "input" };
-                let (offset, len) = find_port(component, section, name).ok_or_else(|| {
-                    syn::Error::new(
-                        span,
-                        format!(
-                            "`{}` ({}) has no {kind} `{name}`; its {kind}s are {}",
-                            part_ref.label,
-                            key(&component.name),
-                            names(component, section)
-                        ),
-                    )
-                })?;
-                match element {
-                    Some(e) if e >= len => Err(syn::Error::new(
-                        span,
-                        format!("`{}.{name}` has {len} elements (counted from 0)", part_ref.label),
-                    )),
-                    Some(e) => Ok((offset + e, 1)),
-                    None => Ok((offset, len)),
-                }
-            };
-            let (out_offset, out_len) = lookup(from, Section::Outputs, &out_name, out_span, out_element)?;
+            let lookup =
+                |part: usize, section: Section, name: &str, span: Span, element: Option<usize>| {
+                    let part_ref = &self.parts[part];
+                    let component = &self.types[part_ref.ty].component;
+                    let kind = if section == Section::Outputs {
+                        "output"
+                    } else {
+                        "input"
+                    };
+                    let (offset, len) = find_port(component, section, name).ok_or_else(|| {
+                        syn::Error::new(
+                            span,
+                            format!(
+                                "`{}` ({}) has no {kind} `{name}`; its {kind}s are {}",
+                                part_ref.label,
+                                key(&component.name),
+                                names(component, section)
+                            ),
+                        )
+                    })?;
+                    match element {
+                        Some(e) if e >= len => Err(syn::Error::new(
+                            span,
+                            format!(
+                                "`{}.{name}` has {len} elements (counted from 0)",
+                                part_ref.label
+                            ),
+                        )),
+                        Some(e) => Ok((offset + e, 1)),
+                        None => Ok((offset, len)),
+                    }
+                };
+            let (out_offset, out_len) =
+                lookup(from, Section::Outputs, &out_name, out_span, out_element)?;
             let (in_offset, in_len) = lookup(to, Section::Inputs, &in_name, in_span, in_element)?;
             if out_len != in_len {
                 return Err(syn::Error::new(
@@ -448,7 +482,11 @@ impl Importer<'_> {
                 Some(&(source, m)) => vec![(source, self.lowered(source).outputs[m])],
                 None => vec![],
             },
-            _ => graph.children(node).into_iter().map(|c| (part, c)).collect(),
+            _ => graph
+                .children(node)
+                .into_iter()
+                .map(|c| (part, c))
+                .collect(),
         }
     }
 
@@ -512,87 +550,149 @@ impl Importer<'_> {
                 // Refused before (`fuse`): no part has sample states.
                 Leaf::Sample(_) | Leaf::Time => self.graph.leaf(leaf),
             },
-            Node::Draw(..) => self.graph.constant(f64::NAN),
-            Node::Add(a, b) => {
-                let (a, b) = (m(a), m(b));
-                self.graph.add(a, b)
-            }
-            Node::Sub(a, b) => {
-                let (a, b) = (m(a), m(b));
-                self.graph.sub(a, b)
-            }
-            Node::Mul(a, b) => {
-                let (a, b) = (m(a), m(b));
-                self.graph.mul(a, b)
-            }
-            Node::Div(a, b) => {
-                let (a, b) = (m(a), m(b));
-                self.graph.div(a, b)
-            }
-            Node::Neg(a) => {
-                let a = m(a);
-                self.graph.neg(a)
-            }
-            Node::Call(f, a) => {
-                let a = m(a);
-                self.graph.call(f, a)
-            }
-            Node::Call2(f, a, b) => {
-                let (a, b) = (m(a), m(b));
-                self.graph.call2(f, a, b)
-            }
-            Node::Powi(a, k) => {
-                let a = m(a);
-                self.graph.powi(a, k)
-            }
-            Node::Cmp(op, a, b) => {
-                let (a, b) = (m(a), m(b));
-                self.graph.cmp(op, a, b)
-            }
-            Node::And(a, b) => {
-                let (a, b) = (m(a), m(b));
-                self.graph.and(a, b)
-            }
-            Node::Or(a, b) => {
-                let (a, b) = (m(a), m(b));
-                self.graph.or(a, b)
-            }
-            Node::Not(a) => {
-                let a = m(a);
-                self.graph.not(a)
-            }
-            Node::Select(c, a, b) => {
-                let (c, a, b) = (m(c), m(a), m(b));
-                self.graph.select(c, a, b)
-            }
-            Node::Lookup { param: q, col, arg } => {
-                let arg = m(arg);
-                self.graph.lookup(param(q), col, arg)
-            }
-            Node::Slope { param: q, col, arg } => {
-                let arg = m(arg);
-                self.graph.slope(param(q), col, arg)
-            }
-            Node::Lookup2 { param: q, col, a1, a2 } => {
-                let (a1, a2) = (m(a1), m(a2));
-                self.graph.lookup2(param(q), col, a1, a2)
-            }
-            Node::Slope2 {
-                param: q,
-                col,
-                a1,
-                a2,
-                wrt,
-            } => {
-                let (a1, a2) = (m(a1), m(a2));
-                self.graph.slope2(param(q), col, a1, a2, wrt)
-            }
+            node => copy_node(&mut self.graph, node, &m, &param),
         }
     }
 
     fn all(&mut self, part: usize, roots: &[Id]) -> Result<Vec<Id>, String> {
         roots.iter().map(|&id| self.import(part, id)).collect()
     }
+}
+
+/// Node `node` in `graph`, its operands mapped by `m` and its table parameters by
+/// `param` (a leaf is the caller's).
+fn copy_node(
+    graph: &mut Graph,
+    node: Node,
+    m: &dyn Fn(Id) -> Id,
+    param: &dyn Fn(usize) -> usize,
+) -> Id {
+    match node {
+        Node::Const(bits) => graph.constant(f64::from_bits(bits)),
+        Node::Leaf(leaf) => graph.leaf(leaf),
+        // Refused before (`fuse`): no part draws.
+        Node::Draw(..) => graph.constant(f64::NAN),
+        Node::Add(a, b) => {
+            let (a, b) = (m(a), m(b));
+            graph.add(a, b)
+        }
+        Node::Sub(a, b) => {
+            let (a, b) = (m(a), m(b));
+            graph.sub(a, b)
+        }
+        Node::Mul(a, b) => {
+            let (a, b) = (m(a), m(b));
+            graph.mul(a, b)
+        }
+        Node::Div(a, b) => {
+            let (a, b) = (m(a), m(b));
+            graph.div(a, b)
+        }
+        Node::Neg(a) => {
+            let a = m(a);
+            graph.neg(a)
+        }
+        Node::Call(f, a) => {
+            let a = m(a);
+            graph.call(f, a)
+        }
+        Node::Call2(f, a, b) => {
+            let (a, b) = (m(a), m(b));
+            graph.call2(f, a, b)
+        }
+        Node::Powi(a, k) => {
+            let a = m(a);
+            graph.powi(a, k)
+        }
+        Node::Cmp(op, a, b) => {
+            let (a, b) = (m(a), m(b));
+            graph.cmp(op, a, b)
+        }
+        Node::And(a, b) => {
+            let (a, b) = (m(a), m(b));
+            graph.and(a, b)
+        }
+        Node::Or(a, b) => {
+            let (a, b) = (m(a), m(b));
+            graph.or(a, b)
+        }
+        Node::Not(a) => {
+            let a = m(a);
+            graph.not(a)
+        }
+        Node::Select(c, a, b) => {
+            let (c, a, b) = (m(c), m(a), m(b));
+            graph.select(c, a, b)
+        }
+        Node::Lookup { param: q, col, arg } => {
+            let arg = m(arg);
+            graph.lookup(param(q), col, arg)
+        }
+        Node::Slope { param: q, col, arg } => {
+            let arg = m(arg);
+            graph.slope(param(q), col, arg)
+        }
+        Node::Lookup2 {
+            param: q,
+            col,
+            a1,
+            a2,
+        } => {
+            let (a1, a2) = (m(a1), m(a2));
+            graph.lookup2(param(q), col, a1, a2)
+        }
+        Node::Slope2 {
+            param: q,
+            col,
+            a1,
+            a2,
+            wrt,
+        } => {
+            let (a1, a2) = (m(a1), m(a2));
+            graph.slope2(param(q), col, a1, a2, wrt)
+        }
+    }
+}
+
+/// The flattened model as one component's declaration: its items (parameters,
+/// inputs, states, switches, outputs) and its parts (`crate::ast::Component::parts`).
+fn declared(
+    model: &ModelDecl,
+    sections: Vec<Vec<Item>>,
+    parts: Vec<(String, TokenStream)>,
+) -> Component {
+    let keyword = |section: Section| Ident::new(section.keyword(), Span::call_site());
+    let order = [
+        Section::Parameters,
+        Section::Inputs,
+        Section::States,
+        Section::Switches,
+        Section::Outputs,
+    ];
+    Component {
+        attrs: Vec::new(),
+        vis: model.vis.clone(),
+        name: model.name.clone(),
+        code: None,
+        sections: order
+            .iter()
+            .zip(sections)
+            .map(|(&section, items)| (section, keyword(section), items))
+            .collect(),
+        clock: None,
+        equations: Vec::new(),
+        parse_errors: Vec::new(),
+        sizes: Vec::new(),
+        sizes_wrong: false,
+        assignment: Vec::new(),
+        library: Default::default(),
+        parts,
+    }
+}
+
+/// A model whose flattening failed, as a component of nothing.
+fn empty(model: &ModelDecl) -> Component {
+    declared(model, vec![Vec::new(); 5], Vec::new())
 }
 
 /// An item of part `part` as the model declares it: named by its path.
@@ -617,6 +717,12 @@ fn fuse(model: &ModelDecl, declarations: &[Declaration]) -> Result<TokenStream, 
             syn::parse2::<Component>(declaration.tokens.clone())
         }
         .map_err(|e| error(format!("the declaration of `{name}` does not parse: {e}")))?;
+        if !component.sizes.is_empty() {
+            return Err(error(format!(
+                "`{name}` has sizes, which a flattened model cannot hold yet; leave out \
+                 `#[flatten]`"
+            )));
+        }
         let lowered = crate::lower::lower(&component)
             .map_err(|_| error(format!("the declaration of `{name}` has errors")))?;
         if lowered.clock.is_some() || !lowered.graph.sites.is_empty() {
@@ -773,7 +879,10 @@ fn fuse(model: &ModelDecl, declarations: &[Declaration]) -> Result<TokenStream, 
         nu,
         ns,
     };
-    let any_initial = wiring.parts.iter().any(|p| wiring.types[p.ty].lowered.initial.is_some());
+    let any_initial = wiring
+        .parts
+        .iter()
+        .any(|p| wiring.types[p.ty].lowered.initial.is_some());
     let (mut initial_x, mut initial_s) = (Vec::new(), Vec::new());
     let (mut values_x, mut values_s) = (Vec::new(), Vec::new());
     let mut computed = false;
@@ -797,7 +906,10 @@ fn fuse(model: &ModelDecl, declarations: &[Declaration]) -> Result<TokenStream, 
         for (switch, sets) in &lowered.resets {
             let mut set = Vec::new();
             for &(state, id) in sets {
-                set.push((importer.x_offset[p] + state, importer.import(p, id).map_err(loops)?));
+                set.push((
+                    importer.x_offset[p] + state,
+                    importer.import(p, id).map_err(loops)?,
+                ));
             }
             fused.resets.push((importer.switch_offset[p] + switch, set));
         }
@@ -805,7 +917,10 @@ fn fuse(model: &ModelDecl, declarations: &[Declaration]) -> Result<TokenStream, 
             let condition = importer.import(p, requirement.condition).map_err(loops)?;
             let mut reads = Vec::new();
             for (name, id) in &requirement.reads {
-                reads.push((format!("{}.{name}", part.label), importer.import(p, *id).map_err(loops)?));
+                reads.push((
+                    format!("{}.{name}", part.label),
+                    importer.import(p, *id).map_err(loops)?,
+                ));
             }
             fused.requirements.push(Requirement {
                 condition,
@@ -857,36 +972,15 @@ fn fuse(model: &ModelDecl, declarations: &[Declaration]) -> Result<TokenStream, 
     }
     fused.graph = importer.graph;
 
-    let keyword = |section: Section| Ident::new(section.keyword(), Span::call_site());
-    let order = [
-        Section::Parameters,
-        Section::Inputs,
-        Section::States,
-        Section::Switches,
-        Section::Outputs,
-    ];
-    let component = Component {
-        attrs: Vec::new(),
-        vis: model.vis.clone(),
-        name: model.name.clone(),
-        code: None,
-        sections: order
-            .iter()
-            .zip(sections)
-            .map(|(&section, items)| (section, keyword(section), items))
-            .collect(),
-        clock: None,
-        equations: Vec::new(),
-        parse_errors: Vec::new(),
-        sizes: Vec::new(),
-        sizes_wrong: false,
-        assignment: Vec::new(),
-        library: Default::default(),
-        parts: wiring
-            .parts
-            .iter()
-            .map(|p| (p.label.clone(), p.access.clone()))
-            .collect(),
-    };
-    Ok(crate::expand::component_impl(&component, fused))
+    let parts = wiring
+        .parts
+        .iter()
+        .map(|p| (p.label.clone(), p.access.clone()))
+        .collect();
+    let component = declared(model, sections, parts);
+    let tokens = crate::expand::component_impl(&component, fused);
+    if let Ok(path) = std::env::var("AE_DUMP_FLATTEN") {
+        let _ = std::fs::write(path, tokens.to_string());
+    }
+    Ok(tokens)
 }

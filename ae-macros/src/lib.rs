@@ -20,6 +20,7 @@ mod flatten;
 mod graph;
 mod lower;
 mod model;
+mod shallow;
 mod sized;
 
 use proc_macro::TokenStream;
@@ -324,6 +325,15 @@ pub fn component(input: TokenStream) -> TokenStream {
 /// }
 /// let model = Airframe::default().build()?;
 /// ```
+///
+/// `#[flatten]` before the `struct` compiles a model of components into one
+/// component: one expression graph for all its parts (a connected input is the node of
+/// the output feeding it), straight-line derivatives, one symbolic Jacobian, and no
+/// run-time wiring between the parts. Ports and parameters keep their paths
+/// (`fleet[3].rb.q`, `set_parameter("fleet[3].xf[2]", "loc", ..)`). What happens at
+/// an instant is unchanged: every switch update sees the values before the event.
+/// Its parts are components without sizes, sample states or draws, in fixed arrays;
+/// each input is connected whole or not at all (see `flatten.rs`).
 ///
 /// Instances are named by their paths (`lon.ll`, `en[2]`, `fleet[17].gu`), in signals,
 /// parameters, files and errors. A link between two component fields whose port is

@@ -64,6 +64,7 @@ struct Declared {
 }
 
 /// What the code generator needs.
+#[derive(Default)]
 pub struct Lowered {
     pub graph: Graph,
     pub derivatives: Vec<Id>,

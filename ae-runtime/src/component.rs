@@ -118,8 +118,9 @@ pub struct ComponentMeta {
     pub dgdu: &'static [(u32, u32)],
     /// The messages of the component's `require(condition, "message")`s.
     pub requirements: &'static [&'static str],
-    /// Whether [`Component::jacobian_pair`] computes two instances at once (the model
-    /// tries it on neighbouring instances of this type).
+    /// Whether [`Component::jacobian_pair`] or [`Component::state_jacobian_pair`]
+    /// computes two instances at once (the model tries them on neighbouring instances
+    /// of this type).
     pub pairs: bool,
 }
 

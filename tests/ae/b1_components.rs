@@ -4,8 +4,8 @@
 
 use ae::demos::b1::{HandFleet, STATES};
 use ae::demos::b1_components::{flat_fleet, fleet, COPY_STATES, SPEC_TO_COPY};
-use ae::runtime::{Model, Part};
 use ae::runtime::ode::OdeSystem;
+use ae::runtime::{Model, Part};
 use rand::{Rng, SeedableRng};
 
 /// A random state of copy `i` in B1's order, near the flight condition: a unit
@@ -103,5 +103,37 @@ fn agrees_with_the_hand_written_copy<C: Part>(mut model: Model<C>, n: usize) {
                 }
             }
         }
+    }
+}
+
+/// Linear analysis reads the flattened copy's full Jacobian (every block, through the
+/// parts' outputs): the same names, A, B, C and D as the copy wired at run time, to
+/// 1e-12 of each matrix's largest entry.
+#[test]
+fn b1_flattened_linearises_as_the_wired_copy() {
+    let (mut wired, mut flat) = (fleet(2).unwrap(), flat_fleet(2).unwrap());
+    let x = wired.initial_state().to_vec();
+    assert_eq!(flat.initial_state(), &x[..]);
+    let labels = |n: usize, label: &dyn Fn(usize) -> String| (0..n).map(label).collect::<Vec<_>>();
+    assert_eq!(
+        labels(x.len(), &|i| wired.state_label(i)),
+        labels(x.len(), &|i| flat.state_label(i))
+    );
+    let inputs = ["copies[0].af.cma", "copies[1].en[2].tp"];
+    let outputs = ["copies[0].rb.ea", "copies[1].ap.alp", "copies[1].xf[3].mcg"];
+    let (t, x) = (3.0, x.iter().map(|v| v * 1.001).collect::<Vec<_>>());
+    let a = wired.linearize(t, &x, &inputs, &outputs).unwrap();
+    let b = flat.linearize(t, &x, &inputs, &outputs).unwrap();
+    assert_eq!(a.state_names, b.state_names);
+    assert_eq!(a.output_names, b.output_names);
+    for (name, p, q) in [
+        ("A", &a.a, &b.a),
+        ("B", &a.b, &b.b),
+        ("C", &a.c, &b.c),
+        ("D", &a.d, &b.d),
+    ] {
+        let scale = p.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+        let worst = (p - q).iter().fold(0.0f64, |m, v| m.max(v.abs()));
+        assert!(worst <= 1e-12 * scale, "{name}: {worst:e} of {scale:e}");
     }
 }

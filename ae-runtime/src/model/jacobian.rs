@@ -618,7 +618,8 @@ impl<C: Part> Model<C> {
         let mut k = 0;
         while k < self.assembly.slots.len() {
             if integrating && self.assembly.slots[k].states_only {
-                let pair = self.assembly.pairs_with_next[k] && self.assembly.slots[k + 1].states_only;
+                let pair =
+                    self.assembly.pairs_with_next[k] && self.assembly.slots[k + 1].states_only;
                 if self.state_jacobian(k, pair, t, x, in_place.as_deref_mut()) {
                     k += 1 + usize::from(pair);
                     continue;
