@@ -29,15 +29,46 @@ ae::model! {
     connect {}
 }
 
+ae::model! {
+    /// Demo 1's longitudinal half, flattened into one component.
+    #[flatten]
+    pub struct LongitudinalFlat { lo: LongitudinalDerivatives, ll: LinearLongitudinal, gu: Gust }
+    connect { lo => ll; gu => ll; }
+}
+
+ae::model! {
+    /// Demo 1's lateral half, flattened into one component.
+    #[flatten]
+    pub struct LateralFlat { la: LateralDerivatives, ld: LinearLateral, gu11: Gust }
+    connect { la => ld; gu11 => ld; }
+}
+
+ae::model! {
+    /// Demo 1 as two flattened submodels: three instances.
+    pub struct Demo1Flattened { un: Units, lon: LongitudinalFlat, lat: LateralFlat }
+    connect {}
+}
+
 #[test]
 fn demo1_built_from_two_submodels_gives_the_flat_numbers() {
+    gives_demo1s_numbers(Demo1Nested::default().build().unwrap());
+}
+
+/// The same with each submodel flattened (`#[flatten]`): demo 1's `configure` (short
+/// names, EASY5 names in its `.ax` files, matrix files) reaches into the flattened
+/// parts, and the numbers are those of the flat demo 1.
+#[test]
+fn demo1_built_from_two_flattened_submodels_gives_the_flat_numbers() {
+    gives_demo1s_numbers(Demo1Flattened::default().build().unwrap());
+}
+
+fn gives_demo1s_numbers<C: ae::runtime::Part>(mut nested: ae::runtime::Model<C>) {
     // Expected: today's flat demo 1 (which reproduces the guide). Same A and B entry for
     // entry (the states in another order), same eigenvalues, same time histories to
     // the integration tolerance (rtol 1e-8: the state order changes the rounding of the
     // error norm, so the steps differ in the last digits).
     let data = data_dir();
     let mut flat = demo1::build(&data).unwrap();
-    let mut nested = Demo1Nested::default().build().unwrap();
     demo1::configure(&mut nested, &data).unwrap();
     let names: Vec<String> = (0..nested.n_states())
         .map(|i| nested.state_label(i))

@@ -218,7 +218,8 @@ impl<C: Part> Model<C> {
         name: &str,
         matrix: &MatrixFile,
     ) -> Result<(), ModelError> {
-        let k = self.instance_index(instance)?;
+        let (k, name) = self.parameter_owner(instance, name)?;
+        let name = name.as_str();
         let inst = &self.instances[k];
         if let Some(port) = find_port(inst.meta.parameters, name) {
             let (table, rows, cols) = (port.rows == 0, port.rows, port.cols);
@@ -242,7 +243,8 @@ impl<C: Part> Model<C> {
                 });
             }
         }
-        self.set_parameter(instance, name, &matrix.values)
+        let owner = inst.name.clone();
+        self.set_parameter(&owner, name, &matrix.values)
     }
 
     /// `QBRLL` -> (index of `ll`, `qbr`); the split must be unique.
@@ -253,14 +255,21 @@ impl<C: Part> Model<C> {
     ) -> Result<(usize, String), ModelError> {
         let upper = name.to_ascii_uppercase();
         let mut found = Vec::new();
-        for (k, inst) in self.instances.iter().enumerate() {
-            // EASY5 knows the instance by its own name: the last segment of its path.
-            let suffix = self.short_name(k).to_ascii_uppercase();
-            if let Some(item) = upper.strip_suffix(&suffix) {
-                let item = item.to_ascii_lowercase();
-                if !item.is_empty() && known(inst.meta, &item) {
-                    found.push((k, item));
-                }
+        // EASY5 knows an instance by its own name, the last segment of its path, and
+        // so a flattened instance's part by the part's (`QLL`: `lon`'s `ll.q`).
+        let instances = (0..self.instances.len()).map(|k| (k, self.short_name(k), ""));
+        let parts = self.flattened_parts().into_iter().map(|(k, p)| (k, p, p));
+        for (k, own_name, prefix) in instances.chain(parts) {
+            let suffix = own_name.to_ascii_uppercase();
+            let Some(item) = upper.strip_suffix(&suffix).filter(|i| !i.is_empty()) else {
+                continue;
+            };
+            let item = match prefix {
+                "" => item.to_ascii_lowercase(),
+                _ => format!("{prefix}.{}", item.to_ascii_lowercase()),
+            };
+            if known(self.instances[k].meta, &item) {
+                found.push((k, item));
             }
         }
         match found.len() {

@@ -335,14 +335,64 @@ impl<C: Part> Model<C> {
     /// a port of a flattened model, whose names are paths themselves
     /// (`copies[3].rb.quat`: instance `copies[3]`, port `rb.quat`), at an earlier one;
     /// then by the instance's last segment (`ll.q` for `lon.ll.q`).
-    pub(super) fn split_instance<'p>(&self, path: &'p str) -> Result<(usize, &'p str), ModelError> {
-        if let Some(split) = self.split_exact(path) {
-            return Ok(split);
+    pub(super) fn split_instance(&self, path: &str) -> Result<(usize, String), ModelError> {
+        if let Some((k, port)) = self.split_exact(path) {
+            return Ok((k, port.to_string()));
         }
         match path.rsplit_once('.') {
-            Some((instance, port)) => Ok((self.instance_index(instance)?, port)),
+            Some((instance, port)) => {
+                let (k, prefix) = self.part_index(instance)?;
+                Ok((k, format!("{prefix}{port}")))
+            }
             None => Err(unknown_instance(path, &self.instances)),
         }
+    }
+
+    /// The parts of the flattened instances: every distinct prefix of an instance's
+    /// port names (`rb` of `rb.q`, `en[2]` of `en[2].tmx`), with the instance.
+    pub(super) fn flattened_parts(&self) -> Vec<(usize, &'static str)> {
+        let mut parts = Vec::new();
+        let mut seen = std::collections::HashSet::new();
+        for (k, inst) in self.instances.iter().enumerate() {
+            let m = inst.meta;
+            let ports = (m.parameters.iter())
+                .chain(m.inputs)
+                .chain(m.states)
+                .chain(m.switches)
+                .chain(m.samples)
+                .chain(m.outputs);
+            for port in ports {
+                if let Some((prefix, _)) = port.name.rsplit_once('.') {
+                    if seen.insert((k, prefix)) {
+                        parts.push((k, prefix));
+                    }
+                }
+            }
+        }
+        parts
+    }
+
+    /// An instance ([`Self::instance_index`]), or a part of a flattened instance by its
+    /// path (`lon.ll`) or, when no other part or instance is so called, its own name
+    /// (`ll`): the instance and the prefix its part's ports carry (`"ll."`; `""` for
+    /// an instance).
+    pub(super) fn part_index(&self, name: &str) -> Result<(usize, String), ModelError> {
+        let not_an_instance = match self.instance_index(name) {
+            Ok(k) => return Ok((k, String::new())),
+            Err(e) => e,
+        };
+        let parts = self.flattened_parts();
+        let by_path = |&&(k, p): &&(usize, &str)| {
+            join_path(&self.instances[k].name, p).eq_ignore_ascii_case(name)
+        };
+        let by_name = |&&(_, p): &&(usize, &str)| p.eq_ignore_ascii_case(name);
+        for matches in [&by_path as &dyn Fn(&&(usize, &str)) -> bool, &by_name] {
+            let found: Vec<&(usize, &str)> = parts.iter().filter(matches).collect();
+            if let [&(k, p)] = found[..] {
+                return Ok((k, format!("{p}.")));
+            }
+        }
+        Err(not_an_instance)
     }
 
     /// [`Self::split_instance`] by full paths alone, the longest instance first (map
@@ -376,10 +426,7 @@ impl<C: Part> Model<C> {
             Kind::Switch => meta.switches,
         };
         let (k, port_name) = match path.rsplit_once('.') {
-            Some(_) => {
-                let (k, port) = self.split_instance(path)?;
-                (k, port.to_string())
-            }
+            Some(_) => self.split_instance(path)?,
             // EASY5's names: the port followed by the instance, `QLL` or `Q LL`.
             None => {
                 let joined: String = path.split_whitespace().collect();
@@ -483,14 +530,21 @@ impl<C: Part> Model<C> {
     /// there: `instance` itself, or, inside a flattened model, the flattened model's
     /// instance with the rest of the path before the name (`copies[3].xf[2]`, `loc`:
     /// `copies[3]`, `xf[2].loc`).
-    fn parameter_owner(&self, instance: &str, name: &str) -> Result<(usize, String), ModelError> {
+    pub(super) fn parameter_owner(
+        &self,
+        instance: &str,
+        name: &str,
+    ) -> Result<(usize, String), ModelError> {
         if let Some(k) = super::get_lowercase(&self.instance_by_path, instance) {
             return Ok((k, name.to_string()));
         }
         let path = join_path(instance, name);
         match self.split_exact(&path) {
             Some((k, rest)) if rest.len() > name.len() => Ok((k, rest.to_string())),
-            _ => Ok((self.instance_index(instance)?, name.to_string())),
+            _ => {
+                let (k, prefix) = self.part_index(instance)?;
+                Ok((k, format!("{prefix}{name}")))
+            }
         }
     }
 
