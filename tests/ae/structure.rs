@@ -62,6 +62,24 @@ fn demo1_built_from_two_flattened_submodels_gives_the_flat_numbers() {
     gives_demo1s_numbers(Demo1Flattened::default().build().unwrap());
 }
 
+/// A flattened model built alone is one instance named `""`: its ports are named by
+/// their paths alone (expected: the names of the same parts wired at run time).
+#[test]
+fn a_lone_flattened_model_names_its_ports_by_their_paths() {
+    let mut lone = LongitudinalFlat::default().build().unwrap();
+    let wired = Longitudinal::default().build().unwrap();
+    let labels = |n: usize, label: &dyn Fn(usize) -> String| (0..n).map(label).collect::<Vec<_>>();
+    let n = wired.n_states();
+    assert_eq!(
+        labels(n, &|i| lone.state_label(i)),
+        labels(n, &|i| wired.state_label(i))
+    );
+    assert_eq!(lone.state_label(0), "ll.st(1)");
+    lone.set_input("gu.tst", &[2.0]).unwrap();
+    lone.set_parameter("ll", "mas", &[288460.0]).unwrap();
+    assert_eq!(lone.parameter("ll", "mas").unwrap(), [288460.0]);
+}
+
 fn gives_demo1s_numbers<C: ae::runtime::Part>(mut nested: ae::runtime::Model<C>) {
     // Expected: today's flat demo 1 (which reproduces the guide). Same A and B entry for
     // entry (the states in another order), same eigenvalues, same time histories to

@@ -323,10 +323,12 @@ pub struct Model<C: Part> {
 }
 
 fn port_name(instance: &str, port: &Port, element: Option<usize>) -> String {
-    match element {
-        Some(k) if port.len() > 1 => format!("{instance}.{}", port.element_name(k)),
-        _ => format!("{instance}.{}", port.name),
-    }
+    let port = match element {
+        Some(k) if port.len() > 1 => port.element_name(k),
+        _ => port.name.to_string(),
+    };
+    // A model that is one component (a lone flattened model) names its ports alone.
+    join_path(instance, &port)
 }
 
 fn find_port(ports: &'static [Port], name: &str) -> Option<&'static Port> {
