@@ -978,9 +978,5 @@ fn fuse(model: &ModelDecl, declarations: &[Declaration]) -> Result<TokenStream, 
         .map(|p| (p.label.clone(), p.access.clone()))
         .collect();
     let component = declared(model, sections, parts);
-    let tokens = crate::expand::component_impl(&component, fused);
-    if let Ok(path) = std::env::var("AE_DUMP_FLATTEN") {
-        let _ = std::fs::write(path, tokens.to_string());
-    }
-    Ok(tokens)
+    Ok(crate::expand::component_impl(&component, fused))
 }
