@@ -79,6 +79,9 @@ enum Airframe {
     Components,
     /// The same components, flattened at compile time into one component a copy
     Flat,
+    /// Flattened with B1's data fixed when compiled (`fixed`): only the gust starts
+    /// stay settable
+    Fixed,
 }
 
 #[derive(serde::Serialize)]
@@ -175,6 +178,10 @@ fn run_one(n: usize, rtol: f64, args: &Args) -> Result<Run, Box<dyn std::error::
         }
         Airframe::Flat => {
             let (wall, run) = simulate(|| b1_components::flat_fleet(n), &options, runs)?;
+            (wall, run, COPY_STATES, SPEC_TO_COPY.to_vec())
+        }
+        Airframe::Fixed => {
+            let (wall, run) = simulate(|| b1_components::fixed_fleet(n), &options, runs)?;
             (wall, run, COPY_STATES, SPEC_TO_COPY.to_vec())
         }
     };
@@ -296,11 +303,21 @@ fn figures(n: usize) -> Result<(), Box<dyn std::error::Error>> {
         t,
         batch,
         repeats,
+    )?;
+    let title = "flattened with B1's data fixed when compiled (`fixed`):";
+    components_figures(
+        title,
+        || b1_components::fixed_fleet(n),
+        &hand,
+        t,
+        batch,
+        repeats,
     )
 }
 
 /// The same figures for a fleet built from components (`--airframe components`, or
-/// flattened, `flat`), beside the hand-written fleet of the same airframe.
+/// flattened, `flat`, or flattened with its data fixed, `fixed`), beside the
+/// hand-written fleet of the same airframe.
 fn components_figures<C: Part>(
     title: &str,
     fleet: impl Fn() -> Result<Model<C>, ModelError>,

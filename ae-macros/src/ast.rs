@@ -114,6 +114,15 @@ pub struct Item {
     pub owner: Option<TokenStream>,
 }
 
+/// An item of a flattened model fixed at compile time.
+#[derive(Clone)]
+pub struct FixedItem {
+    pub path: String,
+    pub values: Vec<f64>,
+    /// A parameter (else an input) of its part.
+    pub parameter: bool,
+}
+
 /// A length in a declared type: a number, or an expression of the sizes (`N`,
 /// `{N + 1}`), known once the sizes are.
 #[derive(Clone)]
@@ -520,6 +529,10 @@ pub struct Component {
     /// A flattened model (`crate::flatten`): the labels and fields of its parts, to
     /// which `set_parameter` and `parameter` hand the names under them.
     pub parts: Vec<(String, TokenStream)>,
+    /// A flattened model's items fixed at compile time (`fixed { .. }`), by path
+    /// (`xf[2].loc`): `set_parameter` refuses them and `parameter` gives the values
+    /// of those that are parameters.
+    pub fixed: Vec<FixedItem>,
 }
 
 /// `samples(tau)` or `samples(tau, offset)`.
@@ -655,6 +668,7 @@ impl Parse for Component {
             assignment: Vec::new(),
             library: Default::default(),
             parts: Vec::new(),
+            fixed: Vec::new(),
         };
         while !body.is_empty() {
             let keyword: Ident = body.parse()?;

@@ -68,6 +68,7 @@ pub fn component_impl(component: &Component, mut lowered: Lowered) -> TokenStrea
 
     let g = &lowered.graph;
     let ns = lowered.ns;
+    let values = |block: &[(u32, u32, Id)]| block.iter().map(|e| e.2).collect::<Vec<_>>();
     // Random draws read the draws of the call (sample update) or take their means
     // (sample Jacobian); no other function has any.
     let emit = Emit {
@@ -77,20 +78,42 @@ pub fn component_impl(component: &Component, mut lowered: Lowered) -> TokenStrea
         drawn: false,
         lanes: false,
     };
+    // A flattened model's hot functions read what parameters and free inputs alone
+    // give from its held values (`crate::hold`); the full Jacobian computes all.
+    let hot: Vec<Id> = [&lowered.outputs, &lowered.derivatives, &values(&dfdx)]
+        .into_iter()
+        .flatten()
+        .copied()
+        .collect();
+    let hoist = if component.parts.is_empty() {
+        None
+    } else {
+        crate::hold::hoist(g, &hot)
+    };
+    let (h, held) = match &hoist {
+        Some(hoist) => (&hoist.graph, held_functions(component, g, &emit, hoist)),
+        None => (g, HeldFunctions::default()),
+    };
+    let HeldFunctions {
+        inherent,
+        hold,
+        prelude,
+        pair_prelude,
+    } = held;
     let outputs_body = assignments(
-        g,
+        h,
         &emit,
         &[(quote!(y), &lowered.outputs, 0)],
         Storing::AtEnd,
     );
     let derivatives_body = assignments(
-        g,
+        h,
         &emit,
         &[(quote!(dx), &lowered.derivatives, 0)],
         Storing::AtEnd,
     );
     let fused_body = assignments(
-        g,
+        h,
         &emit,
         &[
             (quote!(y), &lowered.outputs, 0),
@@ -104,7 +127,6 @@ pub fn component_impl(component: &Component, mut lowered: Lowered) -> TokenStrea
         &[(quote!(z), &lowered.crossings, 0)],
         Storing::AtEnd,
     );
-    let values = |block: &[(u32, u32, Id)]| block.iter().map(|e| e.2).collect::<Vec<_>>();
     let (vfx, vfu, vyx, vyu) = (values(&dfdx), values(&dfdu), values(&dydx), values(&dydu));
     let jacobian_body = assignments(
         g,
@@ -127,8 +149,8 @@ pub fn component_impl(component: &Component, mut lowered: Lowered) -> TokenStrea
     // df/dx alone: all a model's integration needs of an instance with no input
     // connected and no output read by a state derivative (a flattened copy).
     let state_jacobian_body =
-        assignments(g, &emit, &[(quote!(dfdx), &vfx, 0)], Storing::AsComputed);
-    let state_jacobian_pair = pair_state_jacobian(g, &emit, &vfx);
+        assignments(h, &emit, &[(quote!(dfdx), &vfx, 0)], Storing::AsComputed);
+    let state_jacobian_pair = pair_state_jacobian(h, &emit, &vfx, &pair_prelude);
     let pairs = !jacobian_pair.is_empty() || !state_jacobian_pair.is_empty();
     let switch_updates_body = switch_updates(g, &emit, &lowered);
     let sample_functions = lowered.clock.map(|[tau, offset]| {
@@ -196,6 +218,7 @@ pub fn component_impl(component: &Component, mut lowered: Lowered) -> TokenStrea
 
     let requirement_function = requirement_function(g, &emit, &lowered);
     let requirement_messages = lowered.requirements.iter().map(|r| &r.message);
+    let fixed_paths = component.fixed.iter().map(|f| &f.path);
 
     let pattern = |block: &[(u32, u32, Id)]| {
         let pairs = block.iter().map(|(i, j, _)| quote!((#i, #j)));
@@ -319,7 +342,7 @@ pub fn component_impl(component: &Component, mut lowered: Lowered) -> TokenStrea
             }
         }
     } else {
-        delegated_parameters(&component.parts, &type_name)
+        delegated_parameters(&component.parts, &component.fixed, &type_name)
     };
 
     quote! {
@@ -350,21 +373,25 @@ pub fn component_impl(component: &Component, mut lowered: Lowered) -> TokenStrea
                 dgdd: #pgd,
                 dgdu: #pgu,
                 requirements: &[#(#requirement_messages),*],
+                fixed: &[#(#fixed_paths),*],
                 pairs: #pairs,
             };
 
             #[inline]
             fn outputs(&self, t: f64, x: &[f64], s: &[f64], u: &[f64], y: &mut [f64]) {
+                #prelude
                 #outputs_body
             }
 
             #[inline]
             fn derivatives(&self, t: f64, x: &[f64], s: &[f64], u: &[f64], dx: &mut [f64]) {
+                #prelude
                 #derivatives_body
             }
 
             #[inline]
             fn outputs_and_derivatives(&self, t: f64, x: &[f64], s: &[f64], u: &[f64], y: &mut [f64], dx: &mut [f64]) {
+                #prelude
                 #fused_body
             }
 
@@ -377,6 +404,7 @@ pub fn component_impl(component: &Component, mut lowered: Lowered) -> TokenStrea
 
             #[inline]
             fn state_jacobian(&self, t: f64, x: &[f64], s: &[f64], u: &[f64], dfdx: &mut [f64]) -> bool {
+                #prelude
                 #state_jacobian_body
                 true
             }
@@ -398,22 +426,144 @@ pub fn component_impl(component: &Component, mut lowered: Lowered) -> TokenStrea
             #requirement_function
 
             #parameter_functions
+
+            #hold
         }
+
+        #inherent
+    }
+}
+
+/// The code of a flattened model's held values (`crate::hold`).
+#[derive(Default)]
+struct HeldFunctions {
+    /// `__ae_hoist`, computing them, and the inputs they read.
+    inherent: TokenStream,
+    /// `Component::hold`.
+    hold: TokenStream,
+    /// The start of a hot function: `__ae_h`, the held values or fresh ones.
+    prelude: TokenStream,
+    /// The same for two instances, `__ae_h0` of `self` and `__ae_h1` of `other`.
+    pair_prelude: TokenStream,
+}
+
+fn held_functions(
+    component: &Component,
+    graph: &Graph,
+    emit: &Emit,
+    hoist: &crate::hold::Hoist,
+) -> HeldFunctions {
+    let (rt, name) = (emit.rt, &component.name);
+    let n = hoist.held.len();
+    let inputs = &hoist.inputs;
+    let body = crate::shallow::shallow({
+        let cuts = cuts(graph, emit, &hoist.held);
+        let lets = lets(graph, emit, &hoist.held);
+        quote!(#cuts #lets)
+    });
+    let values = hoist.held.iter().map(|&id| node_name(id));
+    let (m, len) = (inputs.len(), inputs.last().map_or(0, |&i| i + 1));
+    // The held values while every input they read is bit for bit what it was: one
+    // branch-free test (a fleet's copy reads a hundred inputs).
+    let tests: Vec<TokenStream> = inputs
+        .iter()
+        .enumerate()
+        .map(|(k, &i)| quote!((__ae_u[#i].to_bits() ^ __ae_from[#k].to_bits())))
+        .collect();
+    let held = |receiver: TokenStream, u: TokenStream, h: &proc_macro2::Ident| {
+        let fresh = format_ident!("{}_fresh", h);
+        let same = quote!({ let __ae_u = &#u[..#len]; (0u64 #(| #tests)*) == 0 });
+        quote! {
+            let #fresh: [f64; #n];
+            let #h: &[f64; #n] = match #receiver.__ae_held.get::<#m, #n>() {
+                ::core::option::Option::Some((__ae_from, h)) if #same => h,
+                _ => {
+                    #fresh = #receiver.__ae_hoist(#u);
+                    &#fresh
+                }
+            };
+        }
+    };
+    let (h, h0, h1) = (
+        format_ident!("__ae_h"),
+        format_ident!("__ae_h0"),
+        format_ident!("__ae_h1"),
+    );
+    let prelude = held(quote!(self), quote!(u), &h);
+    let (first, second) = (
+        held(quote!(self), quote!(u[0]), &h0),
+        held(quote!(other), quote!(u[1]), &h1),
+    );
+    HeldFunctions {
+        inherent: quote! {
+            #[automatically_derived]
+            #[allow(unused_variables, clippy::all)]
+            impl #name {
+                #[doc(hidden)]
+                const __AE_HELD_INPUTS: &'static [usize] = &[#(#inputs),*];
+
+                #[doc(hidden)]
+                #[inline(never)]
+                fn __ae_hoist(&self, u: &[f64]) -> [f64; #n] {
+                    #body
+                    [#(#values),*]
+                }
+            }
+        },
+        hold: quote! {
+            fn hold(&mut self, u: &[f64]) {
+                let values = self.__ae_hoist(u);
+                self.__ae_held = #rt::Held::new(u, #name::__AE_HELD_INPUTS, &values);
+            }
+        },
+        prelude,
+        pair_prelude: quote!(#first #second),
     }
 }
 
 /// `set_parameter` and `parameter` of a flattened model: `rb.mass` is the part `rb`'s
 /// parameter `mass` (the part's own functions check it).
-fn delegated_parameters(parts: &[(String, TokenStream)], type_name: &str) -> TokenStream {
+fn delegated_parameters(
+    parts: &[(String, TokenStream)],
+    fixed: &[crate::ast::FixedItem],
+    type_name: &str,
+) -> TokenStream {
     let rt = runtime();
     let labels: Vec<String> = parts.iter().map(|(l, _)| l.to_ascii_lowercase()).collect();
     let fields: Vec<&TokenStream> = parts.iter().map(|(_, f)| f).collect();
+    let fixed_parameters: Vec<&crate::ast::FixedItem> =
+        fixed.iter().filter(|f| f.parameter).collect();
+    let refused = fixed_parameters.iter().map(|f| f.path.to_ascii_lowercase());
+    let refuse = if fixed_parameters.is_empty() {
+        quote!()
+    } else {
+        quote! {
+            if let #(#refused)|* = lower.as_str() {
+                return ::core::result::Result::Err(#rt::ParameterError::Fixed {
+                    component: #type_name,
+                    name: name.to_string(),
+                });
+            }
+        }
+    };
+    let fixed_arms = fixed_parameters.iter().map(|f| {
+        let (path, values) = (
+            f.path.to_ascii_lowercase(),
+            f.values.iter().map(|&v| Literal::f64_suffixed(v)),
+        );
+        quote!(#path => return ::core::option::Option::Some(::std::vec![#(#values),*]),)
+    });
     quote! {
         fn set_parameter(&mut self, name: &str, values: &[f64]) -> ::core::result::Result<(), #rt::ParameterError> {
             let lower = name.to_ascii_lowercase();
+            #refuse
             if let ::core::option::Option::Some((part, rest)) = lower.split_once('.') {
                 match part {
-                    #(#labels => return #rt::Component::set_parameter(&mut self.#fields, rest, values),)*
+                    #(#labels => {
+                        // What the held values came from may have changed.
+                        self.__ae_held = ::core::default::Default::default();
+                        return #rt::Component::set_parameter(&mut self.#fields, rest, values);
+                    })*
                     _ => {}
                 }
             }
@@ -425,6 +575,10 @@ fn delegated_parameters(parts: &[(String, TokenStream)], type_name: &str) -> Tok
 
         fn parameter(&self, name: &str) -> ::core::option::Option<::std::vec::Vec<f64>> {
             let lower = name.to_ascii_lowercase();
+            match lower.as_str() {
+                #(#fixed_arms)*
+                _ => {}
+            }
             let (part, rest) = lower.split_once('.')?;
             match part {
                 #(#labels => #rt::Component::parameter(&self.#fields, rest),)*
@@ -631,7 +785,7 @@ fn item_doc(item: &Item) -> String {
 
 /// What an item's values may be, for rustdoc: `> 0`, `integer in 1..=12`,
 /// `integer, one of 1, 2, 3`, `integer` (`None` for a plain `f64` item).
-fn range_doc(item: &Item) -> Option<String> {
+pub(crate) fn range_doc(item: &Item) -> Option<String> {
     match (&item.range, item.integer) {
         (None, false) => None,
         (Some(range), false) => Some(range.describe()),
@@ -1511,7 +1665,12 @@ fn pair_jacobian(graph: &Graph, emit: &Emit, blocks: [&Vec<Id>; 4]) -> TokenStre
 }
 
 /// `state_jacobian_pair`: df/dx of two instances in SIMD lanes (see `pair_jacobian`).
-fn pair_state_jacobian(graph: &Graph, emit: &Emit, dfdx: &Vec<Id>) -> TokenStream {
+fn pair_state_jacobian(
+    graph: &Graph,
+    emit: &Emit,
+    dfdx: &Vec<Id>,
+    prelude: &TokenStream,
+) -> TokenStream {
     let targets = [(dfdx, [quote!(dfdx0), quote!(dfdx1)])];
     let Some(body) = pair_body(graph, emit, &targets) else {
         return quote!();
@@ -1519,6 +1678,7 @@ fn pair_state_jacobian(graph: &Graph, emit: &Emit, dfdx: &Vec<Id>) -> TokenStrea
     quote! {
         fn state_jacobian_pair(&self, other: &Self, t: f64, x: [&[f64]; 2], s: [&[f64]; 2], u: [&[f64]; 2], dfdx: [&mut [f64]; 2]) -> bool {
             let [dfdx0, dfdx1] = dfdx;
+            #prelude
             #body
             true
         }
@@ -1600,6 +1760,7 @@ fn node_code(graph: &Graph, emit: &Emit, id: Id) -> TokenStream {
                 quote!(s[#i])
             }
             Leaf::Param { param, element } => param_read(params[param], element, quote!(self)),
+            Leaf::Held(k) => quote!(__ae_h[#k]),
         },
         Node::Draw(draw, site) => {
             if emit.drawn {
@@ -1801,6 +1962,7 @@ fn lane_code(graph: &Graph, emit: &Emit, id: Id) -> Option<TokenStream> {
                 );
                 quote!(#l2::new(#a, #b))
             }
+            Leaf::Held(k) => quote!(#l2::new(__ae_h0[#k], __ae_h1[#k])),
         },
         Node::Draw(draw, _) => {
             let mean = Literal::f64_suffixed(draw.mean());

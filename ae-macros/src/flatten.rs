@@ -293,6 +293,23 @@ struct Wiring {
 }
 
 impl Wiring {
+    /// The elements an endpoint's first segment names: each of its field's for
+    /// `part[k]` (`Some(k)`), else the one it names (`None`, resolved by `part`).
+    fn elements(&self, model: &ModelDecl, segment: &Segment) -> Vec<Option<usize>> {
+        let each = match &segment.index {
+            Some(Index::Each(_)) => model
+                .field(&segment.name)
+                .map(|(f, _)| self.fields[f].1)
+                .unwrap_or(0),
+            _ => 0,
+        };
+        if each > 0 {
+            (0..each).map(Some).collect()
+        } else {
+            vec![None]
+        }
+    }
+
     /// The part named by the first segment of an endpoint (`k`: the element of the
     /// loop of an element-wise link).
     fn part(&self, model: &ModelDecl, segment: &Segment, k: Option<usize>) -> syn::Result<usize> {
@@ -453,11 +470,242 @@ impl Wiring {
     }
 }
 
+/// The values of `fixed { .. }`: numbers in the equations, no longer parameters to
+/// set or inputs to feed.
+#[derive(Default)]
+struct Fixed {
+    /// By `(part, parameter, element)`.
+    params: HashMap<(usize, usize, usize), f64>,
+    /// By `(part, input scalar)`.
+    inputs: HashMap<(usize, usize), f64>,
+    /// Every fixed item, by path (`xf[2].loc`).
+    names: Vec<crate::ast::FixedItem>,
+}
+
+impl Wiring {
+    /// `fixed { .. }` resolved and checked: every target a parameter or an
+    /// unconnected input of a part, whole, fixed once, to values of its shape and in
+    /// its range.
+    fn fixed(&self, model: &ModelDecl) -> Result<Fixed, Vec<syn::Error>> {
+        let mut fixed = Fixed::default();
+        let mut errors = Vec::new();
+        for decl in &model.fixed {
+            if let Err(e) = self.fix(model, decl, &mut fixed) {
+                errors.push(e);
+            }
+        }
+        if let Some(tunable) = &model.fix_rest {
+            match self.tunable(model, tunable) {
+                Ok(tunable) => self.fix_the_rest(&tunable, &mut fixed),
+                Err(e) => errors.push(e),
+            }
+        }
+        if errors.is_empty() {
+            Ok(fixed)
+        } else {
+            Err(errors)
+        }
+    }
+
+    /// The paths (`gu.tst`, lowercase) `* except ..` leaves to be set at run time, each
+    /// checked to be a parameter or input of its part.
+    fn tunable(
+        &self,
+        model: &ModelDecl,
+        tunable: &[crate::model::Endpoint],
+    ) -> syn::Result<std::collections::HashSet<String>> {
+        let mut paths = std::collections::HashSet::new();
+        for end in tunable {
+            let segments = &end.segments;
+            let [first, item] = segments.as_slice() else {
+                return Err(syn::Error::new(
+                    segments[0].name.span(),
+                    "a tunable item is `part.item`",
+                ));
+            };
+            let elements = self.elements(model, first);
+            let name = key(&item.name);
+            for k in elements {
+                let part = self.part(model, first, k)?;
+                let component = &self.types[self.parts[part].ty].component;
+                let known = [Section::Parameters, Section::Inputs]
+                    .into_iter()
+                    .any(|section| find_port(component, section, &name).is_some());
+                if !known {
+                    return Err(syn::Error::new(
+                        item.name.span(),
+                        format!(
+                            "`{}` ({}) has no parameter or input `{name}`",
+                            self.parts[part].label,
+                            key(&component.name)
+                        ),
+                    ));
+                }
+                paths.insert(format!("{}.{name}", self.parts[part].label).to_ascii_lowercase());
+            }
+        }
+        Ok(paths)
+    }
+
+    /// `* except ..`: every parameter and unconnected input not fixed yet nor left
+    /// tunable, fixed at its default (tables stay settable).
+    fn fix_the_rest(&self, tunable: &std::collections::HashSet<String>, fixed: &mut Fixed) {
+        for (p, part) in self.parts.iter().enumerate() {
+            let component = &self.types[part.ty].component;
+            for section in [Section::Parameters, Section::Inputs] {
+                let mut offset = 0;
+                for (q, item) in component.items(section).enumerate() {
+                    let len = item.shape.len();
+                    let path = format!("{}.{}", part.label, key(&item.name));
+                    let connected = (0..len).any(|j| self.sources.contains_key(&(p, offset + j)));
+                    let table = !matches!(item.shape, crate::ast::Shape::Real { .. });
+                    let fed = section == Section::Inputs && connected;
+                    let settled = tunable.contains(&path.to_ascii_lowercase())
+                        || fixed.names.iter().any(|f| f.path == path);
+                    let free = !(table || fed || settled);
+                    if free {
+                        let mut values = match &item.default {
+                            Some(d) => default_values(item, d).unwrap_or_default(),
+                            None => Vec::new(),
+                        };
+                        values.resize(len, 0.0);
+                        for (j, &v) in values.iter().enumerate() {
+                            if section == Section::Parameters {
+                                fixed.params.insert((p, q, j), v);
+                            } else {
+                                fixed.inputs.insert((p, offset + j), v);
+                            }
+                        }
+                        fixed.names.push(crate::ast::FixedItem {
+                            path,
+                            values,
+                            parameter: section == Section::Parameters,
+                        });
+                    }
+                    offset += len;
+                }
+            }
+        }
+    }
+
+    fn fix(
+        &self,
+        model: &ModelDecl,
+        decl: &crate::model::FixedDecl,
+        fixed: &mut Fixed,
+    ) -> syn::Result<()> {
+        let segments = &decl.target.segments;
+        let span = segments[0].name.span();
+        let item_segment =
+            match segments.as_slice() {
+                [_, item] if item.index.is_none() => item,
+                _ => return Err(syn::Error::new(
+                    span,
+                    "a fixed value is `part.item = value` (a whole parameter or input of a part)",
+                )),
+            };
+        let elements = self.elements(model, &segments[0]);
+        let name = key(&item_segment.name);
+        let item_span = item_segment.name.span();
+        for k in elements {
+            let part = self.part(model, &segments[0], k)?;
+            let label = &self.parts[part].label;
+            let component = &self.types[self.parts[part].ty].component;
+            let position = |section| {
+                component
+                    .items(section)
+                    .position(|i| key(&i.name).eq_ignore_ascii_case(&name))
+            };
+            let (item, at) = match (
+                position(Section::Parameters),
+                find_port(component, Section::Inputs, &name),
+            ) {
+                (Some(q), _) => {
+                    let item = component.items(Section::Parameters).nth(q).expect("found");
+                    (item, Err(q))
+                }
+                (None, Some((offset, _))) => {
+                    let q = position(Section::Inputs).expect("found");
+                    (
+                        component.items(Section::Inputs).nth(q).expect("found"),
+                        Ok(offset),
+                    )
+                }
+                (None, None) => {
+                    return Err(syn::Error::new(
+                        item_span,
+                        format!(
+                            "`{label}` ({}) has no parameter or input `{name}`; its parameters \
+                             are {}, its inputs {}",
+                            key(&component.name),
+                            names(component, Section::Parameters),
+                            names(component, Section::Inputs)
+                        ),
+                    ))
+                }
+            };
+            if !matches!(item.shape, crate::ast::Shape::Real { .. }) {
+                return Err(syn::Error::new(
+                    item_span,
+                    format!("`{label}.{name}` is a table: tables are set at run time"),
+                ));
+            }
+            let values = default_values(item, &decl.value)?;
+            for &v in &values {
+                let outside = item.range.as_ref().is_some_and(|r| !r.contains(v));
+                if outside || (item.integer && v.fract() != 0.0) {
+                    return Err(syn::Error::new_spanned(
+                        &decl.value,
+                        format!(
+                            "{v} is not a value `{label}.{name}` takes{}",
+                            crate::expand::range_doc(item)
+                                .map(|r| format!(" ({r})"))
+                                .unwrap_or_default()
+                        ),
+                    ));
+                }
+            }
+            let path = format!("{label}.{}", key(&item.name));
+            if fixed.names.iter().any(|f| f.path == path) {
+                return Err(syn::Error::new(
+                    item_span,
+                    format!("`{path}` is fixed twice"),
+                ));
+            }
+            match at {
+                Err(q) => {
+                    for (element, &v) in values.iter().enumerate() {
+                        fixed.params.insert((part, q, element), v);
+                    }
+                }
+                Ok(offset) => {
+                    for (j, &v) in values.iter().enumerate() {
+                        if self.sources.contains_key(&(part, offset + j)) {
+                            return Err(syn::Error::new(
+                                item_span,
+                                format!("`{path}` is connected: a fixed value would never be read"),
+                            ));
+                        }
+                        fixed.inputs.insert((part, offset + j), v);
+                    }
+                }
+            }
+            fixed.names.push(crate::ast::FixedItem {
+                path,
+                values,
+                parameter: at.is_err(),
+            });
+        }
+        Ok(())
+    }
+}
+
 /// Lowers the parts into one graph, each node of a part's graph once, on demand: a
 /// connected input is the node of its source's output, so the nodes are imported in
 /// the order the data flows (a depth-first walk; a cycle is an algebraic loop).
 struct Importer<'a> {
     wiring: &'a Wiring,
+    fixed: &'a Fixed,
     graph: Graph,
     /// Per part, per node of its graph: the node in the model's graph.
     memo: Vec<Vec<Option<Id>>>,
@@ -536,19 +784,28 @@ impl Importer<'_> {
                         let root = self.lowered(source).outputs[out];
                         self.memo[source][root].unwrap_or(0)
                     }
-                    None => {
-                        let k = self.inputs[p][k].unwrap_or(0);
-                        self.graph.leaf(Leaf::Input(k))
-                    }
+                    None => match self.fixed.inputs.get(&(p, k)) {
+                        Some(&value) => self.graph.constant(value),
+                        None => {
+                            let k = self.inputs[p][k].unwrap_or(0);
+                            self.graph.leaf(Leaf::Input(k))
+                        }
+                    },
                 },
                 Leaf::State(k) => self.graph.leaf(Leaf::State(self.x_offset[p] + k)),
                 Leaf::Switch(k) => self.graph.leaf(Leaf::Switch(self.switch_offset[p] + k)),
-                Leaf::Param { param: q, element } => self.graph.leaf(Leaf::Param {
-                    param: param(q),
-                    element,
-                }),
+                Leaf::Param { param: q, element } => {
+                    match self.fixed.params.get(&(p, q, element)) {
+                        Some(&value) => self.graph.constant(value),
+                        None => self.graph.leaf(Leaf::Param {
+                            param: param(q),
+                            element,
+                        }),
+                    }
+                }
                 // Refused before (`fuse`): no part has sample states.
-                Leaf::Sample(_) | Leaf::Time => self.graph.leaf(leaf),
+                // (No part holds values: a part is a component.)
+                Leaf::Sample(_) | Leaf::Time | Leaf::Held(_) => self.graph.leaf(leaf),
             },
             node => copy_node(&mut self.graph, node, &m, &param),
         }
@@ -660,6 +917,7 @@ fn declared(
     model: &ModelDecl,
     sections: Vec<Vec<Item>>,
     parts: Vec<(String, TokenStream)>,
+    fixed: Vec<crate::ast::FixedItem>,
 ) -> Component {
     let keyword = |section: Section| Ident::new(section.keyword(), Span::call_site());
     let order = [
@@ -687,12 +945,13 @@ fn declared(
         assignment: Vec::new(),
         library: Default::default(),
         parts,
+        fixed,
     }
 }
 
 /// A model whose flattening failed, as a component of nothing.
 fn empty(model: &ModelDecl) -> Component {
-    declared(model, vec![Vec::new(); 5], Vec::new())
+    declared(model, vec![Vec::new(); 5], Vec::new(), Vec::new())
 }
 
 /// An item of part `part` as the model declares it: named by its path.
@@ -772,18 +1031,7 @@ fn fuse(model: &ModelDecl, declarations: &[Declaration]) -> Result<TokenStream, 
     }
     let mut errors = Vec::new();
     for link in &model.links {
-        let each = match &link.from.segments[0].index {
-            Some(Index::Each(_)) => model
-                .field(&link.from.segments[0].name)
-                .map(|(f, _)| wiring.fields[f].1)
-                .unwrap_or(0),
-            _ => 0,
-        };
-        let elements: Vec<Option<usize>> = if each > 0 {
-            (0..each).map(Some).collect()
-        } else {
-            vec![None]
-        };
+        let elements = wiring.elements(model, &link.from.segments[0]);
         for k in elements {
             if let Err(e) = wiring.connect(model, link, k) {
                 errors.push(e);
@@ -794,6 +1042,7 @@ fn fuse(model: &ModelDecl, declarations: &[Declaration]) -> Result<TokenStream, 
     if !errors.is_empty() {
         return Err(errors);
     }
+    let fixed = wiring.fixed(model)?;
 
     // The model's items, part after part, and where each part's lie among them.
     let mut sections: Vec<Vec<Item>> = vec![Vec::new(); 5];
@@ -812,7 +1061,10 @@ fn fuse(model: &ModelDecl, declarations: &[Declaration]) -> Result<TokenStream, 
             let connected = (0..len)
                 .filter(|j| wiring.sources.contains_key(&(p, offset + j)))
                 .count();
-            if connected == 0 {
+            if fixed.inputs.contains_key(&(p, offset)) {
+                // A number in the equations (`Wiring::fixed` checked it is whole).
+                map.extend(std::iter::repeat_n(None, len));
+            } else if connected == 0 {
                 sections[1].push(labelled(item, part));
                 map.extend((nu..nu + len).map(Some));
                 nu += len;
@@ -855,6 +1107,7 @@ fn fuse(model: &ModelDecl, declarations: &[Declaration]) -> Result<TokenStream, 
         .collect::<Vec<_>>();
     let mut importer = Importer {
         wiring: &wiring,
+        fixed: &fixed,
         graph: Graph::default(),
         open: memo.iter().map(|m| vec![false; m.len()]).collect(),
         memo,
@@ -977,6 +1230,6 @@ fn fuse(model: &ModelDecl, declarations: &[Declaration]) -> Result<TokenStream, 
         .iter()
         .map(|p| (p.label.clone(), p.access.clone()))
         .collect();
-    let component = declared(model, sections, parts);
+    let component = declared(model, sections, parts, fixed.names);
     Ok(crate::expand::component_impl(&component, fused))
 }

@@ -21,6 +21,8 @@ pub enum Leaf {
         param: usize,
         element: usize,
     },
+    /// Value `k` of those a flattened model holds between calls (`crate::hold`).
+    Held(usize),
 }
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
@@ -143,7 +145,7 @@ impl Node {
     }
 }
 
-#[derive(Default)]
+#[derive(Default, Clone)]
 pub struct Graph {
     pub nodes: Vec<Node>,
     index: HashMap<Node, Id>,

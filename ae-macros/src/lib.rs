@@ -18,6 +18,7 @@ mod eliminate;
 mod expand;
 mod flatten;
 mod graph;
+mod hold;
 mod lower;
 mod model;
 mod shallow;

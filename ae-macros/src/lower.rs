@@ -729,6 +729,7 @@ impl Lowering<'_> {
     fn leaf_label(&self, leaf: Leaf) -> String {
         let (section, index) = match leaf {
             Leaf::Time => return "t".to_string(),
+            Leaf::Held(k) => return format!("held value {k}"),
             Leaf::State(i) => (Section::States, i),
             Leaf::Input(i) => (Section::Inputs, i),
             Leaf::Switch(i) => (Section::Switches, i),

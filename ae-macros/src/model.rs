@@ -67,6 +67,14 @@ pub(crate) struct Exposed {
     pub target: Endpoint,
 }
 
+/// `part.item = value;` in `fixed { .. }` (a `#[flatten]` model): a parameter or an
+/// unconnected input of a part fixed when the model is compiled, as a number in its
+/// equations (`xf[k].eul = 0.0;` fixes every element's).
+pub(crate) struct FixedDecl {
+    pub target: Endpoint,
+    pub value: syn::Expr,
+}
+
 pub struct ModelDecl {
     pub attrs: Vec<Attribute>,
     pub vis: Visibility,
@@ -74,6 +82,10 @@ pub struct ModelDecl {
     pub fields: Vec<Field>,
     pub links: Vec<LinkDecl>,
     pub exposed: Vec<Exposed>,
+    pub(crate) fixed: Vec<FixedDecl>,
+    /// `* except a.b, c.d;` in `fixed { .. }`: every other parameter and unconnected
+    /// input of the parts is fixed at its default too, but those listed.
+    pub(crate) fix_rest: Option<Vec<Endpoint>>,
     /// `#[flatten]`: compiled into one component (`crate::flatten`).
     pub flatten: bool,
 }
@@ -180,26 +192,74 @@ impl Parse for ModelDecl {
             }
             content.parse::<Token![;]>()?;
         }
-        let mut exposed = Vec::new();
-        if !input.is_empty() {
+        // `expose { .. }` and `fixed { .. }`, each at most once, in either order.
+        let (mut exposed, mut fixed, mut fix_rest) = (Vec::new(), Vec::new(), None);
+        let (mut seen_expose, mut seen_fixed) = (false, false);
+        while !input.is_empty() {
             let keyword: Ident = input.parse()?;
-            if keyword != "expose" {
-                return Err(syn::Error::new(
-                    keyword.span(),
-                    "expected `expose { name = part.port; ... }` or the end of the model",
-                ));
-            }
             let content;
-            braced!(content in input);
-            while !content.is_empty() {
-                let alias: Ident = content.parse()?;
-                content.parse::<Token![=]>()?;
-                let target: Endpoint = content.parse()?;
-                exposed.push(Exposed { alias, target });
-                if content.is_empty() {
-                    break;
+            match keyword.to_string().as_str() {
+                "expose" if !seen_expose => {
+                    seen_expose = true;
+                    braced!(content in input);
+                    while !content.is_empty() {
+                        let alias: Ident = content.parse()?;
+                        content.parse::<Token![=]>()?;
+                        let target: Endpoint = content.parse()?;
+                        exposed.push(Exposed { alias, target });
+                        if content.is_empty() {
+                            break;
+                        }
+                        content.parse::<Token![;]>()?;
+                    }
                 }
-                content.parse::<Token![;]>()?;
+                "fixed" if !seen_fixed => {
+                    seen_fixed = true;
+                    braced!(content in input);
+                    while !content.is_empty() {
+                        if content.peek(Token![*]) {
+                            content.parse::<Token![*]>()?;
+                            let mut tunable = Vec::new();
+                            if !content.is_empty() && !content.peek(Token![;]) {
+                                let except: Ident = content.parse()?;
+                                if except != "except" {
+                                    return Err(syn::Error::new(
+                                        except.span(),
+                                        "expected `* except part.item, ...;` or `*;`",
+                                    ));
+                                }
+                                loop {
+                                    tunable.push(content.parse::<Endpoint>()?);
+                                    if !content.peek(Token![,]) {
+                                        break;
+                                    }
+                                    content.parse::<Token![,]>()?;
+                                }
+                            }
+                            fix_rest = Some(tunable);
+                            if content.is_empty() {
+                                break;
+                            }
+                            content.parse::<Token![;]>()?;
+                            continue;
+                        }
+                        let target: Endpoint = content.parse()?;
+                        content.parse::<Token![=]>()?;
+                        let value: syn::Expr = content.parse()?;
+                        fixed.push(FixedDecl { target, value });
+                        if content.is_empty() {
+                            break;
+                        }
+                        content.parse::<Token![;]>()?;
+                    }
+                }
+                _ => {
+                    return Err(syn::Error::new(
+                        keyword.span(),
+                        "expected `expose { name = part.port; ... }`, `fixed { part.item = \
+                         value; ... }` (each once) or the end of the model",
+                    ))
+                }
             }
         }
         Ok(ModelDecl {
@@ -209,6 +269,8 @@ impl Parse for ModelDecl {
             fields,
             links,
             exposed,
+            fixed,
+            fix_rest,
             flatten,
         })
     }
@@ -260,6 +322,18 @@ impl ModelDecl {
     /// do not index a field array, two links into one port.
     pub(crate) fn check(&self) -> Vec<syn::Error> {
         let mut errors = Vec::new();
+        let first_fixed = self
+            .fixed
+            .first()
+            .map(|f| f.target.span())
+            .or_else(|| self.fix_rest.as_ref().map(|_| self.name.span()));
+        if let (false, Some(span)) = (self.flatten, first_fixed) {
+            errors.push(syn::Error::new(
+                span,
+                "`fixed` values are compiled into the equations of a `#[flatten]` model; a \
+                 model wired at run time sets them with `set_parameter` and `set_input`",
+            ));
+        }
         for exposed in &self.exposed {
             let first = &exposed.target.segments[0];
             if self.field(&first.name).is_none() {
@@ -530,10 +604,14 @@ pub(crate) fn declaration(model: &ModelDecl) -> TokenStream {
         quote!(#(#attrs)* pub #name: #ty)
     });
     let part_span = name.span();
+    // A flattened model keeps what its parameters and free inputs alone give.
+    let held = model
+        .flatten
+        .then(|| quote!(#[doc(hidden)] pub __ae_held: #rt::Held,));
     quote_spanned! {part_span=>
         #(#attrs)*
         #[derive(Debug, Clone, Default)]
-        #vis struct #name { #(#field_defs),* }
+        #vis struct #name { #(#field_defs,)* #held }
 
         #[allow(dead_code)]
         impl #name {
@@ -662,6 +740,11 @@ pub fn expand(model: &ModelDecl) -> TokenStream {
         }
     };
     let nothing = quote!(());
+    let hold = dispatch(
+        quote!(#rt::Part::hold(part, rest, u)),
+        nothing.clone(),
+        true,
+    );
     let outputs = dispatch(
         quote!(#rt::Part::outputs(part, rest, t, x, s, u, y)),
         nothing.clone(),
@@ -818,6 +901,7 @@ pub fn expand(model: &ModelDecl) -> TokenStream {
             fn sample_jacobian(&self, route: &[#rt::Step], t: f64, x: &[f64], s: &[f64], u: &[f64], jac: #rt::SampleJacobianBlocks<'_>) { #sample_jacobian }
             fn set_parameter(&mut self, route: &[#rt::Step], name: &str, values: &[f64]) -> ::core::result::Result<(), #rt::ParameterError> { #set_parameter }
             fn parameter(&self, route: &[#rt::Step], name: &str) -> ::core::option::Option<::std::vec::Vec<f64>> { #parameter }
+            fn hold(&mut self, route: &[#rt::Step], u: &[f64]) { #hold }
         }
     }
 }

@@ -29,7 +29,8 @@ pub mod spectrum;
 pub mod table;
 
 pub use component::{
-    Component, ComponentMeta, Direction, JacobianBlocks, ParameterError, Port, SampleJacobianBlocks,
+    Component, ComponentMeta, Direction, Held, JacobianBlocks, ParameterError, Port,
+    SampleJacobianBlocks,
 };
 pub use model::{
     Instance, Link, Model, ModelError, Part, Signal, Step, Trim, TrimError, TrimReport,

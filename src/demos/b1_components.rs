@@ -13,7 +13,7 @@ use super::demo5::ENGINE_Y;
 
 /// One B1 airframe's parts and wiring, declared once for both forms of the copy.
 macro_rules! b1_copy {
-    ($(#[$attr:meta])* $name:ident) => {
+    ($(#[$attr:meta])* $name:ident $($fixed:tt)*) => {
         crate::model! {
             $(#[$attr])*
             pub struct $name {
@@ -62,6 +62,7 @@ macro_rules! b1_copy {
                 msum.y => mtot.u2;
                 mtot.y => rb.mb;
             }
+            $($fixed)*
         }
     };
 }
@@ -78,6 +79,54 @@ b1_copy!(
     B1CopyFlat
 );
 
+b1_copy!(
+    /// The flattened airframe with B1's data fixed when it is compiled (`fixed`, as
+    /// Simulink inlines parameters): the derivatives, AP's density, the engines'
+    /// places and every other parameter and free input at B1's value or the
+    /// component's default are numbers in the equations, folded with them. Only the
+    /// gusts' start times stay settable.
+    #[flatten]
+    B1CopyFixed
+    fixed {
+        af.cxo = -0.043;
+        af.cxu = -0.10797;
+        af.cxa = 0.21928;
+        af.czo = -0.65;
+        af.czu = -1.4136;
+        af.cza = -4.9199;
+        af.czq = -5.9215;
+        af.zad = 5.8947;
+        af.cmo = 0.0;
+        af.cmu = 0.10425;
+        af.cma = -1.0233;
+        af.cmq = -23.921;
+        af.mad = -6.3136;
+        af.cyb = -0.87696;
+        af.clb = -0.27975;
+        af.clp = -0.32948;
+        af.clr = 0.30403;
+        af.cnb = 0.19462;
+        af.cnp = -0.040735;
+        af.cnr = -0.27367;
+        // 2 * 8474 / 235.92^2, as `configure` computes it.
+        ap.rho = 0.30450114935708794;
+        ea.mode = 0;
+        xf[0].loc = [0.0, -21.0, 0.0];
+        xf[1].loc = [0.0, -12.0, 0.0];
+        xf[2].loc = [0.0, 12.0, 0.0];
+        xf[3].loc = [0.0, 21.0, 0.0];
+        fs.c3 = 1.0;
+        ms.c3 = 1.0;
+        gu.axs = 2.0;
+        gu11.axs = 3.0;
+        gu.len = 5.0;
+        gu11.len = 5.0;
+        gu.mag = 10.0;
+        gu11.mag = 10.0;
+        * except gu.tst, gu11.tst;
+    }
+);
+
 crate::model! {
     /// The fleet from components.
     pub struct ComponentFleet { copies: Vec<B1Copy> }
@@ -87,6 +136,12 @@ crate::model! {
 crate::model! {
     /// The fleet of flattened copies.
     pub struct FlatFleet { copies: Vec<B1CopyFlat> }
+    connect {}
+}
+
+crate::model! {
+    /// The fleet of flattened copies with B1's data fixed.
+    pub struct FixedFleet { copies: Vec<B1CopyFixed> }
     connect {}
 }
 
@@ -127,11 +182,31 @@ pub fn flat_fleet(n: usize) -> Result<Model<FlatFleet>, ModelError> {
     configured(FlatFleet { copies }.build()?, n)
 }
 
+/// The fleet of `n` flattened copies with B1's data fixed, each with its gust start.
+pub fn fixed_fleet(n: usize) -> Result<Model<FixedFleet>, ModelError> {
+    let mut model = FixedFleet {
+        copies: vec![B1CopyFixed::default(); n],
+    }
+    .build()?;
+    for i in 0..n {
+        start_gusts(&mut model, &format!("copies[{i}]."), gust_start(i))?;
+    }
+    Ok(model)
+}
+
 fn configured<C: Part>(mut model: Model<C>, n: usize) -> Result<Model<C>, ModelError> {
     for i in 0..n {
         configure(&mut model, &format!("copies[{i}]."), gust_start(i))?;
     }
     Ok(model)
+}
+
+/// Starts the gusts of the copy under `prefix` at `tst`.
+fn start_gusts<C: Part>(model: &mut Model<C>, prefix: &str, tst: f64) -> Result<(), ModelError> {
+    for gust in ["gu", "gu11"] {
+        model.set_input(&format!("{prefix}{gust}.tst"), &[tst])?;
+    }
+    Ok(())
 }
 
 /// Gives the copy under `prefix` (`"copies[3]."`, or `""` for a lone copy) B1's data.
@@ -152,9 +227,8 @@ pub fn configure<C: Part>(model: &mut Model<C>, prefix: &str, tst: f64) -> Resul
         model.set_parameter(&path(gust), "axs", &[axis])?;
         model.set_parameter(&path(gust), "len", &[5.0])?;
         model.set_input(&path(&format!("{gust}.mag")), &[10.0])?;
-        model.set_input(&path(&format!("{gust}.tst")), &[tst])?;
     }
-    Ok(())
+    start_gusts(model, prefix, tst)
 }
 
 /// Where B1's 19 states of a copy (q, w, VEL, POS, T1..T4, a_f, b_f) lie among the

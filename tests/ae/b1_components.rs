@@ -3,7 +3,7 @@
 //! derivative and the Jacobian agree to 1e-12 at seeded random states.
 
 use ae::demos::b1::{HandFleet, STATES};
-use ae::demos::b1_components::{flat_fleet, fleet, COPY_STATES, SPEC_TO_COPY};
+use ae::demos::b1_components::{fixed_fleet, flat_fleet, fleet, COPY_STATES, SPEC_TO_COPY};
 use ae::runtime::ode::OdeSystem;
 use ae::runtime::{Model, Part};
 use rand::{Rng, SeedableRng};
@@ -52,6 +52,43 @@ fn b1_from_components_has_the_hand_written_derivative_and_jacobian() {
 #[test]
 fn b1_flattened_has_the_hand_written_derivative_and_jacobian() {
     agrees_with_the_hand_written_copy(flat_fleet(3).unwrap(), 3);
+}
+
+/// The flattened copy with B1's data fixed at compile time (`fixed { .. }`): numbers
+/// in the equations, folded with them, and the same derivative and Jacobian.
+#[test]
+fn b1_with_its_data_fixed_has_the_hand_written_derivative_and_jacobian() {
+    agrees_with_the_hand_written_copy(fixed_fleet(3).unwrap(), 3);
+}
+
+/// A fixed item is no longer settable, and saying so names it: a parameter is refused
+/// by its path, an input is not one of the model's any more. `parameter` still reads
+/// the fixed value.
+#[test]
+fn fixed_items_are_refused_by_name() {
+    let mut model = fixed_fleet(2).unwrap();
+    let refused = model
+        .set_parameter("copies[1].xf[2]", "loc", &[0.0, 1.0, 0.0])
+        .unwrap_err()
+        .to_string();
+    assert!(
+        refused.contains("xf[2].loc") && refused.contains("fixed"),
+        "{refused}"
+    );
+    assert_eq!(
+        model.parameter("copies[1].xf[2]", "loc").unwrap(),
+        vec![0.0, 12.0, 0.0]
+    );
+    let refused = model
+        .set_input("copies[0].af.cma", &[-1.0])
+        .unwrap_err()
+        .to_string();
+    assert!(
+        refused.contains("af.cma") && refused.contains("fixed"),
+        "{refused}"
+    );
+    // The gusts' starts stay settable.
+    model.set_input("copies[1].gu.tst", &[3.0]).unwrap();
 }
 
 fn agrees_with_the_hand_written_copy<C: Part>(mut model: Model<C>, n: usize) {
@@ -135,5 +172,131 @@ fn b1_flattened_linearises_as_the_wired_copy() {
         let scale = p.iter().fold(0.0f64, |m, v| m.max(v.abs()));
         let worst = (p - q).iter().fold(0.0f64, |m, v| m.max(v.abs()));
         assert!(worst <= 1e-12 * scale, "{name}: {worst:e} of {scale:e}");
+    }
+}
+
+/// A flattened copy holds what its parameters and free inputs alone give (its engines'
+/// direction cosines, the Earth's frame) between calls. Changing an engine's mounting
+/// angles, its position or the initial latitude must reach the next derivative and
+/// Jacobian: each is checked against the copy wired at run time (which holds nothing)
+/// to 1e-12, and against the values before the change (which must move).
+#[test]
+fn held_values_follow_the_inputs_and_parameters_they_come_from() {
+    let (mut wired, mut flat) = (fleet(2).unwrap(), flat_fleet(2).unwrap());
+    let mut rng = rand::rngs::StdRng::seed_from_u64(2024);
+    let mut x = vec![0.0; 2 * COPY_STATES];
+    for i in 0..2 {
+        let spec = random_spec_state(&mut rng);
+        for (k, &c) in SPEC_TO_COPY.iter().enumerate() {
+            x[i * COPY_STATES + c] = spec[k];
+        }
+    }
+    let t = 2.5;
+    // The gusts' switches as a run reaching t has them, in both models.
+    let x = wired.initialize_switches(t, &x).unwrap();
+    assert_eq!(flat.initialize_switches(t, &x).unwrap(), x);
+    let evaluate = |model: &mut dyn OdeSystem| {
+        let mut dx = vec![0.0; x.len()];
+        model.rhs(t, &x, &mut dx);
+        let mut jac = faer::Mat::<f64>::zeros(x.len(), x.len());
+        model.jacobian(t, &x, jac.as_mut());
+        (dx, jac)
+    };
+    let agree = |what: &str, wired: &mut dyn OdeSystem, flat: &mut dyn OdeSystem| {
+        let ((dw, jw), (df, jf)) = (evaluate(wired), evaluate(flat));
+        let scale = dw.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+        for (i, (a, b)) in dw.iter().zip(&df).enumerate() {
+            assert!(
+                (a - b).abs() <= 1e-12 * scale,
+                "{what}: dx[{i}] {b} against {a}"
+            );
+        }
+        let jscale = jw.norm_max();
+        assert!((&jw - &jf).norm_max() <= 1e-12 * jscale, "{what}: Jacobian");
+        dw
+    };
+    let before = agree("as configured", &mut wired, &mut flat);
+    let change = |model: &mut dyn Set, what: &str| match what {
+        "copies[1].xf[2].eul" => model.input(what, &[0.1, 0.05, -0.02]),
+        "copies[0].xf[1].loc" => model.parameter("copies[0].xf[1]", "loc", &[1.0, -12.0, 0.5]),
+        _ => model.parameter("copies[1].ea", "lai", &[30.0]),
+    };
+    let changes = [
+        "copies[1].xf[2].eul",
+        "copies[0].xf[1].loc",
+        "copies[1].ea.lai",
+    ];
+    let mut last = before;
+    for what in changes {
+        change(&mut wired, what);
+        change(&mut flat, what);
+        let now = agree(what, &mut wired, &mut flat);
+        let moved = now
+            .iter()
+            .zip(&last)
+            .fold(0.0f64, |m, (a, b)| m.max((a - b).abs()));
+        assert!(
+            moved > 1e-6,
+            "{what}: the derivative did not change ({moved:e})"
+        );
+        last = now;
+    }
+}
+
+/// The held values are read only while the inputs they came from are what they were:
+/// a copy held at one mounting angle and called at another (a call the model never
+/// makes, since it holds again after every setting) computes them afresh, and gives
+/// the derivative of a copy that holds nothing, bit for bit.
+#[test]
+fn held_values_are_not_read_for_other_inputs() {
+    use ae::demos::b1_components::B1CopyFlat;
+    use ae::runtime::Component;
+    let meta = <B1CopyFlat as Component>::META;
+    // (xf[0]: its force reaches the sum at the summers' default gains.)
+    let eul = meta
+        .inputs
+        .iter()
+        .find(|p| p.name == "xf[0].eul")
+        .unwrap()
+        .offset;
+    let mut rng = rand::rngs::StdRng::seed_from_u64(7);
+    let spec = random_spec_state(&mut rng);
+    let mut x = vec![0.0; COPY_STATES];
+    for (k, &c) in SPEC_TO_COPY.iter().enumerate() {
+        x[c] = spec[k];
+    }
+    let (s, held_at) = (meta.switch_initial.to_vec(), meta.input_defaults.to_vec());
+    let mut turned = held_at.clone();
+    turned[eul..eul + 3].copy_from_slice(&[0.2, -0.1, 0.05]);
+    let mut held = B1CopyFlat::default();
+    Component::hold(&mut held, &held_at);
+    let derivative = |copy: &B1CopyFlat, u: &[f64]| {
+        let mut dx = vec![0.0; COPY_STATES];
+        Component::derivatives(copy, 1.0, &x, &s, u, &mut dx);
+        dx
+    };
+    let fresh = B1CopyFlat::default();
+    assert_eq!(derivative(&held, &held_at), derivative(&fresh, &held_at));
+    assert_eq!(derivative(&held, &turned), derivative(&fresh, &turned));
+    // The angles turn the thrust: the velocity's derivative moves.
+    let moved = derivative(&fresh, &turned)[7..10]
+        .iter()
+        .zip(&derivative(&fresh, &held_at)[7..10])
+        .fold(0.0f64, |m, (a, b)| m.max((a - b).abs()));
+    assert!(moved > 1e-6, "{moved:e}");
+}
+
+/// The settings the test above makes, on either model.
+trait Set: OdeSystem {
+    fn input(&mut self, name: &str, values: &[f64]);
+    fn parameter(&mut self, instance: &str, name: &str, values: &[f64]);
+}
+
+impl<C: Part> Set for Model<C> {
+    fn input(&mut self, name: &str, values: &[f64]) {
+        self.set_input(name, values).unwrap();
+    }
+    fn parameter(&mut self, instance: &str, name: &str, values: &[f64]) {
+        self.set_parameter(instance, name, values).unwrap();
     }
 }

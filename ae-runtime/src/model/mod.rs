@@ -320,6 +320,11 @@ pub struct Model<C: Part> {
     /// How far the current (or last) run got, as its integrator reported it: what a
     /// failed run returns.
     progress: Option<system::Progress>,
+    /// Instances whose held values ([`crate::Held`]) are to be computed again before
+    /// the next evaluation: their parameters or free inputs changed since.
+    unheld: Vec<bool>,
+    /// Some entry of `unheld` is set.
+    any_unheld: bool,
 }
 
 fn port_name(instance: &str, port: &Port, element: Option<usize>) -> String {
@@ -408,6 +413,7 @@ impl<C: Part> Model<C> {
             defaults(|m| m.input_defaults),
             defaults(|m| m.state_initial),
         );
+        let total_instances = instances.len();
         let clocks = vec![None; instances.len()];
         // Streams for the instances with sample states, made when a run starts.
         let streams = vec![None; instances.len()];
@@ -457,6 +463,8 @@ impl<C: Part> Model<C> {
             nd: total.d,
             first_sample_column: 0,
             progress: None,
+            unheld: vec![true; total_instances],
+            any_unheld: true,
         };
         for k in 0..model.instances.len() {
             model.refresh_initial_values(k);
@@ -464,6 +472,35 @@ impl<C: Part> Model<C> {
         model.s.copy_from_slice(&model.s_initial);
         model.wire();
         Ok(model)
+    }
+
+    /// Instance `k`'s values computed from its parameters and inputs alone are to be
+    /// held again ([`crate::Component::hold`]) before the next evaluation. Until then
+    /// the instance computes them afresh: the mark costs no correctness, only time,
+    /// and a fleet's set-up (thirty settings a copy) holds each copy once.
+    fn unhold(&mut self, k: usize) {
+        self.unheld[k] = true;
+        self.any_unheld = true;
+    }
+
+    /// Holds the values of every instance marked by [`Model::unhold`].
+    #[inline]
+    pub(super) fn hold_marked(&mut self) {
+        if !self.any_unheld {
+            return;
+        }
+        for k in 0..self.instances.len() {
+            if std::mem::take(&mut self.unheld[k]) {
+                let u = self.offsets[k].u..self.offsets[k + 1].u;
+                self.components.hold(&self.instances[k].route, &self.u[u]);
+            }
+        }
+        self.any_unheld = false;
+    }
+
+    /// The instance owning input slot `i`.
+    fn input_owner(&self, i: usize) -> usize {
+        self.offsets[..self.instances.len()].partition_point(|o| o.u <= i) - 1
     }
 
     /// Instance `k`'s initial values from its parameters, except those set by name.
@@ -551,6 +588,7 @@ impl<C: Part> Model<C> {
 
     /// [`Model::outputs_at`] for a state the caller has checked (the integrators').
     pub(crate) fn evaluate_outputs(&mut self, t: f64, x: &[f64]) {
+        self.hold_marked();
         for idx in 0..self.schedule.visits.len() {
             self.visit(Visits::Order, idx, t, x, None);
         }

@@ -113,7 +113,13 @@ pub(super) fn unknown_port(
     let other = kinds
         .iter()
         .find(|(_, list, _)| !std::ptr::eq(*list, ports) && find_port(list, port).is_some());
+    let fixed = m.fixed.iter().any(|f| f.eq_ignore_ascii_case(port));
     let hint = match other {
+        _ if fixed => format!(
+            "; `{port}` was fixed when {} was compiled (its `model!`'s `fixed` block): \
+             change it there",
+            m.type_name
+        ),
         Some((what, _, "")) => format!("; `{port}` is {what} of {}", inst.name),
         Some((what, _, setter)) => {
             format!(
@@ -491,6 +497,9 @@ impl<C: Part> Model<C> {
         for (&i, &v) in indices.iter().zip(values) {
             self.u[i] = v;
         }
+        if let Some(&i) = indices.first() {
+            self.unhold(self.input_owner(i));
+        }
         Ok(())
     }
 
@@ -570,6 +579,7 @@ impl<C: Part> Model<C> {
                 },
             })?;
         self.refresh_initial_values(k);
+        self.unhold(k);
         Ok(())
     }
 

@@ -176,6 +176,10 @@ pub trait Part: Clone {
         values: &[f64],
     ) -> Result<(), ParameterError>;
     fn parameter(&self, route: &[Step], name: &str) -> Option<Vec<f64>>;
+    /// [`Component::hold`] of the instance at `route`, `u` its inputs.
+    fn hold(&mut self, route: &[Step], u: &[f64]) {
+        let _ = (route, u);
+    }
 }
 
 /// A component is a part with one instance, itself (its route is empty).
@@ -318,6 +322,9 @@ impl<C: Component> Part for C {
     }
     fn parameter(&self, _: &[Step], name: &str) -> Option<Vec<f64>> {
         Component::parameter(self, name)
+    }
+    fn hold(&mut self, _: &[Step], u: &[f64]) {
+        Component::hold(self, u)
     }
 }
 

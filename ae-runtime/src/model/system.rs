@@ -35,6 +35,7 @@ impl<C: Part> crate::ode::OdeSystem for Model<C> {
     fn rhs(&mut self, t: f64, x: &[f64], dx: &mut [f64]) {
         // Outputs in evaluation order; an instance whose inputs are all known by then
         // gets its derivatives in the same call, the others once every input is in.
+        self.hold_marked();
         for idx in 0..self.schedule.visits.len() {
             let derive = self.schedule.visits[idx].derive;
             self.visit(Visits::Order, idx, t, x, derive.then_some(&mut *dx));
@@ -62,6 +63,7 @@ impl<C: Part> crate::ode::OdeSystem for Model<C> {
     }
 
     fn jacobian_values(&mut self, t: f64, x: &[f64], values: &mut [f64]) {
+        self.hold_marked();
         self.assemble_state_jacobian(t, x, values);
     }
 

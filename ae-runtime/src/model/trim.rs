@@ -731,7 +731,10 @@ impl<C: Part> Model<C> {
         for (unknown, &value) in unknowns.iter().zip(z) {
             match unknown.kind {
                 UnknownKind::State => x[unknown.slot] = value,
-                UnknownKind::Input => self.u[unknown.slot] = value,
+                UnknownKind::Input => {
+                    self.u[unknown.slot] = value;
+                    self.unhold(self.input_owner(unknown.slot));
+                }
             }
         }
     }
