@@ -97,7 +97,9 @@ component! {
             let total = uvw + wind;
             let speed = norm(total);
             let alpha = atan2(total[2], total[0]);
-            let beta = atan2(total[1], hypot(total[0], total[2]));
+            // sqrt of the squares `speed` squares too, not `hypot` (a library call; no
+            // airspeed comes near its overflow guard): 10 % of a fleet's derivative.
+            let beta = atan2(total[1], sqrt(total[0] * total[0] + total[2] * total[2]));
             let alpha_dot = (alpha - aaa) / tc;
             let beta_dot = (beta - bbb) / tc;
             der(aaa) = alpha_dot;

@@ -313,10 +313,42 @@ impl Graph {
     }
 
     pub fn select(&mut self, cond: Id, a: Id, b: Id) -> Id {
-        if a == b {
-            return a;
+        match self.truth(cond) {
+            Some(true) => a,
+            Some(false) => b,
+            None if a == b => a,
+            None => self.intern(Node::Select(cond, a, b)),
         }
-        self.intern(Node::Select(cond, a, b))
+    }
+
+    /// The value of a truth node of numbers alone (a flattened model's fixed values,
+    /// `axs != 0` with `axs` fixed), as the generated code would find it.
+    pub fn truth(&self, id: Id) -> Option<bool> {
+        match self.nodes[id] {
+            Node::Cmp(op, a, b) => {
+                let (x, y) = (self.value_of(a)?, self.value_of(b)?);
+                Some(match op {
+                    Cmp::Lt => x < y,
+                    Cmp::Le => x <= y,
+                    Cmp::Gt => x > y,
+                    Cmp::Ge => x >= y,
+                    Cmp::Eq => x == y,
+                    Cmp::Ne => x != y,
+                })
+            }
+            Node::And(a, b) => match (self.truth(a), self.truth(b)) {
+                (Some(false), _) | (_, Some(false)) => Some(false),
+                (Some(true), Some(true)) => Some(true),
+                _ => None,
+            },
+            Node::Or(a, b) => match (self.truth(a), self.truth(b)) {
+                (Some(true), _) | (_, Some(true)) => Some(true),
+                (Some(false), Some(false)) => Some(false),
+                _ => None,
+            },
+            Node::Not(a) => self.truth(a).map(|t| !t),
+            _ => None,
+        }
     }
 
     pub fn lookup(&mut self, param: usize, col: usize, arg: Id) -> Id {
@@ -724,6 +756,26 @@ mod tests {
         assert_eq!(g.value_of(five), Some(5.0));
         let nx = g.neg(x);
         assert_eq!(g.neg(nx), x);
+    }
+
+    #[test]
+    fn an_if_on_numbers_alone_is_decided_when_built() {
+        // `if 2 != 0 && !(3 < 2) { x } else { y }` is x; `if x > 2 { x } else { y }`
+        // stays a select.
+        let mut g = Graph::default();
+        let (x, y) = (g.leaf(X), g.leaf(Y));
+        let (two, three, zero) = (g.constant(2.0), g.constant(3.0), g.constant(0.0));
+        let ne = g.cmp(Cmp::Ne, two, zero);
+        let lt = g.cmp(Cmp::Lt, three, two);
+        let not = g.not(lt);
+        let both = g.and(ne, not);
+        assert_eq!(g.truth(both), Some(true));
+        assert_eq!(g.select(both, x, y), x);
+        assert_eq!(g.select(lt, x, y), y);
+        let open = g.cmp(Cmp::Gt, x, two);
+        assert_eq!(g.truth(open), None);
+        let kept = g.select(open, x, y);
+        assert_eq!(g.nodes[kept], Node::Select(open, x, y));
     }
 
     #[test]

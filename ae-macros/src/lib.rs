@@ -336,6 +336,28 @@ pub fn component(input: TokenStream) -> TokenStream {
 /// Its parts are components without sizes, sample states or draws, in fixed arrays;
 /// each input is connected whole or not at all (see `flatten.rs`).
 ///
+/// A flattened model may fix values when it is compiled, as Simulink inlines
+/// parameters: they become numbers in its equations and fold with them (a gain of 1
+/// vanishes, a branch on a fixed mode is decided, a rotation by fixed angles becomes
+/// its direction cosines).
+///
+/// ```text
+///     fixed {
+///         af.cma = -1.0233;               // a parameter or an unconnected input
+///         xf[0].loc = [0.0, -21.0, 0.0];  // a whole item, of its shape, in its range
+///         en[k].tmx = 70000.0;            // every element of an array
+///         * except gu.tst, gu11.tst;      // everything else at its default, but these
+///     }
+/// ```
+///
+/// A fixed parameter is refused by `set_parameter` (its `parameter` still reads the
+/// value) and a fixed input is no longer an input; both errors say it was fixed.
+/// Mistakes (an unknown item, a connected input, a value out of range) are compile
+/// errors on your token. What stays settable, a flattened model computes from
+/// parameters and free inputs alone once, not at every call (`Component::hold`):
+/// the model holds those values again after a setting, and the generated code reads
+/// them only while the inputs they came from still hold the same values.
+///
 /// Instances are named by their paths (`lon.ll`, `en[2]`, `fleet[17].gu`), in signals,
 /// parameters, files and errors. A link between two component fields whose port is
 /// unknown or whose sizes differ, a field the model does not have, and a port with two
