@@ -385,10 +385,17 @@ impl Blocks {
             });
             symbolic_of.push(index);
         }
-        // Groups of consecutive blocks of one pattern, LANES at most.
+        // Groups of blocks of one pattern, LANES at most, the blocks of each pattern
+        // in order. Not only consecutive ones: a fleet whose copies each hold states
+        // of their own (a gust's frozen switch state, a 1 x 1 block) alternates
+        // patterns, and groups of one block fill one lane of eight (B1 with its data
+        // fixed: 2.3-3.7 s against 0.85-1.08 s).
+        let mut order: Vec<usize> = (0..partition.len()).collect();
+        order.sort_by_key(|&b| symbolic_of[b]);
         let mut groups: Vec<Group> = Vec::new();
         let mut size = 0;
-        for (b, &symbolic) in symbolic_of.iter().enumerate() {
+        for b in order {
+            let symbolic = symbolic_of[b];
             match groups.last_mut() {
                 Some(g) if g.symbolic == symbolic && g.blocks.len() < LANES => g.blocks.push(b),
                 _ => {
@@ -713,6 +720,52 @@ mod tests {
         let expected = [y0, 2.0 / -0.5, y2, 4.0];
         for (x, e) in x.iter().zip(expected) {
             assert!((x - e).abs() < 1e-15, "{x} vs {e}");
+        }
+    }
+
+    #[test]
+    fn blocks_of_one_pattern_share_groups_when_others_come_between() {
+        // Three copies of a 2 x 2 block, each followed by a state of its own (a 1 x 1
+        // block, no entries): two groups, one per pattern, not six of one block each.
+        // J = [[1, 2], [3, 4]] in each copy, c = 0.5: each copy solves
+        // [[0.5, -1], [-1.5, -1]] y = b (Cramer's rule), and each lone state is itself.
+        let (mut col_ptr, mut row_idx) = (vec![0], Vec::new());
+        for copy in 0..3 {
+            for _ in 0..2 {
+                row_idx.extend([3 * copy, 3 * copy + 1]);
+                col_ptr.push(row_idx.len());
+            }
+            col_ptr.push(row_idx.len());
+        }
+        let p = SparsityPattern {
+            n: 9,
+            col_ptr,
+            row_idx,
+        };
+        let mut blocks = Blocks::new(&p, Partition::of(&p).unwrap(), 1);
+        assert_eq!(blocks.groups.len(), 2);
+        let values: Vec<f64> = (0..3).flat_map(|_| [1.0, 3.0, 2.0, 4.0]).collect();
+        blocks.jacobian.copy_from_slice(&values);
+        blocks.factor(0.5);
+        let b: Vec<f64> = (1..=9).map(f64::from).collect();
+        let mut x = b.clone();
+        blocks.solve(&mut x);
+        let a = [[0.5, -1.0], [-1.5, -1.0]];
+        let det = a[0][0] * a[1][1] - a[0][1] * a[1][0];
+        for copy in 0..3 {
+            let (b0, b1) = (b[3 * copy], b[3 * copy + 1]);
+            let expected = [
+                (b0 * a[1][1] - a[0][1] * b1) / det,
+                (a[0][0] * b1 - a[1][0] * b0) / det,
+                b[3 * copy + 2],
+            ];
+            for (k, e) in expected.into_iter().enumerate() {
+                let got = x[3 * copy + k];
+                assert!(
+                    (got - e).abs() < 1e-14,
+                    "copy {copy}, state {k}: {got} vs {e}"
+                );
+            }
         }
     }
 
