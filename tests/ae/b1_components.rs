@@ -91,6 +91,41 @@ fn fixed_items_are_refused_by_name() {
     model.set_input("copies[1].gu.tst", &[3.0]).unwrap();
 }
 
+/// One copy built from components with its data fixed, run as `b1_fleet` runs it (Gear
+/// at rtol = atol = 1e-11), ends within 1e-6 of the one-component B1 (the spec's
+/// equations) run tight (DOPRI5 at 1e-12), by the spec's error rule: the largest
+/// relative difference over the final components of magnitude above 1e-3.
+#[test]
+fn one_fixed_copy_at_rtol_1e11_matches_a_tight_run_of_b1_to_1e6() {
+    use ae::runtime::{Method, SimOptions};
+    let options = |method, rtol| SimOptions {
+        t_stop: 100.0,
+        dt_out: 100.0,
+        method,
+        rtol,
+        atol: rtol,
+        ..SimOptions::default()
+    };
+    let reference = ae::demos::b1::fleet(1)
+        .unwrap()
+        .simulate(&options(Method::DormandPrince, 1e-12), &[])
+        .unwrap()
+        .final_state;
+    let fixed = fixed_fleet(1)
+        .unwrap()
+        .simulate(&options(Method::Gear, 1e-11), &[])
+        .unwrap()
+        .final_state;
+    let error = SPEC_TO_COPY
+        .iter()
+        .zip(&reference)
+        .filter(|(_, r)| r.abs() > 1e-3)
+        .map(|(&c, r)| (r - fixed[c]).abs() / r.abs())
+        .fold(0.0, f64::max);
+    println!("B1 fixed copy, N = 1, Gear at 1e-11 against B1 by DOPRI5 at 1e-12: {error:e}");
+    assert!(error < 1e-6, "{error:e}");
+}
+
 fn agrees_with_the_hand_written_copy<C: Part>(mut model: Model<C>, n: usize) {
     assert_eq!(model.n_states(), n * COPY_STATES);
     let mut rng = rand::rngs::StdRng::seed_from_u64(1919);

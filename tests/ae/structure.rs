@@ -78,6 +78,20 @@ fn a_lone_flattened_model_names_its_ports_by_their_paths() {
     lone.set_input("gu.tst", &[2.0]).unwrap();
     lone.set_parameter("ll", "mas", &[288460.0]).unwrap();
     assert_eq!(lone.parameter("ll", "mas").unwrap(), [288460.0]);
+    // Errors name it by its type, as it has no instance name of its own.
+    let unknown = lone.set_input("gu.tsx", &[2.0]).unwrap_err().to_string();
+    assert!(
+        unknown.starts_with("LongitudinalFlat has no input named `gu.tsx`"),
+        "{unknown}"
+    );
+    let refused = lone
+        .set_parameter("ll", "mas", &[-1.0])
+        .unwrap_err()
+        .to_string();
+    assert!(
+        refused.starts_with("LinearLongitudinal parameter `mas`"),
+        "{refused}"
+    );
 }
 
 fn gives_demo1s_numbers<C: ae::runtime::Part>(mut nested: ae::runtime::Model<C>) {

@@ -109,7 +109,10 @@ pub enum ModelError {
     TwoUnitSystems { paths: Vec<String> },
     #[error("no component instance named `{name}`{hint}")]
     UnknownInstance { name: String, hint: String },
-    #[error("component `{instance}` ({type_name}) has no {kind} named `{port}`{hint}")]
+    #[error(
+        "{} has no {kind} named `{port}`{hint}",
+        component_name(instance, type_name)
+    )]
     UnknownPort {
         instance: String,
         type_name: &'static str,
@@ -168,7 +171,7 @@ pub enum ModelError {
         expected: usize,
         given: usize,
     },
-    #[error("{instance}: {source}")]
+    #[error("{}{source}", instance_prefix(instance))]
     Parameter {
         instance: String,
         source: ParameterError,
@@ -334,6 +337,25 @@ fn port_name(instance: &str, port: &Port, element: Option<usize>) -> String {
     };
     // A model that is one component (a lone flattened model) names its ports alone.
     join_path(instance, &port)
+}
+
+/// How an error names an instance: `component `copies[3]` (B1CopyFlat)`, or the type
+/// alone for a model that is one component (a lone flattened model, instance `""`).
+fn component_name(instance: &str, type_name: &str) -> String {
+    if instance.is_empty() {
+        type_name.to_string()
+    } else {
+        format!("component `{instance}` ({type_name})")
+    }
+}
+
+/// `copies[3]: ` before a message about that instance; nothing for a lone model.
+fn instance_prefix(instance: &str) -> String {
+    if instance.is_empty() {
+        String::new()
+    } else {
+        format!("{instance}: ")
+    }
 }
 
 fn find_port(ports: &'static [Port], name: &str) -> Option<&'static Port> {
