@@ -22,7 +22,7 @@ use syn::{braced, bracketed, Ident, Token};
 
 use crate::ast::{key, Component, Item, Section};
 use crate::graph::{Graph, Id, Leaf, Node};
-use crate::lower::{default_values, Initial, Lowered, Requirement};
+use crate::lower::{default_values, item_defaults, Initial, Lowered, Requirement};
 use crate::model::{Holding, Index, ModelDecl, Segment};
 
 /// Path of `__flatten!` as the calling crate names it.
@@ -482,6 +482,57 @@ struct Fixed {
     names: Vec<crate::ast::FixedItem>,
 }
 
+/// Where a fixed item lies in its part: parameter number `q`, or the inputs from
+/// scalar `offset`.
+#[derive(Clone, Copy)]
+enum Slot {
+    Parameter(usize),
+    Input(usize),
+}
+
+impl Fixed {
+    /// Item `path` of part `part`, at `slot`, fixed to `values`.
+    fn add(&mut self, part: usize, slot: Slot, path: String, values: Vec<f64>) {
+        for (j, &v) in values.iter().enumerate() {
+            match slot {
+                Slot::Parameter(q) => self.params.insert((part, q, j), v),
+                Slot::Input(offset) => self.inputs.insert((part, offset + j), v),
+            };
+        }
+        self.names.push(crate::ast::FixedItem {
+            path,
+            values,
+            parameter: matches!(slot, Slot::Parameter(_)),
+        });
+    }
+
+    fn has(&self, path: &str) -> bool {
+        self.names.iter().any(|f| f.path == path)
+    }
+}
+
+/// The parameters and inputs of `component`, each with where it lies.
+fn slots(component: &Component) -> Vec<(&Item, Slot)> {
+    let mut all: Vec<(&Item, Slot)> = component
+        .items(Section::Parameters)
+        .enumerate()
+        .map(|(q, item)| (item, Slot::Parameter(q)))
+        .collect();
+    let mut offset = 0;
+    for item in component.items(Section::Inputs) {
+        all.push((item, Slot::Input(offset)));
+        offset += item.shape.len();
+    }
+    all
+}
+
+/// The parameter or input of `component` named `name` (parameters first), and where.
+fn item_slot<'c>(component: &'c Component, name: &str) -> Option<(&'c Item, Slot)> {
+    slots(component)
+        .into_iter()
+        .find(|(item, _)| key(&item.name).eq_ignore_ascii_case(name))
+}
+
 impl Wiring {
     /// `fixed { .. }` resolved and checked: every target a parameter or an
     /// unconnected input of a part, whole, fixed once, to values of its shape and in
@@ -528,10 +579,7 @@ impl Wiring {
             for k in elements {
                 let part = self.part(model, first, k)?;
                 let component = &self.types[self.parts[part].ty].component;
-                let known = [Section::Parameters, Section::Inputs]
-                    .into_iter()
-                    .any(|section| find_port(component, section, &name).is_some());
-                if !known {
+                if item_slot(component, &name).is_none() {
                     return Err(syn::Error::new(
                         item.name.span(),
                         format!(
@@ -547,43 +595,30 @@ impl Wiring {
         Ok(paths)
     }
 
+    /// Whether some of the `len` scalars at `slot` of part `part` are a connected input.
+    fn fed(&self, part: usize, slot: Slot, len: usize) -> bool {
+        match slot {
+            Slot::Input(offset) => {
+                (offset..offset + len).any(|j| self.sources.contains_key(&(part, j)))
+            }
+            Slot::Parameter(_) => false,
+        }
+    }
+
     /// `* except ..`: every parameter and unconnected input not fixed yet nor left
     /// tunable, fixed at its default (tables stay settable).
     fn fix_the_rest(&self, tunable: &std::collections::HashSet<String>, fixed: &mut Fixed) {
         for (p, part) in self.parts.iter().enumerate() {
             let component = &self.types[part.ty].component;
-            for section in [Section::Parameters, Section::Inputs] {
-                let mut offset = 0;
-                for (q, item) in component.items(section).enumerate() {
-                    let len = item.shape.len();
-                    let path = format!("{}.{}", part.label, key(&item.name));
-                    let connected = (0..len).any(|j| self.sources.contains_key(&(p, offset + j)));
-                    let table = !matches!(item.shape, crate::ast::Shape::Real { .. });
-                    let fed = section == Section::Inputs && connected;
-                    let settled = tunable.contains(&path.to_ascii_lowercase())
-                        || fixed.names.iter().any(|f| f.path == path);
-                    let free = !(table || fed || settled);
-                    if free {
-                        let mut values = match &item.default {
-                            Some(d) => default_values(item, d).unwrap_or_default(),
-                            None => Vec::new(),
-                        };
-                        values.resize(len, 0.0);
-                        for (j, &v) in values.iter().enumerate() {
-                            if section == Section::Parameters {
-                                fixed.params.insert((p, q, j), v);
-                            } else {
-                                fixed.inputs.insert((p, offset + j), v);
-                            }
-                        }
-                        fixed.names.push(crate::ast::FixedItem {
-                            path,
-                            values,
-                            parameter: section == Section::Parameters,
-                        });
-                    }
-                    offset += len;
+            for (item, slot) in slots(component) {
+                let path = format!("{}.{}", part.label, key(&item.name));
+                let table = !matches!(item.shape, crate::ast::Shape::Real { .. });
+                let fed = self.fed(p, slot, item.shape.len());
+                let settled = tunable.contains(&path.to_ascii_lowercase()) || fixed.has(&path);
+                if table || fed || settled {
+                    continue;
                 }
+                fixed.add(p, slot, path, item_defaults(item));
             }
         }
     }
@@ -611,38 +646,17 @@ impl Wiring {
             let part = self.part(model, &segments[0], k)?;
             let label = &self.parts[part].label;
             let component = &self.types[self.parts[part].ty].component;
-            let position = |section| {
-                component
-                    .items(section)
-                    .position(|i| key(&i.name).eq_ignore_ascii_case(&name))
-            };
-            let (item, at) = match (
-                position(Section::Parameters),
-                find_port(component, Section::Inputs, &name),
-            ) {
-                (Some(q), _) => {
-                    let item = component.items(Section::Parameters).nth(q).expect("found");
-                    (item, Err(q))
-                }
-                (None, Some((offset, _))) => {
-                    let q = position(Section::Inputs).expect("found");
-                    (
-                        component.items(Section::Inputs).nth(q).expect("found"),
-                        Ok(offset),
-                    )
-                }
-                (None, None) => {
-                    return Err(syn::Error::new(
-                        item_span,
-                        format!(
-                            "`{label}` ({}) has no parameter or input `{name}`; its parameters \
-                             are {}, its inputs {}",
-                            key(&component.name),
-                            names(component, Section::Parameters),
-                            names(component, Section::Inputs)
-                        ),
-                    ))
-                }
+            let Some((item, slot)) = item_slot(component, &name) else {
+                return Err(syn::Error::new(
+                    item_span,
+                    format!(
+                        "`{label}` ({}) has no parameter or input `{name}`; its parameters \
+                         are {}, its inputs {}",
+                        key(&component.name),
+                        names(component, Section::Parameters),
+                        names(component, Section::Inputs)
+                    ),
+                ));
             };
             if !matches!(item.shape, crate::ast::Shape::Real { .. }) {
                 return Err(syn::Error::new(
@@ -666,35 +680,19 @@ impl Wiring {
                 }
             }
             let path = format!("{label}.{}", key(&item.name));
-            if fixed.names.iter().any(|f| f.path == path) {
+            if fixed.has(&path) {
                 return Err(syn::Error::new(
                     item_span,
                     format!("`{path}` is fixed twice"),
                 ));
             }
-            match at {
-                Err(q) => {
-                    for (element, &v) in values.iter().enumerate() {
-                        fixed.params.insert((part, q, element), v);
-                    }
-                }
-                Ok(offset) => {
-                    for (j, &v) in values.iter().enumerate() {
-                        if self.sources.contains_key(&(part, offset + j)) {
-                            return Err(syn::Error::new(
-                                item_span,
-                                format!("`{path}` is connected: a fixed value would never be read"),
-                            ));
-                        }
-                        fixed.inputs.insert((part, offset + j), v);
-                    }
-                }
+            if self.fed(part, slot, values.len()) {
+                return Err(syn::Error::new(
+                    item_span,
+                    format!("`{path}` is connected: a fixed value would never be read"),
+                ));
             }
-            fixed.names.push(crate::ast::FixedItem {
-                path,
-                values,
-                parameter: at.is_err(),
-            });
+            fixed.add(part, slot, path, values);
         }
         Ok(())
     }
@@ -1198,13 +1196,7 @@ fn fuse(model: &ModelDecl, declarations: &[Declaration]) -> Result<TokenStream, 
                         (Section::Switches, &mut initial_s, &mut values_s),
                     ] {
                         for item in component.items(section) {
-                            let numbers = match &item.default {
-                                Some(d) => default_values(item, d).unwrap_or_default(),
-                                None => Vec::new(),
-                            };
-                            let mut numbers = numbers;
-                            numbers.resize(item.shape.len(), 0.0);
-                            for v in numbers {
+                            for v in item_defaults(item) {
                                 ids.push(importer.graph.constant(v));
                                 values.push(v);
                             }

@@ -85,6 +85,20 @@ pub enum Cmp {
     Ne,
 }
 
+impl Cmp {
+    /// `x op y`, as the generated code finds it.
+    pub fn holds(self, x: f64, y: f64) -> bool {
+        match self {
+            Cmp::Lt => x < y,
+            Cmp::Le => x <= y,
+            Cmp::Gt => x > y,
+            Cmp::Ge => x >= y,
+            Cmp::Eq => x == y,
+            Cmp::Ne => x != y,
+        }
+    }
+}
+
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub enum Node {
     /// f64 bits, so that nodes hash.
@@ -327,14 +341,7 @@ impl Graph {
         match self.nodes[id] {
             Node::Cmp(op, a, b) => {
                 let (x, y) = (self.value_of(a)?, self.value_of(b)?);
-                Some(match op {
-                    Cmp::Lt => x < y,
-                    Cmp::Le => x <= y,
-                    Cmp::Gt => x > y,
-                    Cmp::Ge => x >= y,
-                    Cmp::Eq => x == y,
-                    Cmp::Ne => x != y,
-                })
+                Some(op.holds(x, y))
             }
             Node::And(a, b) => match (self.truth(a), self.truth(b)) {
                 (Some(false), _) | (_, Some(false)) => Some(false),
@@ -612,14 +619,7 @@ impl Graph {
                 Node::Powi(a, n) => v(a).powi(n),
                 Node::Cmp(op, a, c) => {
                     let (x, y) = (v(a), v(c));
-                    b(match op {
-                        Cmp::Lt => x < y,
-                        Cmp::Le => x <= y,
-                        Cmp::Gt => x > y,
-                        Cmp::Ge => x >= y,
-                        Cmp::Eq => x == y,
-                        Cmp::Ne => x != y,
-                    })
+                    b(op.holds(x, y))
                 }
                 Node::And(a, c) => b(v(a) != 0.0 && v(c) != 0.0),
                 Node::Or(a, c) => b(v(a) != 0.0 || v(c) != 0.0),
@@ -659,14 +659,7 @@ impl Graph {
             Node::Powi(a, n) => self.eval(a, leaf).powi(n),
             Node::Cmp(op, a, c) => {
                 let (x, y) = (self.eval(a, leaf), self.eval(c, leaf));
-                b(match op {
-                    Cmp::Lt => x < y,
-                    Cmp::Le => x <= y,
-                    Cmp::Gt => x > y,
-                    Cmp::Ge => x >= y,
-                    Cmp::Eq => x == y,
-                    Cmp::Ne => x != y,
-                })
+                b(op.holds(x, y))
             }
             Node::And(a, c) => b(self.eval(a, leaf) != 0.0 && self.eval(c, leaf) != 0.0),
             Node::Or(a, c) => b(self.eval(a, leaf) != 0.0 || self.eval(c, leaf) != 0.0),

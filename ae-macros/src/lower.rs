@@ -2360,6 +2360,17 @@ pub fn number(lit: &Lit) -> Option<f64> {
 
 /// The flat, row-major default of an item: a number broadcasts, an array literal gives
 /// every element; tables take rows `[[x, y1, ...], ...]`.
+/// An item's default values, one per scalar: zeros where it has no default (or one
+/// that does not parse, which its own component reports).
+pub fn item_defaults(item: &Item) -> Vec<f64> {
+    let mut values = match &item.default {
+        Some(d) => default_values(item, d).unwrap_or_default(),
+        None => Vec::new(),
+    };
+    values.resize(item.shape.len(), 0.0);
+    values
+}
+
 pub fn default_values(item: &Item, default: &Expr) -> syn::Result<Vec<f64>> {
     let values = constant_array(default)?;
     let expected = match item.shape {

@@ -229,11 +229,11 @@ pub enum ParameterError {
 
 /// What a flattened model computed from its parameters and free inputs alone, kept
 /// between calls: a fleet's copies turn their engines' mounting angles into
-/// direction cosines once, not at every derivative. [`Component::hold`] fills it;
-/// the generated code reads it only while the inputs it was computed from still hold
-/// the values it was computed with (bit for bit, compared in straight-line code), and computes afresh otherwise, so a
-/// value that is not held costs time, never correctness. Setting a parameter of the
-/// model empties it.
+/// direction cosines once, not at every derivative. [`Component::hold`] fills it.
+/// The generated code reads it only while the inputs it was computed from hold bit
+/// for bit the values it was computed with (one straight-line test), and computes
+/// afresh otherwise: a value not held costs time, never correctness. Setting a
+/// parameter of the model empties it.
 #[doc(hidden)]
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct Held {
@@ -242,7 +242,7 @@ pub struct Held {
 }
 
 impl Held {
-    /// The values computed from `values` of the inputs `inputs` (their indices in `u`).
+    /// `values`, computed from the inputs of `u` at the indices `inputs`.
     pub fn new(u: &[f64], inputs: &[usize], values: &[f64]) -> Held {
         Held {
             inputs: inputs.iter().map(|&i| u[i]).collect(),

@@ -173,30 +173,29 @@ pub const DERIVATIVES: [(&str, f64); 20] = [
 /// The fleet of `n` component-built copies, each with B1's data and its gust start.
 pub fn fleet(n: usize) -> Result<Model<ComponentFleet>, ModelError> {
     let copies = vec![B1Copy::default(); n];
-    configured(ComponentFleet { copies }.build()?, n)
+    each_copy(ComponentFleet { copies }.build()?, n, configure)
 }
 
 /// The fleet of `n` flattened copies, each with B1's data and its gust start.
 pub fn flat_fleet(n: usize) -> Result<Model<FlatFleet>, ModelError> {
     let copies = vec![B1CopyFlat::default(); n];
-    configured(FlatFleet { copies }.build()?, n)
+    each_copy(FlatFleet { copies }.build()?, n, configure)
 }
 
 /// The fleet of `n` flattened copies with B1's data fixed, each with its gust start.
 pub fn fixed_fleet(n: usize) -> Result<Model<FixedFleet>, ModelError> {
-    let mut model = FixedFleet {
-        copies: vec![B1CopyFixed::default(); n],
-    }
-    .build()?;
-    for i in 0..n {
-        start_gusts(&mut model, &format!("copies[{i}]."), gust_start(i))?;
-    }
-    Ok(model)
+    let copies = vec![B1CopyFixed::default(); n];
+    each_copy(FixedFleet { copies }.build()?, n, start_gusts)
 }
 
-fn configured<C: Part>(mut model: Model<C>, n: usize) -> Result<Model<C>, ModelError> {
+/// `set(model, "copies[i].", gust start of copy i)` for each copy.
+fn each_copy<C: Part>(
+    mut model: Model<C>,
+    n: usize,
+    set: fn(&mut Model<C>, &str, f64) -> Result<(), ModelError>,
+) -> Result<Model<C>, ModelError> {
     for i in 0..n {
-        configure(&mut model, &format!("copies[{i}]."), gust_start(i))?;
+        set(&mut model, &format!("copies[{i}]."), gust_start(i))?;
     }
     Ok(model)
 }

@@ -134,6 +134,29 @@ fn the_fleet_jacobian_is_the_hand_written_one() {
     }
 }
 
+/// B1's run, 0 to 100 s, its final state alone, at rtol = atol = `rtol`.
+pub fn over_100_s(method: Method, rtol: f64) -> SimOptions {
+    SimOptions {
+        t_stop: 100.0,
+        dt_out: 100.0,
+        method,
+        rtol,
+        atol: rtol,
+        ..SimOptions::default()
+    }
+}
+
+/// B1-fleet.md's error of a run: the largest relative difference from the reference
+/// over the components whose reference magnitude exceeds 1e-3 (both in B1's order).
+pub fn spec_error(reference: &[f64], run: &[f64]) -> f64 {
+    reference
+        .iter()
+        .zip(run)
+        .filter(|(r, _)| r.abs() > 1e-3)
+        .map(|(r, g)| (r - g).abs() / r.abs())
+        .fold(0.0, f64::max)
+}
+
 #[test]
 fn one_copy_at_rtol_1e11_matches_a_tight_run_to_1e6() {
     // Expected: the same model at rtol = atol = 1e-12 (DOPRI5, itself within 2e-10 of a
@@ -143,24 +166,14 @@ fn one_copy_at_rtol_1e11_matches_a_tight_run_to_1e6() {
     // speed issue takes that up.
     let run = |method, rtol| {
         let mut model = b1::fleet(1).unwrap();
-        let options = SimOptions {
-            t_stop: 100.0,
-            dt_out: 100.0,
-            method,
-            rtol,
-            atol: rtol,
-            ..SimOptions::default()
-        };
-        model.simulate(&options, &[]).unwrap().final_state
+        model
+            .simulate(&over_100_s(method, rtol), &[])
+            .unwrap()
+            .final_state
     };
     let reference = run(Method::DormandPrince, 1e-12);
     let gear = run(Method::Gear, 1e-11);
-    let error = reference
-        .iter()
-        .zip(&gear)
-        .filter(|(r, _)| r.abs() > 1e-3)
-        .map(|(r, g)| (r - g).abs() / r.abs())
-        .fold(0.0, f64::max);
+    let error = spec_error(&reference, &gear);
     println!("B1, N = 1, Gear at 1e-11 against DOPRI5 at 1e-12: error {error:e}");
     assert!(error < 1e-6, "{error:e}: {gear:?} vs {reference:?}");
 }

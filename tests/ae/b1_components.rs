@@ -97,31 +97,20 @@ fn fixed_items_are_refused_by_name() {
 /// relative difference over the final components of magnitude above 1e-3.
 #[test]
 fn one_fixed_copy_at_rtol_1e11_matches_a_tight_run_of_b1_to_1e6() {
-    use ae::runtime::{Method, SimOptions};
-    let options = |method, rtol| SimOptions {
-        t_stop: 100.0,
-        dt_out: 100.0,
-        method,
-        rtol,
-        atol: rtol,
-        ..SimOptions::default()
-    };
+    use crate::b1::{over_100_s, spec_error};
+    use ae::runtime::Method;
     let reference = ae::demos::b1::fleet(1)
         .unwrap()
-        .simulate(&options(Method::DormandPrince, 1e-12), &[])
+        .simulate(&over_100_s(Method::DormandPrince, 1e-12), &[])
         .unwrap()
         .final_state;
     let fixed = fixed_fleet(1)
         .unwrap()
-        .simulate(&options(Method::Gear, 1e-11), &[])
+        .simulate(&over_100_s(Method::Gear, 1e-11), &[])
         .unwrap()
         .final_state;
-    let error = SPEC_TO_COPY
-        .iter()
-        .zip(&reference)
-        .filter(|(_, r)| r.abs() > 1e-3)
-        .map(|(&c, r)| (r - fixed[c]).abs() / r.abs())
-        .fold(0.0, f64::max);
+    let in_spec_order: Vec<f64> = SPEC_TO_COPY.iter().map(|&c| fixed[c]).collect();
+    let error = spec_error(&reference, &in_spec_order);
     println!("B1 fixed copy, N = 1, Gear at 1e-11 against B1 by DOPRI5 at 1e-12: {error:e}");
     assert!(error < 1e-6, "{error:e}");
 }
